@@ -1,0 +1,9 @@
+# daemon: the configuration loader now; the RT loop, state machine and LCM bridge later.
+add_library(wbcd_config
+  config/yaml_reader.cc
+  config/config_loader.cc
+)
+add_library(wbcd::config ALIAS wbcd_config)
+wbcd_target_settings(wbcd_config)
+target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(wbcd_config PUBLIC wbcd::wbc PRIVATE yaml-cpp)

@@ -1,0 +1,244 @@
+// Loader of config/wbcd.yaml. Each section has its own function; each value its range.
+// The ranges are sanity bounds that catch unit mistakes (ms for s, degrees for radians), not
+// tuning advice.
+
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "daemon/config/config.h"
+#include "daemon/config/yaml_reader.h"
+#include "wbc/errors.h"
+
+namespace wbcd {
+namespace {
+
+using wbc::ConfigError;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kSupportedVersion = 1;
+
+int TaskDimension(const std::string& type, int num_joints) {
+  if (type == "com" || type == "end_effector") return 6;
+  if (type == "wheels" || type == "suspension") return 4;
+  if (type == "base_orientation") return 3;
+  return num_joints;  // posture
+}
+
+RobotConfig ReadRobot(YamlReader r) {
+  RobotConfig robot;
+  const std::string urdf = r.RequiredString("urdf");
+  const std::filesystem::path base = std::filesystem::path(r.file()).parent_path();
+  robot.urdf_path = std::filesystem::path(urdf).is_absolute() ? urdf : (base / urdf).string();
+  robot.joints = r.RequiredStringList("joints", &robot.joint_lines);
+  if (robot.joints.empty()) r.Fail("joints", "the joint list is empty");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    if (!seen.insert(robot.joints[i]).second) {
+      throw ConfigError(r.file() + ":" + std::to_string(robot.joint_lines[i]) +
+                        ": robot.joints: joint '" + robot.joints[i] + "' is listed twice");
+    }
+  }
+  robot.arm_root_joint = r.RequiredString("arm_root_joint");
+  robot.end_effector_frame = r.RequiredString("end_effector_frame");
+  robot.wheel_radius_m = r.RequiredDouble("wheel_radius_m", 0.01, 1.0);
+  robot.nominal_posture = r.RequiredVector("nominal_posture", static_cast<int>(robot.joints.size()),
+                                           -2.0 * M_PI, 2.0 * M_PI);
+  r.Finish();
+  return robot;
+}
+
+TaskConfig ReadTask(YamlReader r, int num_joints) {
+  TaskConfig task;
+  task.name = r.RequiredString("name");
+  task.type = r.RequiredChoice(
+      "type", {"com", "wheels", "end_effector", "base_orientation", "suspension", "posture"});
+  task.priority = r.RequiredInt("priority", 0, 100);
+  const int dim = TaskDimension(task.type, num_joints);
+  task.weight = r.RequiredVector("weight", dim, 1e-9, 1e9);
+  task.kp = r.RequiredVector("kp", dim, 0.0, 1e5);
+  task.kd = r.RequiredVector("kd", dim, 0.0, 1e4);
+  r.Finish();
+  return task;
+}
+
+ControllerConfig ReadController(YamlReader r, int num_joints) {
+  ControllerConfig c;
+  const std::string formulation =
+      r.OptionalChoice("formulation", "nullspace_opspace",
+                       {"nullspace_opspace", "nullspace_jointspace", "weighted"});
+  c.formulation = formulation == "nullspace_opspace"      ? Formulation::kNullspaceOpspace
+                  : formulation == "nullspace_jointspace" ? Formulation::kNullspaceJointspace
+                                                          : Formulation::kWeighted;
+  c.eigen_threshold = r.OptionalDouble("eigen_threshold", 1e-6, 1e-12, 1e-1);
+  c.regularization = r.OptionalDouble("regularization", 1e-6, 0.0, 1.0);
+  c.friction_mu = r.RequiredDouble("friction_mu", 0.0, 1.5);
+  c.normal_force_min_n = r.OptionalDouble("normal_force_min_n", 10.0, 0.0, 1e4);
+  c.normal_force_max_n = r.OptionalDouble("normal_force_max_n", 1500.0, 0.0, 1e5);
+  if (c.normal_force_min_n > c.normal_force_max_n) {
+    r.Fail("normal_force_min_n", "is above normal_force_max_n");
+  }
+  c.qp_max_iterations = r.OptionalInt("qp_max_iterations", 200, 1, 100000);
+  c.qp_time_budget_s = r.OptionalDouble("qp_time_budget_s", 4e-4, 1e-6, 1.0);
+  std::map<int, std::string> by_priority;
+  for (YamlReader& task_reader : r.RequiredMapList("tasks")) {
+    const int line = task_reader.LineOf("");
+    TaskConfig task = ReadTask(task_reader, num_joints);
+    const auto [it, inserted] = by_priority.emplace(task.priority, task.name);
+    if (!inserted) {
+      throw ConfigError(r.file() + ":" + std::to_string(line) + ": controller.tasks: task '" +
+                        task.name + "' has the same priority " + std::to_string(task.priority) +
+                        " as task '" + it->second + "'");
+    }
+    for (const TaskConfig& other : c.tasks) {
+      if (other.name == task.name) {
+        throw ConfigError(r.file() + ":" + std::to_string(line) +
+                          ": controller.tasks: task name '" + task.name + "' is used twice");
+      }
+    }
+    c.tasks.push_back(std::move(task));
+  }
+  if (c.tasks.empty()) r.Fail("tasks", "the task stack is empty");
+  std::sort(c.tasks.begin(), c.tasks.end(),
+            [](const TaskConfig& a, const TaskConfig& b) { return a.priority < b.priority; });
+  r.Finish();
+  return c;
+}
+
+SafetyConfig ReadSafety(YamlReader r) {
+  SafetyConfig s;
+  s.qp_failure_ticks = r.OptionalInt("qp_failure_ticks", 10, 1, 10000);
+  s.reference_timeout_s = r.OptionalDouble("reference_timeout_s", 0.1, 1e-3, 10.0);
+  s.overrun_streak = r.OptionalInt("overrun_streak", 5, 1, 10000);
+  s.damping_duration_s = r.OptionalDouble("damping_duration_s", 1.0, 0.0, 60.0);
+  s.joint_damping_nms = r.OptionalDouble("joint_damping_nms", 20.0, 0.0, 1e4);
+  s.sensor_timeout_s = r.OptionalDouble("sensor_timeout_s", 0.005, 1e-4, 10.0);
+  r.Finish();
+  return s;
+}
+
+LcmConfig ReadLcm(YamlReader r) {
+  LcmConfig l;
+  l.url = r.OptionalString("url", "udpm://239.255.76.67:7667?ttl=0");
+  if (l.url.rfind("udpm://", 0) != 0 && l.url.rfind("memq://", 0) != 0 &&
+      l.url.rfind("file://", 0) != 0) {
+    r.Fail("url", "'" + l.url + "' is not an LCM URL (udpm://, memq:// or file://)");
+  }
+  YamlReader ch = r.RequiredMap("channels");
+  l.state_channel = ch.OptionalString("state", "WBCD_STATE");
+  l.reference_channel = ch.OptionalString("reference", "WBCD_REFERENCE");
+  l.command_channel = ch.OptionalString("command", "WBCD_COMMAND");
+  l.status_channel = ch.OptionalString("status", "WBCD_STATUS");
+  l.hal_status_channel = ch.OptionalString("hal_status", "WBCD_HAL_STATUS");
+  ch.Finish();
+  l.status_rate_hz = r.OptionalDouble("status_rate_hz", 100.0, 0.1, 1000.0);
+  r.Finish();
+  return l;
+}
+
+RealtimeConfig ReadRealtime(YamlReader r) {
+  RealtimeConfig rt;
+  rt.enabled = r.OptionalBool("enabled", true);
+  rt.priority = r.OptionalInt("priority", 80, 1, 99);
+  rt.cpu = r.OptionalInt("cpu", 1, -1, 1023);
+  r.Finish();
+  return rt;
+}
+
+}  // namespace
+
+Config LoadConfig(const std::string& path, std::vector<std::string>* defaults) {
+  auto log = std::make_shared<DefaultsLog>();
+  YamlReader root = YamlReader::FromFile(path, log);
+  Config config;
+  config.source = path;
+  config.version = root.RequiredInt("version", 1, 1000);
+  if (config.version != kSupportedVersion) {
+    root.Fail("version", "version " + std::to_string(config.version) +
+                             " is not supported (this build reads version " +
+                             std::to_string(kSupportedVersion) + ")");
+  }
+  config.control_period_s = root.RequiredDouble("control_period_s", 1e-4, 0.1);
+  const std::string backend = root.RequiredChoice("backend", {"sim", "can"});
+  config.backend = backend == "sim" ? BackendType::kSim : BackendType::kCan;
+  config.robot = ReadRobot(root.RequiredMap("robot"));
+  config.controller =
+      ReadController(root.RequiredMap("controller"), static_cast<int>(config.robot.joints.size()));
+  config.safety = ReadSafety(root.RequiredMap("safety"));
+  config.lcm = ReadLcm(root.RequiredMap("lcm"));
+  config.realtime = ReadRealtime(root.RequiredMap("realtime"));
+  root.Finish();
+  if (defaults != nullptr) defaults->insert(defaults->end(), log->begin(), log->end());
+  return config;
+}
+
+void CheckAgainstModel(const Config& config, const wbc::Model& model) {
+  const RobotConfig& robot = config.robot;
+  const std::vector<std::string> urdf_joints = model.JointNames();
+  const std::set<std::string> in_urdf(urdf_joints.begin(), urdf_joints.end());
+  const std::set<std::string> in_yaml(robot.joints.begin(), robot.joints.end());
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    if (in_urdf.count(robot.joints[i]) == 0) {
+      throw ConfigError(config.source + ":" + std::to_string(robot.joint_lines[i]) +
+                        ": robot.joints: joint '" + robot.joints[i] +
+                        "' is not a movable joint of " + model.source());
+    }
+  }
+  for (const std::string& joint : urdf_joints) {
+    if (in_yaml.count(joint) == 0) {
+      throw ConfigError(config.source + ": robot.joints: the URDF " + model.source() +
+                        " has joint '" + joint + "', which the configuration does not list");
+    }
+  }
+  for (std::size_t i = 0; i < robot.joints.size(); ++i) {
+    if (robot.joints[i] != urdf_joints[i]) {
+      throw ConfigError(config.source + ":" + std::to_string(robot.joint_lines[i]) +
+                        ": robot.joints: entry " + std::to_string(i) + " is '" + robot.joints[i] +
+                        "' but the URDF declares '" + urdf_joints[i] +
+                        "' there (the joint order is the URDF's declaration order)");
+    }
+  }
+  if (model.FindJoint(robot.arm_root_joint) < 0) {
+    throw ConfigError(config.source + ": robot.arm_root_joint: '" + robot.arm_root_joint +
+                      "' is not a joint of " + model.source());
+  }
+  if (model.FindFrame(robot.end_effector_frame) < 0 &&
+      model.FindBody(robot.end_effector_frame) < 0) {
+    throw ConfigError(config.source + ": robot.end_effector_frame: '" + robot.end_effector_frame +
+                      "' is not a link of " + model.source());
+  }
+  const Eigen::VectorXd lower = model.JointLowerLimits();
+  const Eigen::VectorXd upper = model.JointUpperLimits();
+  for (Eigen::Index i = 0; i < lower.size(); ++i) {
+    const double q = robot.nominal_posture(i);
+    if (q < lower(i) || q > upper(i)) {
+      throw ConfigError(config.source + ": robot.nominal_posture[" + std::to_string(i) +
+                        "] = " + std::to_string(q) + " rad is outside the limits of joint '" +
+                        urdf_joints[static_cast<std::size_t>(i)] + "' [" +
+                        std::to_string(lower(i)) + ", " + std::to_string(upper(i)) + "]");
+    }
+  }
+}
+
+LoadedRobot LoadConfigAndModel(const std::string& config_path, std::vector<std::string>* defaults) {
+  Config config = LoadConfig(config_path, defaults);
+  wbc::Model model = wbc::Model::FromUrdfFile(config.robot.urdf_path, config.robot.arm_root_joint);
+  CheckAgainstModel(config, model);
+  return LoadedRobot{std::move(config), std::move(model)};
+}
+
+const char* ToString(Formulation formulation) {
+  switch (formulation) {
+    case Formulation::kNullspaceOpspace:
+      return "nullspace_opspace";
+    case Formulation::kNullspaceJointspace:
+      return "nullspace_jointspace";
+    case Formulation::kWeighted:
+      return "weighted";
+  }
+  return "unknown";
+}
+
+const char* ToString(BackendType backend) { return backend == BackendType::kSim ? "sim" : "can"; }
+
+}  // namespace wbcd

@@ -1,0 +1,17 @@
+include(WbcdTesting)
+
+add_library(wbcd_test_support
+  support/no_alloc_guard.cc
+)
+wbcd_target_settings(wbcd_test_support)
+target_include_directories(wbcd_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+
+wbcd_add_gtest(model_loader_test SOURCES model_loader_test.cc LIBS wbcd::wbc)
+wbcd_add_gtest(config_loader_test SOURCES config_loader_test.cc LIBS wbcd::config)
+wbcd_add_gtest(model_tool_test SOURCES model_tool_test.cc LIBS wbcd::wbc)
+add_dependencies(model_tool_test wbcd-model)
+target_compile_definitions(model_tool_test PRIVATE WBCD_MODEL_TOOL="$<TARGET_FILE:wbcd-model>")
+
+# Each area registers its own tests in a fragment.
+include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/qp/tests.cmake OPTIONAL)

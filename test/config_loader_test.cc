@@ -1,0 +1,115 @@
+// wbcd::LoadConfig: the shipped configuration loads, every broken file gives its own error
+// naming file, line and key, and defaults are reported.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "daemon/config/config.h"
+#include "test/support/bad_corpus.h"
+#include "wbc/errors.h"
+
+namespace {
+
+const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
+const std::string kBadDir = std::string(WBCD_TEST_DATA_DIR) + "/bad/";
+
+TEST(ShippedConfig, LoadsAndMatchesTheModel) {
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(kConfig);
+  const wbcd::Config& c = robot.config;
+  EXPECT_DOUBLE_EQ(c.control_period_s, 0.001);
+  EXPECT_EQ(c.backend, wbcd::BackendType::kSim);
+  EXPECT_EQ(c.robot.joints.size(), 22u);
+  EXPECT_EQ(c.robot.joints, robot.model.JointNames());
+  EXPECT_EQ(c.controller.formulation, wbcd::Formulation::kNullspaceOpspace);
+  ASSERT_FALSE(c.controller.tasks.empty());
+  for (std::size_t i = 1; i < c.controller.tasks.size(); ++i) {
+    EXPECT_LT(c.controller.tasks[i - 1].priority, c.controller.tasks[i].priority);
+  }
+  EXPECT_EQ(c.controller.tasks.front().type, "com");
+  EXPECT_EQ(c.controller.tasks.front().kp.size(), 6);
+  EXPECT_EQ(c.robot.nominal_posture.size(), 22);
+  EXPECT_EQ(c.lcm.state_channel, "WBCD_STATE");
+  EXPECT_TRUE(c.realtime.enabled);
+}
+
+TEST(ShippedConfig, ReportsNoDefaultsBecauseEveryKeyIsWritten) {
+  std::vector<std::string> defaults;
+  wbcd::LoadConfig(kConfig, &defaults);
+  EXPECT_TRUE(defaults.empty()) << defaults.front();
+}
+
+TEST(Defaults, AreAppliedAndReported) {
+  const std::string path = ::testing::TempDir() + "/minimal_defaults.yaml";
+  std::ifstream in(kConfig);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  // Drop one optional key of each kind; the loader must fill and report them.
+  yaml = std::regex_replace(yaml, std::regex("  eigen_threshold: [^\n]*\n"), "");
+  yaml = std::regex_replace(yaml, std::regex("  priority: 80\n"), "");
+  yaml = std::regex_replace(yaml, std::regex("urdf: towrisir.urdf"),
+                            "urdf: " + std::string(WBCD_SOURCE_DIR) + "/config/towrisir.urdf");
+  std::ofstream(path) << yaml;
+  std::vector<std::string> defaults;
+  const wbcd::Config c = wbcd::LoadConfig(path, &defaults);
+  EXPECT_DOUBLE_EQ(c.controller.eigen_threshold, 1e-6);
+  EXPECT_EQ(c.realtime.priority, 80);
+  ASSERT_EQ(defaults.size(), 2u);
+  EXPECT_EQ(defaults[0], "controller.eigen_threshold = 1e-06 (default)");
+  EXPECT_EQ(defaults[1], "realtime.priority = 80 (default)");
+}
+
+class BrokenYaml : public ::testing::TestWithParam<wbcd::test::BadCase> {};
+
+TEST_P(BrokenYaml, GivesItsOwnErrorWithFileAndLine) {
+  const wbcd::test::BadCase& c = GetParam();
+  try {
+    wbcd::LoadConfigAndModel(kBadDir + c.file);
+    FAIL() << c.file << " loaded without error";
+  } catch (const wbc::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(c.expected), std::string::npos) << "got: " << what;
+  } catch (const std::exception& e) {
+    FAIL() << c.file << ": not a ConfigError: " << e.what();
+  }
+}
+
+std::vector<wbcd::test::BadCase> YamlCases() {
+  std::vector<wbcd::test::BadCase> out;
+  for (const auto& c : wbcd::test::ReadBadCorpus(kBadDir + "manifest.txt")) {
+    if (c.file.size() > 5 && c.file.substr(c.file.size() - 5) == ".yaml") out.push_back(c);
+  }
+  return out;
+}
+
+std::string CaseName(const ::testing::TestParamInfo<wbcd::test::BadCase>& info) {
+  std::string name = info.param.file;
+  for (char& ch : name) {
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, BrokenYaml, ::testing::ValuesIn(YamlCases()), CaseName);
+
+TEST(BrokenYamlCorpus, HasAtLeastFifteenDistinctFaults) { EXPECT_GE(YamlCases().size(), 15u); }
+
+TEST(BrokenYamlCorpus, ErrorsNameTheYamlFileAndALine) {
+  for (const auto& c : YamlCases()) {
+    if (c.file == "missing_urdf.yaml") continue;  // names the URDF it could not open
+    try {
+      wbcd::LoadConfigAndModel(kBadDir + c.file);
+    } catch (const wbc::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(c.file), std::string::npos) << what;
+      if (c.file != "empty.yaml" && c.file != "urdf_joint_not_in_yaml.yaml" &&
+          c.file != "posture_out_of_limits.yaml") {
+        EXPECT_TRUE(std::regex_search(what, std::regex(c.file + ":[0-9]+"))) << "no line: " << what;
+      }
+    }
+  }
+}
+
+}  // namespace

@@ -1,0 +1,20 @@
+# Small command-line tools. Each area adds its tool in its own fragment; wbcd-bench collects the
+# benchmark files of every area into one Google Benchmark binary.
+set(WBCD_BENCH_SOURCES)
+set(WBCD_BENCH_LIBS)
+
+add_executable(wbcd-model
+  model/wbcd_model_main.cc
+  model/model_info.cc
+)
+wbcd_target_settings(wbcd-model)
+target_include_directories(wbcd-model PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(wbcd-model PRIVATE wbcd::wbc wbcd::config nlohmann_json::nlohmann_json)
+include(${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake OPTIONAL)
+
+if(WBCD_BUILD_BENCHMARKS AND WBCD_BENCH_SOURCES)
+  add_executable(wbcd-bench ${WBCD_BENCH_SOURCES})
+  wbcd_target_settings(wbcd-bench)
+  target_link_libraries(wbcd-bench PRIVATE ${WBCD_BENCH_LIBS} benchmark::benchmark_main)
+endif()

@@ -1,0 +1,79 @@
+// wbcd-model: inspect the robot model.
+//   wbcd-model info URDF [--json] [--config YAML]
+// Exit status: 0 on success, 1 on a bad file (one-line message on stderr), 2 on bad usage.
+
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "daemon/config/config.h"
+#include "tools/model/model_info.h"
+#include "wbc/errors.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: wbcd-model info URDF [--json] [--config YAML]\n"
+    "  info     bodies, joints (type, axis, limits), DOF, masses; with --config, the quadruped\n"
+    "           CoM in the configuration's nominal posture\n";
+
+int RunInfo(const std::vector<std::string>& args) {
+  std::string urdf;
+  std::string config_path;
+  bool json = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--json") {
+      json = true;
+    } else if (args[i] == "--config" && i + 1 < args.size()) {
+      config_path = args[++i];
+    } else if (!args[i].empty() && args[i][0] != '-' && urdf.empty()) {
+      urdf = args[i];
+    } else {
+      std::cerr << "wbcd-model info: unexpected argument '" << args[i] << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  if (urdf.empty()) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  const std::string arm_root = config_path.empty()
+                                   ? std::string("arm_1")
+                                   : wbcd::LoadConfig(config_path).robot.arm_root_joint;
+  const wbc::Model model = wbc::Model::FromUrdfFile(urdf, arm_root);
+  Eigen::VectorXd posture = Eigen::VectorXd::Zero(model.num_joints());
+  if (!config_path.empty()) {
+    const wbcd::Config config = wbcd::LoadConfig(config_path);
+    wbcd::CheckAgainstModel(config, model);
+    posture = config.robot.nominal_posture;
+  }
+  if (json) {
+    std::cout << wbcd::tools::ModelInfoJson(model, posture).dump(2) << "\n";
+  } else {
+    wbcd::tools::PrintModelInfo(model, posture, std::cout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::cerr << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    if (command == "info") return RunInfo(args);
+    std::cerr << "wbcd-model: unknown command '" << command << "'\n" << kUsage;
+    return 2;
+  } catch (const wbc::ConfigError& e) {
+    std::cerr << "wbcd-model: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "wbcd-model: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,18 @@
+# wbc: model, dynamics, QP solvers and the whole-body controller. No I/O, threads or clocks
+# (architecture.md, "Rule of the house"); files are read only at configure time.
+set(WBC_SOURCES
+  model.cc
+  urdf_loader.cc
+  spatial/spatial_inertia.cc
+)
+# Areas with many files keep their source lists beside them.
+set(WBC_DYNAMICS_SOURCES)
+set(WBC_QP_SOURCES)
+include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/qp/sources.cmake OPTIONAL)
+
+add_library(wbc ${WBC_SOURCES} ${WBC_DYNAMICS_SOURCES} ${WBC_QP_SOURCES})
+add_library(wbcd::wbc ALIAS wbc)
+wbcd_target_settings(wbc)
+target_include_directories(wbc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(wbc PUBLIC Eigen3::Eigen PRIVATE wbcd::urdfdom PkgConfig::TINYXML PkgConfig::IPOPT)

@@ -7,6 +7,8 @@ find_package(nlohmann_json 3 REQUIRED)            # nlohmann-json3-dev (tool out
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)                  # coinor-libipopt-dev
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)        # libbullet-dev
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)                      # liblcm-dev (+ libglib2.0-dev)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)           # libsystemd-dev
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)              # libtinyxml-dev (urdfdom parses with it)
 if(WBCD_BUILD_TESTS)
   find_package(GTest REQUIRED)                    # libgtest-dev

@@ -104,8 +104,7 @@ TEST(BrokenYamlCorpus, ErrorsNameTheYamlFileAndALine) {
     } catch (const wbc::ConfigError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(c.file), std::string::npos) << what;
-      if (c.file != "empty.yaml" && c.file != "urdf_joint_not_in_yaml.yaml" &&
-          c.file != "posture_out_of_limits.yaml") {
+      if (c.file != "empty.yaml") {
         EXPECT_TRUE(std::regex_search(what, std::regex(c.file + ":[0-9]+"))) << "no line: " << what;
       }
     }

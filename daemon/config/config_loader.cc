@@ -31,6 +31,8 @@ RobotConfig ReadRobot(YamlReader r) {
   const std::filesystem::path base = std::filesystem::path(r.file()).parent_path();
   robot.urdf_path = std::filesystem::path(urdf).is_absolute() ? urdf : (base / urdf).string();
   robot.joints = r.RequiredStringList("joints", &robot.joint_lines);
+  robot.joints_line = r.LineOf("joints");
+  robot.nominal_posture_line = r.LineOf("nominal_posture");
   if (robot.joints.empty()) r.Fail("joints", "the joint list is empty");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {
@@ -186,8 +188,9 @@ void CheckAgainstModel(const Config& config, const wbc::Model& model) {
   }
   for (const std::string& joint : urdf_joints) {
     if (in_yaml.count(joint) == 0) {
-      throw ConfigError(config.source + ": robot.joints: the URDF " + model.source() +
-                        " has joint '" + joint + "', which the configuration does not list");
+      throw ConfigError(config.source + ":" + std::to_string(robot.joints_line) +
+                        ": robot.joints: the URDF " + model.source() + " has joint '" + joint +
+                        "', which the configuration does not list");
     }
   }
   for (std::size_t i = 0; i < robot.joints.size(); ++i) {

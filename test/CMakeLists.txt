@@ -15,3 +15,4 @@ target_compile_definitions(model_tool_test PRIVATE WBCD_MODEL_TOOL="$<TARGET_FIL
 # Each area registers its own tests in a fragment.
 include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/tests.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/controller/tests.cmake OPTIONAL)

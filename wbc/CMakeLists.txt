@@ -8,10 +8,13 @@ set(WBC_SOURCES
 # Areas with many files keep their source lists beside them.
 set(WBC_DYNAMICS_SOURCES)
 set(WBC_QP_SOURCES)
+set(WBC_CONTROLLER_SOURCES)
 include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/sources.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/sources.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/controller/sources.cmake OPTIONAL)
 
-add_library(wbc ${WBC_SOURCES} ${WBC_DYNAMICS_SOURCES} ${WBC_QP_SOURCES})
+add_library(wbc ${WBC_SOURCES} ${WBC_DYNAMICS_SOURCES} ${WBC_QP_SOURCES}
+  ${WBC_CONTROLLER_SOURCES})
 add_library(wbcd::wbc ALIAS wbc)
 wbcd_target_settings(wbc)
 target_include_directories(wbc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -1,0 +1,110 @@
+// Algorithm 1: with full-rank tasks the recursive maps give the exact task accelerations of the
+// constrained dynamics; a task that conflicts with a higher one loses exactly the conflicting
+// directions (eq. 20).
+
+#include "wbc/controller/nullspace_task_maps.h"
+
+#include <gtest/gtest.h>
+
+#include "test/controller/random_dynamics.h"
+#include "test/support/no_alloc_guard.h"
+
+namespace {
+
+constexpr int kNv = 28;
+constexpr int kNa = 22;
+constexpr double kThreshold = 1e-9;
+
+struct Stack {
+  wbc::NullspaceTaskMaps::MatrixSN J;
+  wbc::NullspaceTaskMaps::VectorS Jd_qd;
+  int rows[4] = {0, 6, 10, 16};  // CoM 6, wheels 4, end effector 6: the paper's K = 3
+};
+
+Stack RandomStack(std::mt19937* rng) {
+  Stack s;
+  s.J = wbcd::test::RandomMatrix(16, kNv, rng);
+  s.Jd_qd = wbcd::test::RandomMatrix(16, 1, rng);
+  return s;
+}
+
+TEST(NullspaceTaskMaps, FirstTaskIsTheExactTaskAcceleration) {
+  std::mt19937 rng(1);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  const Stack s = RandomStack(&rng);
+  wbc::ContactElimination elim(kNv);
+  ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+  wbc::NullspaceTaskMaps maps(kNv);
+  ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, kThreshold));
+  const Eigen::MatrixXd J1 = s.J.topRows(6);
+  const Eigen::MatrixXd A1 = maps.A_T().topRows(6);
+  const Eigen::VectorXd B1 = maps.B().head(6);
+  EXPECT_LT((A1 - J1 * elim.Aq_T()).norm(), 1e-9 * (1.0 + A1.norm()));
+  EXPECT_LT((B1 - (J1 * elim.Bq() + s.Jd_qd.head(6))).norm(), 1e-9 * (1.0 + B1.norm()));
+}
+
+TEST(NullspaceTaskMaps, FullRankMapsAreExactForEveryTaskAndContactSet) {
+  std::mt19937 rng(2);
+  for (int contacts = 0; contacts <= 4; ++contacts) {
+    const auto d = wbcd::test::MakeRandomDynamics(kNv, 3 * contacts, &rng);
+    const Stack s = RandomStack(&rng);
+    wbc::ContactElimination elim(kNv);
+    ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+    wbc::NullspaceTaskMaps maps(kNv);
+    ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, kThreshold));
+    const Eigen::MatrixXd J = s.J;
+    const Eigen::MatrixXd exact_A = J * elim.Aq_T();
+    const Eigen::VectorXd exact_B = J * elim.Bq() + Eigen::VectorXd(s.Jd_qd);
+    for (int i = 0; i < 3; ++i) {
+      const int r = s.rows[i];
+      const int m = s.rows[i + 1] - r;
+      EXPECT_EQ(maps.rank(i), m);
+      const Eigen::MatrixXd A = maps.A_T().middleRows(r, m);
+      const Eigen::VectorXd B = maps.B().segment(r, m);
+      EXPECT_LT((A - exact_A.middleRows(r, m)).norm(), 1e-8 * (1.0 + A.norm()))
+          << "task " << i << ", " << contacts << " contacts";
+      EXPECT_LT((B - exact_B.segment(r, m)).norm(), 1e-8 * (1.0 + B.norm()))
+          << "task " << i << ", " << contacts << " contacts";
+    }
+  }
+}
+
+TEST(NullspaceTaskMaps, ConflictingDirectionsAreTruncated) {
+  std::mt19937 rng(4);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  Stack s = RandomStack(&rng);
+  // Two of the wheel task's rows ask for what the CoM task already decides.
+  s.J.row(6) = s.J.row(0);
+  s.J.row(7) = s.J.row(3) - 2.0 * s.J.row(1);
+  wbc::ContactElimination elim(kNv);
+  ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+  wbc::NullspaceTaskMaps maps(kNv);
+  ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, 1e-6));
+  EXPECT_EQ(maps.rank(0), 6);
+  EXPECT_EQ(maps.rank(1), 2);
+  EXPECT_EQ(maps.rank(2), 6);
+  // The conflicting rows' map is no longer the true acceleration of those rows: it is removed
+  // from the task so that it cannot compete with the CoM task in the QP.
+  const Eigen::MatrixXd exact_A = s.J.middleRows(6, 4) * elim.Aq_T();
+  const Eigen::MatrixXd A = maps.A_T().middleRows(6, 4);
+  EXPECT_GT((A - exact_A).norm(), 1e-3 * exact_A.norm());
+}
+
+TEST(NullspaceTaskMaps, AllocatesNothing) {
+  if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
+  std::mt19937 rng(9);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  const Stack s = RandomStack(&rng);
+  wbc::ContactElimination elim(kNv);
+  wbc::NullspaceTaskMaps maps(kNv);
+  wbcd::test::NoAllocGuard guard;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 10; ++i) {
+    elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd);
+    maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, kThreshold);
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(guard.count(), 0);
+}
+
+}  // namespace

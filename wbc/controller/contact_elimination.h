@@ -1,0 +1,76 @@
+#pragma once
+// Contact elimination, eq. (9)-(11) of the paper (controller-math.md section 3): with the rolling
+// constraint Jc qdd + Jcd qd = 0 (6), the contact forces and the accelerations become affine in
+// the actuated torques:
+//   Lc    = inv(Jc inv(M) Jc')                  contact-space inertia
+//   Jcbar = inv(M) Jc' Lc                       dynamically consistent inverse of Jc
+//   Fc    = Ac' tau + Bc,   Ac' = -Jcbar' S',   Bc = Jcbar' h - Lc Jcd qd              (9, 10)
+//   qdd   = Aq' tau + Bq,   Aq' = inv(M) (Jc' Ac' + S'),   Bq = inv(M) (Jc' Bc - h)     (11)
+// with h = C + G and S = [0 I] selecting the actuated joints (tau has nv - 6 entries).
+//
+// Generalized forces that are known before the QP (the impedance torques of eq. 26-31) enter by
+// passing h - tau_im instead of h: they sit on the right-hand side of (2) like -h. This replaces
+// the printed signs of eq. (28), which are not consistent with each other (derived and checked
+// numerically in test/controller/contact_elimination_test.cc).
+
+#include <Eigen/Cholesky>
+
+#include "wbc/controller/fixed_size.h"
+
+namespace wbc {
+
+class ContactElimination {
+ public:
+  using MatrixN = BoundedMatrix<kMaxDof, kMaxDof>;
+  using MatrixCN = BoundedMatrix<kMaxContactRows, kMaxDof>;
+  using MatrixCA = BoundedMatrix<kMaxContactRows, kMaxActuated>;
+  using MatrixNA = BoundedMatrix<kMaxDof, kMaxActuated>;
+  using MatrixC = BoundedMatrix<kMaxContactRows, kMaxContactRows>;
+  using VectorN = BoundedVector<kMaxDof>;
+  using VectorC = BoundedVector<kMaxContactRows>;
+
+  /// \param nv velocity dimension (floating base first, 6 + actuated), <= kMaxDof
+  explicit ContactElimination(int nv);
+
+  /// Computes the maps for the current state. No allocation, no exception.
+  /// \param M_inv  inverse mass matrix (nv x nv)
+  /// \param h      C(q, qd) + G(q) minus any known generalized force (nv) [N m, N]
+  /// \param Jc     stacked translational contact Jacobians (3 nc x nv), nc = 0..4
+  /// \param Jcd_qd Jcd qd of the contacts (3 nc) [m/s^2]
+  /// \return false if Jc inv(M) Jc' is not positive definite (dependent contacts).
+  bool Compute(const MatrixN& M_inv, const VectorN& h, const MatrixCN& Jc,
+               const VectorC& Jcd_qd) noexcept;
+
+  int nv() const { return nv_; }
+  int na() const { return nv_ - 6; }
+  int contact_rows() const { return static_cast<int>(Jc_.rows()); }
+
+  const MatrixC& Lc() const { return Lc_; }
+  const MatrixCN& Jc() const { return Jc_; }
+  /// Ac' (3 nc x na) and Bc (3 nc): Fc = Ac' tau + Bc [N].
+  const MatrixCA& Ac_T() const { return Ac_T_; }
+  const VectorC& Bc() const { return Bc_; }
+  /// Aq' (nv x na) and Bq (nv): qdd = Aq' tau + Bq.
+  const MatrixNA& Aq_T() const { return Aq_T_; }
+  const VectorN& Bq() const { return Bq_; }
+  /// Jc' Ac' + S' (nv x na) and Jc' Bc (nv): the generalized force that tau and the contacts
+  /// apply, Jc' Fc + S' tau, as an affine map of tau; Algorithm 1 uses it.
+  const MatrixNA& GeneralizedForce_A() const { return force_A_; }
+  const VectorN& GeneralizedForce_B() const { return force_B_; }
+
+ private:
+  int nv_;
+  MatrixCN Jc_;
+  BoundedMatrix<kMaxDof, kMaxContactRows> M_inv_Jc_T_;  // inv(M) Jc' (nv x 3nc)
+  MatrixC Lc_;
+  MatrixCN Jcbar_T_;  // Jcbar' (3nc x nv)
+  MatrixCA Ac_T_;
+  VectorC Bc_;
+  MatrixNA force_A_;
+  VectorN force_B_;
+  MatrixNA Aq_T_;
+  VectorN Bq_;
+  Eigen::LLT<MatrixC> llt_;
+};
+
+}  // namespace wbc

@@ -1,0 +1,68 @@
+#include "wbc/controller/nullspace_task_maps.h"
+
+#include "wbc/errors.h"
+
+namespace wbc {
+
+NullspaceTaskMaps::NullspaceTaskMaps(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
+
+bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
+                                const ContactElimination& contacts, const MatrixSN& J,
+                                const VectorS& Jd_qd, const int* task_rows, int num_tasks,
+                                double threshold) noexcept {
+  const int n = nv_;
+  const int na = n - 6;
+  if (num_tasks < 1 || num_tasks > kMaxTasks || task_rows[0] != 0 ||
+      task_rows[num_tasks] != J.rows()) {
+    return false;
+  }
+  const auto& force_A = contacts.GeneralizedForce_A();  // Jc' Ac' + S'
+  const auto& force_B = contacts.GeneralizedForce_B();  // Jc' Bc
+  A_T_.setZero(J.rows(), na);
+  B_.setZero(J.rows());
+  N_.setIdentity(n, n);
+  As_T_.setZero(n, na);
+  Bs_.setZero(n);
+  bool ok = true;
+  for (int i = 0; i < num_tasks; ++i) {
+    const int row = task_rows[i];
+    const int m = task_rows[i + 1] - row;
+    if (m <= 0 || m > kMaxTaskDim) return false;
+    const auto Ji = J.middleRows(row, m);
+    Jp_.noalias() = Ji * N_;
+    Jp_M_inv_.noalias() = Jp_ * M_inv;
+    TruncatedInverse::Matrix lambda_inv(m, m);
+    lambda_inv.noalias() = Jp_M_inv_ * Jp_.transpose();
+    ranks_[i] = truncated_.Compute(lambda_inv, threshold);
+    if (ranks_[i] == 0) ok = false;
+    const auto& L = truncated_.L();
+    const auto& L_pinv = truncated_.L_pinv();
+    // Jbar_i|pre' = L J_i|pre inv(M)  (m x n)
+    Jbar_T_.noalias() = L * Jp_M_inv_;
+    AF_T_.noalias() = Jbar_T_ * force_A;  // (16a)
+    BF_.noalias() = Jbar_T_ * force_B;    // (16b)
+    Ji_M_inv_.noalias() = Ji * M_inv;
+    L_Ji_Minv_.noalias() = L * Ji_M_inv_;
+    BoundedVector<kMaxTaskDim> eta(m);
+    eta.noalias() = Jbar_T_ * h;
+    eta.noalias() -= L * Jd_qd.segment(row, m);
+    // (15) with the couplings (16e), (16f) of the higher tasks.
+    MatrixTA sum_A(m, na);
+    sum_A = AF_T_;
+    sum_A.noalias() += L_Ji_Minv_ * As_T_;
+    BoundedVector<kMaxTaskDim> sum_B(m);
+    sum_B = BF_ - eta;
+    sum_B.noalias() += L_Ji_Minv_ * Bs_;
+    A_T_.middleRows(row, m).noalias() = L_pinv * sum_A;
+    B_.segment(row, m).noalias() = L_pinv * sum_B;
+    // Coupling sums for the tasks below (16c, 16d, with h's share; see the header).
+    As_T_.noalias() += Jp_.transpose() * AF_T_;
+    BF_.noalias() -= Jbar_T_ * h;
+    Bs_.noalias() += Jp_.transpose() * BF_;
+    // N_pre(i+1) = N_pre(i) - Jbar_i|pre J_i|pre.
+    N_.noalias() -= Jbar_T_.transpose() * Jp_;
+  }
+  return ok && A_T_.allFinite() && B_.allFinite();
+}
+
+}  // namespace wbc

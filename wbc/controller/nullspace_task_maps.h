@@ -1,0 +1,81 @@
+#pragma once
+// Algorithm 1 of the paper (eq. 12-16): for K tasks in priority order, the task accelerations
+// as affine maps of the actuated torques, xdd_i = A_i' tau + B_i (13), through the recursive
+// dynamically consistent null-space projectors of the higher tasks:
+//   N_pre(1) = I,   N_pre(i+1) = N_pre(i) - Jbar_i|pre J_i|pre
+//   J_i|pre = J_i N_pre(i),   L_i|pre = eq. (20) of J_i|pre inv(M) J_i|pre',
+//   Jbar_i|pre = inv(M) J_i|pre' L_i|pre
+//   AF_i' = Jbar_i|pre' (Jc' Ac' + S'),   BF_i = Jbar_i|pre' Jc' Bc                 (16a, 16b)
+//   As_i' = sum_{j<i} J_j|pre' AF_j',     Bs_i = sum_{j<i} J_j|pre' (BF_j - Jbar_j|pre' h)
+//   AT_i' = L_i|pre J_i inv(M) As_i',     BT_i = L_i|pre J_i inv(M) Bs_i            (16e, 16f)
+//   A_i'  = inv(L_i|pre) (AF_i' + AT_i'), B_i = inv(L_i|pre) (BF_i + BT_i - eta_i)    (15)
+//   eta_i = Jbar_i|pre' h - L_i|pre J_i d qd
+// inv(L_i|pre) is the pseudo-inverse of the truncated L (eq. 20).
+//
+// One deliberate difference from the printed (16d): the coupling sum Bs carries each higher
+// task's share of h (-Jbar_j|pre' h) as well as BF_j. With it, and with full-rank tasks, the map
+// is exact: A_i' = J_i Aq' and B_i = J_i Bq + J_i d qd for every task, which
+// test/controller/nullspace_task_maps_test.cc checks; without it the lower tasks' B_i miss the
+// gravity and Coriolis forces that the higher tasks' channels carry. Where a task conflicts with
+// the ones above it (J_i|pre loses rank), eq. (20) removes the conflicting directions from its
+// map, which is what protects the higher-priority tasks in the QP.
+
+#include "wbc/controller/contact_elimination.h"
+#include "wbc/controller/fixed_size.h"
+#include "wbc/controller/truncated_inverse.h"
+
+namespace wbc {
+
+class NullspaceTaskMaps {
+ public:
+  using MatrixN = BoundedMatrix<kMaxDof, kMaxDof>;
+  using MatrixTN = BoundedMatrix<kMaxTaskDim, kMaxDof>;
+  using MatrixTA = BoundedMatrix<kMaxTaskDim, kMaxActuated>;
+  using MatrixSN = BoundedMatrix<kMaxStackDim, kMaxDof>;
+  using MatrixSA = BoundedMatrix<kMaxStackDim, kMaxActuated>;
+  using MatrixNA = BoundedMatrix<kMaxDof, kMaxActuated>;
+  using VectorN = BoundedVector<kMaxDof>;
+  using VectorS = BoundedVector<kMaxStackDim>;
+
+  explicit NullspaceTaskMaps(int nv);
+
+  /// \param M_inv     inverse mass matrix (nv x nv)
+  /// \param h         C + G minus known generalized forces (nv), as given to `contacts`
+  /// \param contacts  the contact elimination of this state
+  /// \param J         the task Jacobians stacked in priority order (sum m_i x nv)
+  /// \param Jd_qd     their Jd qd (sum m_i)
+  /// \param task_rows the row offset of each task in J, and the end: K + 1 entries, ascending
+  /// \param num_tasks K
+  /// \param threshold relative eigenvalue threshold of eq. (20)
+  /// \return false if a task has rank 0 or a result is not finite.
+  bool Compute(const MatrixN& M_inv, const VectorN& h, const ContactElimination& contacts,
+               const MatrixSN& J, const VectorS& Jd_qd, const int* task_rows, int num_tasks,
+               double threshold) noexcept;
+
+  /// The stacked maps: xdd = A_T tau + B, rows as in J.
+  const MatrixSA& A_T() const { return A_T_; }
+  const VectorS& B() const { return B_; }
+  /// Rank kept by eq. (20) for task i.
+  int rank(int i) const { return ranks_[static_cast<std::size_t>(i)]; }
+  /// Most tasks a stack may hold.
+  static constexpr int kMaxTasks = 8;
+
+ private:
+  int nv_;
+  MatrixN N_;           // N_pre(i)
+  MatrixNA As_T_;       // As_i'
+  VectorN Bs_;          // Bs_i
+  MatrixTN Jp_;         // J_i|pre
+  MatrixTN Jp_M_inv_;   // J_i|pre inv(M)
+  MatrixTN Ji_M_inv_;   // J_i inv(M)
+  MatrixTN Jbar_T_;     // Jbar_i|pre'
+  MatrixTN L_Ji_Minv_;  // L_i|pre J_i inv(M)
+  MatrixTA AF_T_;
+  BoundedVector<kMaxTaskDim> BF_;
+  TruncatedInverse truncated_;
+  MatrixSA A_T_;
+  VectorS B_;
+  int ranks_[kMaxTasks] = {};
+};
+
+}  // namespace wbc

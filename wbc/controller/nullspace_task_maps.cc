@@ -20,6 +20,7 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
   const auto& force_B = contacts.GeneralizedForce_B();  // Jc' Bc
   A_T_.setZero(J.rows(), na);
   B_.setZero(J.rows());
+  L_Jpre_.setZero(J.rows(), n);
   N_.setIdentity(n, n);
   As_T_.setZero(n, na);
   Bs_.setZero(n);
@@ -37,6 +38,7 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     if (ranks_[i] == 0) ok = false;
     const auto& L = truncated_.L();
     const auto& L_pinv = truncated_.L_pinv();
+    L_Jpre_.middleRows(row, m).noalias() = L * Jp_;
     // Jbar_i|pre' = L J_i|pre inv(M)  (m x n)
     Jbar_T_.noalias() = L * Jp_M_inv_;
     AF_T_.noalias() = Jbar_T_ * force_A;  // (16a)

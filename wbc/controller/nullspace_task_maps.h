@@ -55,6 +55,8 @@ class NullspaceTaskMaps {
   /// The stacked maps: xdd = A_T tau + B, rows as in J.
   const MatrixSA& A_T() const { return A_T_; }
   const VectorS& B() const { return B_; }
+  /// L_i|pre J_i|pre of every task, stacked like J (the joint-space cost needs it: eq. 22).
+  const MatrixSN& L_Jpre() const { return L_Jpre_; }
   /// Rank kept by eq. (20) for task i.
   int rank(int i) const { return ranks_[static_cast<std::size_t>(i)]; }
   /// Most tasks a stack may hold.
@@ -75,6 +77,7 @@ class NullspaceTaskMaps {
   TruncatedInverse truncated_;
   MatrixSA A_T_;
   VectorS B_;
+  MatrixSN L_Jpre_;
   int ranks_[kMaxTasks] = {};
 };
 

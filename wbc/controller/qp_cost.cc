@@ -1,0 +1,73 @@
+#include "wbc/controller/qp_cost.h"
+
+#include "wbc/errors.h"
+
+namespace wbc {
+
+void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
+                          const NullspaceTaskMaps::VectorS& B,
+                          const NullspaceTaskMaps::VectorS& xdd_ref,
+                          const NullspaceTaskMaps::VectorS& w_diag, double eps, MatrixAA* H,
+                          VectorA* g) noexcept {
+  // W A' with W diagonal: scale the rows of A_T.
+  NullspaceTaskMaps::MatrixSA WA_T = w_diag.asDiagonal() * A_T;
+  H->noalias() = A_T.transpose() * WA_T;
+  H->diagonal().array() += eps;
+  NullspaceTaskMaps::VectorS residual = B - xdd_ref;
+  g->noalias() = WA_T.transpose() * residual;
+}
+
+JointSpaceCost::JointSpaceCost(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
+
+bool JointSpaceCost::Compute(const ContactElimination& contacts, const NullspaceTaskMaps& maps,
+                             const NullspaceTaskMaps::VectorS& xdd_ref, const int* task_rows,
+                             int num_tasks, const double* task_weight, double eps, MatrixAA* H,
+                             VectorA* g) noexcept {
+  const int n = nv_;
+  const int na = n - 6;
+  const int k = contacts.contact_rows();
+  // Pqr: the rows of Q' orthogonal to the range of Jc' (Mistry and Righetti's decomposition):
+  // Pqr (Jc' Fc) = 0 removes the contact forces from eq. (2).
+  if (k > 0) {
+    BoundedMatrix<kMaxDof, kMaxContactRows> Jc_T = contacts.Jc().transpose();
+    qr_.compute(Jc_T);
+    Q_ = qr_.householderQ();
+    Pqr_ = Q_.rightCols(n - k).transpose();
+  } else {
+    Pqr_.setIdentity(n, n);
+  }
+  // Pqr S' = the actuated columns of Pqr; P = pinv(Pqr S') Pqr with the right pseudo-inverse
+  // (Pqr S')' inv((Pqr S') (Pqr S')'), valid while Pqr S' has full row rank.
+  Pqr_S_T_ = Pqr_.rightCols(na);
+  BoundedMatrix<kMaxDof, kMaxDof> gram(n - k, n - k);
+  gram.noalias() = Pqr_S_T_ * Pqr_S_T_.transpose();
+  llt_.compute(gram);
+  if (llt_.info() != Eigen::Success) return false;
+  BoundedMatrix<kMaxDof, kMaxDof> gram_inv_Pqr = Pqr_;
+  llt_.solveInPlace(gram_inv_Pqr);
+  P_.noalias() = Pqr_S_T_.transpose() * gram_inv_Pqr;
+
+  H->setZero(na, na);
+  g->setZero(na);
+  D_.setZero(na, na);
+  c_.setZero(na);
+  const auto& A_T = maps.A_T();
+  const auto& B = maps.B();
+  for (int i = 0; i < num_tasks; ++i) {
+    const int row = task_rows[i];
+    const int m = task_rows[i + 1] - row;
+    // Q_i|pre = P J_i|pre' L_i|pre = P (L_i|pre J_i|pre)'   (na x m), eq. (22)
+    BoundedMatrix<kMaxActuated, kMaxTaskDim> Qi(na, m);
+    Qi.noalias() = P_ * maps.L_Jpre().middleRows(row, m).transpose();
+    D_.noalias() += Qi * A_T.middleRows(row, m);
+    BoundedVector<kMaxTaskDim> e = xdd_ref.segment(row, m) - B.segment(row, m);
+    c_.noalias() += Qi * e;
+    // || c_i - D_i tau ||^2 w_i  ->  H += w D' D, g -= w D' c
+    H->noalias() += task_weight[i] * D_.transpose() * D_;
+    g->noalias() -= task_weight[i] * D_.transpose() * c_;
+  }
+  H->diagonal().array() += eps;
+  return H->allFinite() && g->allFinite();
+}
+
+}  // namespace wbc

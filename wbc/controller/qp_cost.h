@@ -1,0 +1,65 @@
+#pragma once
+// The QP cost of the three formulations, over the actuated torques tau (na):
+//
+//  operational space (eq. 17-19), for nullspace_opspace (Algorithm 1 maps) and weighted (plain
+//  maps J_i Aq', J_i Bq + J_i d qd):
+//      min ||xdd* - (A' tau + B)||^2_W + eps ||tau||^2
+//      H = A W A' + eps I,   g = A W (B - xdd*)                                        (19)
+//  (our A_T is the paper's A': rows are task coordinates, columns torques.)
+//
+//  joint space (eq. 21-23), for nullspace_jointspace: each task's acceleration error becomes a
+//  torque through Q_i|pre = P J_i|pre' L_i|pre (22), P = pinv(Pqr S') Pqr the QR projector of
+//  the contact Jacobian (Jc' = Q [R; 0], Pqr = [0 I] Q'), and
+//      min sum_i w_i || sum_{j<=i} Q_j (xdd*_j - A_j' tau - B_j) ||^2 + eps ||tau||^2    (23)
+//  with one scalar weight w_i per task (the mean of its weight vector): the torque-space
+//  residual has no task coordinates to weight separately.
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+
+#include "wbc/controller/contact_elimination.h"
+#include "wbc/controller/fixed_size.h"
+#include "wbc/controller/nullspace_task_maps.h"
+
+namespace wbc {
+
+using MatrixAA = BoundedMatrix<kMaxActuated, kMaxActuated>;
+using VectorA = BoundedVector<kMaxActuated>;
+
+/// H and g of eq. (19). \param w_diag the diagonal of W (stack rows).
+void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
+                          const NullspaceTaskMaps::VectorS& B,
+                          const NullspaceTaskMaps::VectorS& xdd_ref,
+                          const NullspaceTaskMaps::VectorS& w_diag, double eps, MatrixAA* H,
+                          VectorA* g) noexcept;
+
+/// The joint-space cost of eq. (21)-(23); keeps its QR and projector workspace.
+class JointSpaceCost {
+ public:
+  explicit JointSpaceCost(int nv);
+
+  /// \param contacts    the contact elimination of this state (its Jc gives Pqr)
+  /// \param maps        Algorithm 1 of this state (its A_T, B and L_i|pre J_i|pre)
+  /// \param task_rows   row offsets, K + 1 entries
+  /// \param task_weight one scalar per task
+  /// \return false if the projector could not be formed.
+  bool Compute(const ContactElimination& contacts, const NullspaceTaskMaps& maps,
+               const NullspaceTaskMaps::VectorS& xdd_ref, const int* task_rows, int num_tasks,
+               const double* task_weight, double eps, MatrixAA* H, VectorA* g) noexcept;
+
+  /// P = pinv(Pqr S') Pqr (na x nv) of the last Compute.
+  const BoundedMatrix<kMaxActuated, kMaxDof>& projector() const { return P_; }
+
+ private:
+  int nv_;
+  Eigen::HouseholderQR<BoundedMatrix<kMaxDof, kMaxContactRows>> qr_;
+  BoundedMatrix<kMaxDof, kMaxDof> Q_;
+  BoundedMatrix<kMaxDof, kMaxDof> Pqr_;
+  BoundedMatrix<kMaxDof, kMaxActuated> Pqr_S_T_;
+  Eigen::LLT<BoundedMatrix<kMaxDof, kMaxDof>> llt_;
+  BoundedMatrix<kMaxActuated, kMaxDof> P_;
+  MatrixAA D_;  // sum_{j<=i} Q_j A_j'
+  VectorA c_;   // sum_{j<=i} Q_j (xdd*_j - B_j)
+};
+
+}  // namespace wbc

@@ -6,17 +6,19 @@
 #include <string>
 #include <vector>
 
+#include "wbc/controller/controller_params.h"
 #include "wbc/model.h"
 
 namespace wbcd {
 
 enum class BackendType { kSim, kCan };
-enum class Formulation { kNullspaceOpspace, kNullspaceJointspace, kWeighted };
 
 struct RobotConfig {
   std::string urdf_path;            ///< resolved against the YAML file's folder
   std::vector<std::string> joints;  ///< actuated joints in velocity order (must match the URDF)
   std::vector<int> joint_lines;     ///< line of each entry of `joints`, for messages
+  int joints_line = 0;              ///< line of the `joints` key
+  int nominal_posture_line = 0;     ///< line of the `nominal_posture` key
   std::string arm_root_joint;       ///< first joint of the arm (its subtree is the arm set)
   std::string end_effector_frame;   ///< URDF link of the end effector
   double wheel_radius_m = 0.0;      ///< rolling radius of every wheel [m]
@@ -24,28 +26,9 @@ struct RobotConfig {
   Eigen::VectorXd nominal_posture;
 };
 
-/// One task of the stack. Its dimension follows from its type:
-/// com 6, wheels 4, end_effector 6, base_orientation 3, suspension 4, posture = joints.
-struct TaskConfig {
-  std::string name;
-  std::string type;
-  int priority = 0;        ///< 0 = highest; equal priorities are not allowed
-  Eigen::VectorXd weight;  ///< diagonal of W (dimensionless, > 0)
-  Eigen::VectorXd kp;      ///< stiffness [1/s^2] (task-space acceleration per unit error)
-  Eigen::VectorXd kd;      ///< damping [1/s]
-};
-
-struct ControllerConfig {
-  Formulation formulation = Formulation::kNullspaceOpspace;
-  double eigen_threshold = 1e-6;     ///< eq. (20): eigenvalues below it are truncated
-  double regularization = 1e-6;      ///< eps of H = A W A' + eps I
-  double friction_mu = 0.6;          ///< friction pyramid coefficient (-)
-  double normal_force_min_n = 10.0;  ///< per wheel [N]
-  double normal_force_max_n = 1500.0;
-  int qp_max_iterations = 200;
-  double qp_time_budget_s = 4e-4;  ///< wall-time budget of one QP solve [s]
-  std::vector<TaskConfig> tasks;   ///< in priority order after loading
-};
+using wbc::ControllerConfig;
+using wbc::Formulation;
+using wbc::TaskConfig;
 
 struct SafetyConfig {
   int qp_failure_ticks = 10;         ///< consecutive QP failures before FAULT
@@ -103,7 +86,6 @@ struct LoadedRobot {
 LoadedRobot LoadConfigAndModel(const std::string& config_path,
                                std::vector<std::string>* defaults = nullptr);
 
-const char* ToString(Formulation formulation);
 const char* ToString(BackendType backend);
 
 }  // namespace wbcd

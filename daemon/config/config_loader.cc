@@ -215,7 +215,8 @@ void CheckAgainstModel(const Config& config, const wbc::Model& model) {
   for (Eigen::Index i = 0; i < lower.size(); ++i) {
     const double q = robot.nominal_posture(i);
     if (q < lower(i) || q > upper(i)) {
-      throw ConfigError(config.source + ": robot.nominal_posture[" + std::to_string(i) +
+      throw ConfigError(config.source + ":" + std::to_string(robot.nominal_posture_line) +
+                        ": robot.nominal_posture[" + std::to_string(i) +
                         "] = " + std::to_string(q) + " rad is outside the limits of joint '" +
                         urdf_joints[static_cast<std::size_t>(i)] + "' [" +
                         std::to_string(lower(i)) + ", " + std::to_string(upper(i)) + "]");
@@ -228,18 +229,6 @@ LoadedRobot LoadConfigAndModel(const std::string& config_path, std::vector<std::
   wbc::Model model = wbc::Model::FromUrdfFile(config.robot.urdf_path, config.robot.arm_root_joint);
   CheckAgainstModel(config, model);
   return LoadedRobot{std::move(config), std::move(model)};
-}
-
-const char* ToString(Formulation formulation) {
-  switch (formulation) {
-    case Formulation::kNullspaceOpspace:
-      return "nullspace_opspace";
-    case Formulation::kNullspaceJointspace:
-      return "nullspace_jointspace";
-    case Formulation::kWeighted:
-      return "weighted";
-  }
-  return "unknown";
 }
 
 const char* ToString(BackendType backend) { return backend == BackendType::kSim ? "sim" : "can"; }

@@ -3,6 +3,28 @@
 #include "wbc/errors.h"
 
 namespace wbc {
+namespace {
+
+// A' W A is symmetric in exact arithmetic but not bit for bit; the QP checks symmetry. Mirror
+// the upper triangle into the lower one.
+void Symmetrize(MatrixAA* H) noexcept {
+  for (Eigen::Index j = 0; j < H->cols(); ++j) {
+    for (Eigen::Index i = j + 1; i < H->rows(); ++i) (*H)(i, j) = (*H)(j, i);
+  }
+}
+
+// eps ||tau||^2 in the Jacobi-scaled torques (Levenberg-Marquardt): H += eps diag(H). One value
+// then suits torques of any effect: a wheel torque moves the wheel's small inertia 1e4 times
+// more than a hip torque moves the trunk, so a plain eps I would either swamp the legs' weakest
+// task directions or be lost in the wheels' rows.
+void Regularize(double eps, MatrixAA* H) noexcept {
+  for (Eigen::Index i = 0; i < H->rows(); ++i) {
+    const double d = (*H)(i, i);
+    (*H)(i, i) = d + eps * (d > 0.0 ? d : 1.0);
+  }
+}
+
+}  // namespace
 
 void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
                           const NullspaceTaskMaps::VectorS& B,
@@ -12,7 +34,8 @@ void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
   // W A' with W diagonal: scale the rows of A_T.
   NullspaceTaskMaps::MatrixSA WA_T = w_diag.asDiagonal() * A_T;
   H->noalias() = A_T.transpose() * WA_T;
-  H->diagonal().array() += eps;
+  Regularize(eps, H);
+  Symmetrize(H);
   NullspaceTaskMaps::VectorS residual = B - xdd_ref;
   g->noalias() = WA_T.transpose() * residual;
 }
@@ -66,7 +89,8 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
     H->noalias() += task_weight[i] * D_.transpose() * D_;
     g->noalias() -= task_weight[i] * D_.transpose() * c_;
   }
-  H->diagonal().array() += eps;
+  Regularize(eps, H);
+  Symmetrize(H);
   return H->allFinite() && g->allFinite();
 }
 

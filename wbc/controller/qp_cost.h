@@ -5,6 +5,8 @@
 //  maps J_i Aq', J_i Bq + J_i d qd):
 //      min ||xdd* - (A' tau + B)||^2_W + eps ||tau||^2
 //      H = A W A' + eps I,   g = A W (B - xdd*)                                        (19)
+//  where eps I is taken in the Jacobi-scaled torques: H += eps diag(A W A') (the same for the
+//  joint-space cost; see Regularize in qp_cost.cc);
 //  (our A_T is the paper's A': rows are task coordinates, columns torques.)
 //
 //  joint space (eq. 21-23), for nullspace_jointspace: each task's acceleration error becomes a

@@ -1,3 +1,11 @@
-#The whole - body controller(issue 5) : contact elimination, Algorithm 1, eq.(20).
-list(APPEND WBC_CONTROLLER_SOURCES controller / contact_elimination.cc controller /
-     truncated_inverse.cc controller / nullspace_task_maps.cc)
+# The whole-body controller (issue 5, docs/controller.md). Paths relative to wbc/.
+list(APPEND WBC_CONTROLLER_SOURCES
+  controller/contact_elimination.cc
+  controller/truncated_inverse.cc
+  controller/nullspace_task_maps.cc
+  controller/qp_cost.cc
+  controller/qp_constraints.cc
+  controller/controller_params.cc
+  controller/tasks.cc
+  controller/controller.cc
+)

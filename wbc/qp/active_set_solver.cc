@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 namespace wbc::qp {
 namespace {
 
@@ -15,8 +17,7 @@ constexpr double kPdTol = 1e-12;
 constexpr double kEqConsistencyTol = 1e-9;
 
 double SteadySeconds() noexcept {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -25,8 +26,6 @@ ActiveSetSolver::ActiveSetSolver(const QpDimensions& dims, const ActiveSetSettin
     : dims_(dims),
       settings_(settings),
       num_constraints_(dims.num_eq + 2 * dims.num_ineq + 2 * dims.num_vars),
-      aeq_t_(dims.num_vars, dims.num_eq),
-      a_t_(dims.num_vars, dims.num_ineq),
       b_(num_constraints_),
       row_norm_(dims.num_ineq),
       chol_(dims.num_vars, dims.num_vars),
@@ -63,11 +62,11 @@ QpStatus ActiveSetSolver::SolveImpl(const QpProblem& problem, const ActiveSet* g
   if (result == nullptr) return QpStatus::kInvalidInput;
   const double start = Now();
   const QpDimensions d = dims_;
-  const bool result_sized =
-      result->x.size() == d.num_vars && result->y_eq.size() == d.num_eq &&
-      result->z_ineq.size() == d.num_ineq && result->z_bounds.size() == d.num_vars &&
-      result->active.rows.size() == static_cast<std::size_t>(d.num_ineq) &&
-      result->active.bounds.size() == static_cast<std::size_t>(d.num_vars);
+  const bool result_sized = result->x.size() == d.num_vars && result->y_eq.size() == d.num_eq &&
+                            result->z_ineq.size() == d.num_ineq &&
+                            result->z_bounds.size() == d.num_vars &&
+                            result->active.rows.size() == static_cast<std::size_t>(d.num_ineq) &&
+                            result->active.bounds.size() == static_cast<std::size_t>(d.num_vars);
   QpInputError error = CheckProblem(problem, dims_);
   if (error == QpInputError::kNone && guess != nullptr &&
       (guess->rows.size() != static_cast<std::size_t>(d.num_ineq) ||
@@ -108,30 +107,20 @@ bool ActiveSetSolver::Factorize(const QpProblem& problem) noexcept {
   double max_diag = 0.0;
   for (int j = 0; j < n; ++j) max_diag = std::max(max_diag, std::abs(h(j, j)));
   const double pivot_tol = kPdTol * std::max(max_diag, 1e-300);
-  chol_.setZero();
+  // Cholesky in place (Eigen's unblocked LLT on a Ref: vectorized, no allocation). Eigen does
+  // not report a tiny pivot, so the pivots are checked against kPdTol afterwards.
+  chol_ = h;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(chol_);
+  if (llt.info() != Eigen::Success) return false;
   for (int j = 0; j < n; ++j) {
-    double pivot = h(j, j);
-    for (int k = 0; k < j; ++k) pivot -= chol_(j, k) * chol_(j, k);
-    if (!(pivot > pivot_tol)) return false;
-    const double ljj = std::sqrt(pivot);
-    chol_(j, j) = ljj;
-    for (int i = j + 1; i < n; ++i) {
-      double s = h(i, j);
-      for (int k = 0; k < j; ++k) s -= chol_(i, k) * chol_(j, k);
-      chol_(i, j) = s / ljj;
-    }
+    if (!(chol_(j, j) * chol_(j, j) > pivot_tol)) return false;
   }
-  // Solve L' J = I column by column (J is upper triangular).
-  j_.setZero();
-  for (int c = 0; c < n; ++c) {
-    for (int i = c; i >= 0; --i) {
-      double s = (i == c) ? 1.0 : 0.0;
-      for (int k = i + 1; k <= c; ++k) s -= chol_(k, i) * j_(k, c);
-      j_(i, c) = s / chol_(i, i);
-    }
-  }
+  // J = L^-T: solve L' J = I.
+  j_.setIdentity();
+  chol_.triangularView<Eigen::Lower>().transpose().solveInPlace(j_);
   w_.noalias() = j_.transpose() * problem.g;
-  x_unc_.noalias() = -(j_ * w_);
+  x_unc_.noalias() = j_ * w_;
+  x_unc_ = -x_unc_;
   return x_unc_.allFinite();
 }
 
@@ -143,13 +132,14 @@ void ActiveSetSolver::LoadConstraints(const QpProblem& p) noexcept {
   const int meq = dims_.num_eq;
   const int m = dims_.num_ineq;
   const int n = dims_.num_vars;
-  aeq_t_ = p.Aeq.transpose();
-  a_t_ = p.A.transpose();
+  problem_ = &p;
   for (int e = 0; e < meq; ++e) b_(e) = p.beq(e);
+  row_norm_.setZero();
+  for (int j = 0; j < n; ++j) row_norm_ += p.A.col(j).cwiseAbs2();
   for (int i = 0; i < m; ++i) {
     b_(meq + 2 * i) = p.lA(i);
     b_(meq + 2 * i + 1) = -p.uA(i);
-    row_norm_(i) = a_t_.col(i).norm();
+    row_norm_(i) = std::sqrt(row_norm_(i));
   }
   for (int j = 0; j < n; ++j) {
     b_(meq + 2 * m + 2 * j) = p.lb(j);
@@ -161,13 +151,13 @@ void ActiveSetSolver::LoadNormal(int id) noexcept {
   const int meq = dims_.num_eq;
   const int rows_end = meq + 2 * dims_.num_ineq;
   if (id < meq) {
-    np_ = aeq_t_.col(id);
+    np_ = problem_->Aeq.row(id).transpose();
   } else if (id < rows_end) {
     const int i = (id - meq) / 2;
     if ((id - meq) % 2 == 0) {
-      np_ = a_t_.col(i);
+      np_ = problem_->A.row(i).transpose();
     } else {
-      np_ = -a_t_.col(i);
+      np_ = -problem_->A.row(i).transpose();
     }
   } else {
     const int j = (id - rows_end) / 2;
@@ -179,9 +169,9 @@ void ActiveSetSolver::LoadNormal(int id) noexcept {
 double ActiveSetSolver::Slack(int id) const noexcept {
   const int meq = dims_.num_eq;
   const int rows_end = meq + 2 * dims_.num_ineq;
-  if (id < meq) return aeq_t_.col(id).dot(x_) - b_(id);
+  if (id < meq) return problem_->Aeq.row(id).dot(x_.transpose()) - b_(id);
   if (id < rows_end) {
-    const double v = a_t_.col((id - meq) / 2).dot(x_);
+    const double v = problem_->A.row((id - meq) / 2).dot(x_.transpose());
     return ((id - meq) % 2 == 0 ? v : -v) - b_(id);
   }
   const double v = x_((id - rows_end) / 2);
@@ -219,7 +209,7 @@ void ActiveSetSolver::AddToWorkingSet(int id) noexcept {
   for (int j = n - 1; j >= q_ + 1; --j) {
     double cc = d_(j - 1);
     double ss = d_(j);
-    const double h = std::hypot(cc, ss);
+    const double h = std::sqrt(cc * cc + ss * ss);  // No overflow at QP scales; hypot is slow.
     if (h == 0.0) continue;
     d_(j) = 0.0;
     ss /= h;
@@ -231,15 +221,7 @@ void ActiveSetSolver::AddToWorkingSet(int id) noexcept {
     } else {
       d_(j - 1) = h;
     }
-    const double xny = ss / (1.0 + cc);
-    double* c0 = j_.col(j - 1).data();
-    double* c1 = j_.col(j).data();
-    for (int k = 0; k < n; ++k) {
-      const double t1 = c0[k];
-      const double t2 = c1[k];
-      c0[k] = t1 * cc + t2 * ss;
-      c1[k] = xny * (t1 + c0[k]) - t2;
-    }
+    RotateColumns(j - 1, j, cc, ss);
   }
   for (int i = 0; i <= q_; ++i) r_(i, q_) = d_(i);
   working_(q_) = id;
@@ -250,7 +232,6 @@ void ActiveSetSolver::AddToWorkingSet(int id) noexcept {
 void ActiveSetSolver::DropFromWorkingSet(int position) noexcept {
   // Remove column `position` of R; the Hessenberg part is re-triangularized by Givens rotations
   // on rows of R and the matching columns of J (Goldfarb-Idnani, Section 4, "dropping").
-  const int n = dims_.num_vars;
   in_working_[static_cast<std::size_t>(working_(position))] = false;
   for (int i = position; i < q_ - 1; ++i) {
     working_(i) = working_(i + 1);
@@ -262,7 +243,7 @@ void ActiveSetSolver::DropFromWorkingSet(int position) noexcept {
   for (int j = position; j < q_; ++j) {
     double cc = r_(j, j);
     double ss = r_(j + 1, j);
-    const double h = std::hypot(cc, ss);
+    const double h = std::sqrt(cc * cc + ss * ss);  // No overflow at QP scales; hypot is slow.
     if (h == 0.0) continue;
     cc /= h;
     ss /= h;
@@ -281,15 +262,16 @@ void ActiveSetSolver::DropFromWorkingSet(int position) noexcept {
       r_(j, k) = t1 * cc + t2 * ss;
       r_(j + 1, k) = xny * (t1 + r_(j, k)) - t2;
     }
-    double* c0 = j_.col(j).data();
-    double* c1 = j_.col(j + 1).data();
-    for (int k = 0; k < n; ++k) {
-      const double t1 = c0[k];
-      const double t2 = c1[k];
-      c0[k] = t1 * cc + t2 * ss;
-      c1[k] = xny * (c0[k] + t1) - t2;
-    }
+    RotateColumns(j, j + 1, cc, ss);
   }
+}
+
+void ActiveSetSolver::RotateColumns(int a, int b, double c, double s) noexcept {
+  // (J_a, J_b) <- (c J_a + s J_b, s J_a - c J_b): the Givens reflection of Goldfarb-Idnani,
+  // written as Eigen column expressions so that it is vectorized.
+  w_ = j_.col(a);
+  j_.col(a) = c * j_.col(a) + s * j_.col(b);
+  j_.col(b) = s * w_ - c * j_.col(b);
 }
 
 bool ActiveSetSolver::AddWarmConstraints(const ActiveSet& guess) noexcept {
@@ -367,7 +349,7 @@ int ActiveSetSolver::MostViolated() noexcept {
   const int m = dims_.num_ineq;
   const int n = dims_.num_vars;
   const double tol = settings_.feasibility_tol;
-  ax_.noalias() = a_t_.transpose() * x_;
+  ax_.noalias() = problem_->A * x_;
   int best = -1;
   double best_score = 0.0;
   const auto consider = [&](int id, double value, double norm) {
@@ -426,10 +408,10 @@ QpStatus ActiveSetSolver::Run(const ActiveSet* guess) noexcept {
 
   // The dual method (Goldfarb-Idnani, Section 3, steps 1-3).
   for (;;) {
-    if (iterations_ >= settings_.max_iterations) return QpStatus::kIterationLimit;
-    if (out_of_time()) return QpStatus::kTimeLimit;
     const int p = MostViolated();
     if (p < 0) return QpStatus::kOptimal;
+    if (iterations_ >= settings_.max_iterations) return QpStatus::kIterationLimit;
+    if (out_of_time()) return QpStatus::kTimeLimit;
     LoadNormal(p);
     double s = np_.dot(x_) - b_(p);
     double u_p = 0.0;

@@ -74,6 +74,7 @@ class ActiveSetSolver final : public QpSolver {
   bool Dependent() const noexcept;
   void AddToWorkingSet(int id) noexcept;
   void DropFromWorkingSet(int position) noexcept;
+  void RotateColumns(int a, int b, double c, double s) noexcept;
   void WriteResult(const QpProblem& problem, QpResult* result) noexcept;
   double Now() const noexcept;
 
@@ -81,31 +82,30 @@ class ActiveSetSolver final : public QpSolver {
   ActiveSetSettings settings_;
   int num_constraints_;  // One-sided constraints: meq + 2 m + 2 n.
 
-  // Problem data copied per solve in the layout the method reads: one constraint per column.
-  Eigen::MatrixXd aeq_t_;  // Aeq', n x meq.
-  Eigen::MatrixXd a_t_;    // A', n x m.
-  Eigen::VectorXd b_;      // Right-hand side b_k of every one-sided constraint n_k' x >= b_k.
+  // The problem of the solve in progress (valid only inside Solve / SolveWarm).
+  const QpProblem* problem_ = nullptr;
+  Eigen::VectorXd b_;         // Right-hand side b_k of every one-sided constraint n_k' x >= b_k.
   Eigen::VectorXd row_norm_;  // ||a_i|| of each row of A.
 
   // Goldfarb-Idnani factorization: J = L^-T Q (n x n), R (q x q upper triangular, in an n x n
   // buffer), with L L' = H and L^-1 N_active = Q [R; 0].
-  Eigen::MatrixXd chol_;   // L, lower triangle.
+  Eigen::MatrixXd chol_;  // L, lower triangle.
   Eigen::MatrixXd j_;
   Eigen::MatrixXd r_;
   Eigen::VectorXd x_unc_;  // -H^-1 g.
   Eigen::VectorXd x_;
-  Eigen::VectorXd ax_;     // A x.
-  Eigen::VectorXd np_;     // Normal of the constraint being added.
-  Eigen::VectorXd d_;      // J' np.
-  Eigen::VectorXd z_;      // Primal step direction J2 d2.
-  Eigen::VectorXd rr_;     // Dual step direction R^-1 d1.
-  Eigen::VectorXd w_;      // Scratch for the working-set solve.
-  Eigen::VectorXd u_;      // Multipliers of the working set (>= 0 for inequalities).
-  Eigen::VectorXi working_;  // Constraint ids in the working set, in factorization order.
-  Eigen::VectorXi skipped_eq_;  // Equalities left out as linearly dependent.
+  Eigen::VectorXd ax_;            // A x.
+  Eigen::VectorXd np_;            // Normal of the constraint being added.
+  Eigen::VectorXd d_;             // J' np.
+  Eigen::VectorXd z_;             // Primal step direction J2 d2.
+  Eigen::VectorXd rr_;            // Dual step direction R^-1 d1.
+  Eigen::VectorXd w_;             // Scratch for the working-set solve.
+  Eigen::VectorXd u_;             // Multipliers of the working set (>= 0 for inequalities).
+  Eigen::VectorXi working_;       // Constraint ids in the working set, in factorization order.
+  Eigen::VectorXi skipped_eq_;    // Equalities left out as linearly dependent.
   std::vector<bool> in_working_;  // Per constraint id.
-  int q_ = 0;              // Size of the working set.
-  int num_eq_active_ = 0;  // Equalities at the front of the working set.
+  int q_ = 0;                     // Size of the working set.
+  int num_eq_active_ = 0;         // Equalities at the front of the working set.
   int num_skipped_eq_ = 0;
   int iterations_ = 0;
 };

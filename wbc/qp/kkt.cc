@@ -15,9 +15,7 @@ double Complementarity(double v, double l, double u, double z) {
   return std::max(upper, lower);
 }
 
-double Violation(double v, double l, double u) {
-  return std::max({0.0, l - v, v - u});
-}
+double Violation(double v, double l, double u) { return std::max({0.0, l - v, v - u}); }
 
 }  // namespace
 
@@ -27,8 +25,8 @@ double KktResiduals::max() const noexcept {
 
 KktResiduals ComputeKktResiduals(const QpProblem& p, const QpResult& r) {
   KktResiduals k;
-  const Eigen::VectorXd grad = p.H * r.x + p.g + p.Aeq.transpose() * r.y_eq +
-                               p.A.transpose() * r.z_ineq + r.z_bounds;
+  const Eigen::VectorXd grad =
+      p.H * r.x + p.g + p.Aeq.transpose() * r.y_eq + p.A.transpose() * r.z_ineq + r.z_bounds;
   k.stationarity = grad.size() > 0 ? grad.cwiseAbs().maxCoeff() : 0.0;
   const Eigen::VectorXd eq = p.Aeq * r.x - p.beq;
   k.primal_feasibility = eq.size() > 0 ? eq.cwiseAbs().maxCoeff() : 0.0;

@@ -11,13 +11,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Relative symmetry tolerance on H: loose enough for H = A W A' assembled in floating point.
 constexpr double kSymmetryTol = 1e-9;
 
-bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& m) noexcept {
-  for (Eigen::Index j = 0; j < m.cols(); ++j) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) {
-      if (!std::isfinite(m(i, j))) return false;
-    }
-  }
-  return true;
+// 0 * v is NaN exactly when v is NaN or +-inf; Eigen vectorizes the sum.
+template <typename Derived>
+bool AllFinite(const Eigen::DenseBase<Derived>& m) noexcept {
+  return m.size() == 0 || (m.derived().array() * 0.0).sum() == 0.0;
 }
 
 // Checks one pair of bound vectors: NaN, wrong-side infinity, crossing.
@@ -56,25 +53,38 @@ double QpProblem::Objective(const Eigen::VectorXd& x) const {
 
 const char* ToString(QpInputError error) noexcept {
   switch (error) {
-    case QpInputError::kNone: return "none";
-    case QpInputError::kSizeMismatch: return "size mismatch";
-    case QpInputError::kNonFinite: return "NaN or Inf in the data";
-    case QpInputError::kWrongInfinity: return "lower bound +inf or upper bound -inf";
-    case QpInputError::kCrossedBounds: return "crossed bounds (l > u)";
-    case QpInputError::kNotSymmetric: return "H is not symmetric";
-    case QpInputError::kNotPositiveDefinite: return "H is not positive definite";
+    case QpInputError::kNone:
+      return "none";
+    case QpInputError::kSizeMismatch:
+      return "size mismatch";
+    case QpInputError::kNonFinite:
+      return "NaN or Inf in the data";
+    case QpInputError::kWrongInfinity:
+      return "lower bound +inf or upper bound -inf";
+    case QpInputError::kCrossedBounds:
+      return "crossed bounds (l > u)";
+    case QpInputError::kNotSymmetric:
+      return "H is not symmetric";
+    case QpInputError::kNotPositiveDefinite:
+      return "H is not positive definite";
   }
   return "unknown";
 }
 
 const char* ToString(QpStatus status) noexcept {
   switch (status) {
-    case QpStatus::kOptimal: return "optimal";
-    case QpStatus::kInfeasible: return "infeasible";
-    case QpStatus::kIterationLimit: return "iteration_limit";
-    case QpStatus::kTimeLimit: return "time_limit";
-    case QpStatus::kNumericalError: return "numerical_error";
-    case QpStatus::kInvalidInput: return "invalid_input";
+    case QpStatus::kOptimal:
+      return "optimal";
+    case QpStatus::kInfeasible:
+      return "infeasible";
+    case QpStatus::kIterationLimit:
+      return "iteration_limit";
+    case QpStatus::kTimeLimit:
+      return "time_limit";
+    case QpStatus::kNumericalError:
+      return "numerical_error";
+    case QpStatus::kInvalidInput:
+      return "invalid_input";
   }
   return "unknown";
 }

@@ -52,11 +52,11 @@ struct QpProblem {
 /// What is wrong with a problem, found before any iteration (in a solve: kInvalidInput).
 enum class QpInputError : std::uint8_t {
   kNone = 0,
-  kSizeMismatch,     ///< A field's size disagrees with the dimensions.
-  kNonFinite,        ///< NaN or Inf in H, g, Aeq, beq or A; NaN in a bound.
-  kWrongInfinity,    ///< A lower bound of +inf or an upper bound of -inf.
-  kCrossedBounds,    ///< lA > uA or lb > ub for some entry.
-  kNotSymmetric,     ///< H differs from H' by more than 1e-9 max|H|.
+  kSizeMismatch,         ///< A field's size disagrees with the dimensions.
+  kNonFinite,            ///< NaN or Inf in H, g, Aeq, beq or A; NaN in a bound.
+  kWrongInfinity,        ///< A lower bound of +inf or an upper bound of -inf.
+  kCrossedBounds,        ///< lA > uA or lb > ub for some entry.
+  kNotSymmetric,         ///< H differs from H' by more than 1e-9 max|H|.
   kNotPositiveDefinite,  ///< Cholesky of H failed (reported by the solvers).
 };
 
@@ -69,12 +69,12 @@ QpInputError CheckProblem(const QpProblem& problem, const QpDimensions& dims) no
 
 /// Result of a solve. See docs/qp.md, "Status".
 enum class QpStatus : std::uint8_t {
-  kOptimal = 0,      ///< KKT conditions hold to the solver's tolerances.
-  kInfeasible,       ///< The constraints have no common point (proved by the dual).
-  kIterationLimit,   ///< max_iterations reached; x is not optimal.
-  kTimeLimit,        ///< The wall-time budget ran out; x is not optimal.
-  kNumericalError,   ///< Breakdown (non-finite iterate, solver failure); x is meaningless.
-  kInvalidInput,     ///< The problem was rejected before iterating (see QpInputError).
+  kOptimal = 0,     ///< KKT conditions hold to the solver's tolerances.
+  kInfeasible,      ///< The constraints have no common point (proved by the dual).
+  kIterationLimit,  ///< max_iterations reached; x is not optimal.
+  kTimeLimit,       ///< The wall-time budget ran out; x is not optimal.
+  kNumericalError,  ///< Breakdown (non-finite iterate, solver failure); x is meaningless.
+  kInvalidInput,    ///< The problem was rejected before iterating (see QpInputError).
 };
 
 /// "optimal", "infeasible", "iteration_limit", "time_limit", "numerical_error", "invalid_input".
@@ -109,14 +109,14 @@ struct QpResult {
 
   QpStatus status = QpStatus::kInvalidInput;
   QpInputError input_error = QpInputError::kNone;  ///< Why, when status is kInvalidInput.
-  Eigen::VectorXd x;         ///< Solution, n.
-  Eigen::VectorXd y_eq;      ///< Equality multipliers, meq.
-  Eigen::VectorXd z_ineq;    ///< Row multipliers, m.
-  Eigen::VectorXd z_bounds;  ///< Bound multipliers, n.
-  ActiveSet active;          ///< Active set at x.
-  double objective = 0.0;    ///< 1/2 x'Hx + g'x at x.
-  int iterations = 0;        ///< Solver iterations (active-set: additions + drops).
-  double solve_time_s = 0.0; ///< Wall time of the solve, seconds.
+  Eigen::VectorXd x;                               ///< Solution, n.
+  Eigen::VectorXd y_eq;                            ///< Equality multipliers, meq.
+  Eigen::VectorXd z_ineq;                          ///< Row multipliers, m.
+  Eigen::VectorXd z_bounds;                        ///< Bound multipliers, n.
+  ActiveSet active;                                ///< Active set at x.
+  double objective = 0.0;                          ///< 1/2 x'Hx + g'x at x.
+  int iterations = 0;         ///< Solver iterations (active-set: additions + drops).
+  double solve_time_s = 0.0;  ///< Wall time of the solve, seconds.
 };
 
 }  // namespace wbc::qp

@@ -1,0 +1,272 @@
+// wbc::Controller on the TowrISIR model: the torque of each formulation, applied to the true
+// constrained dynamics (solved here independently as one KKT system), reproduces compatible
+// task references and the predicted contact forces; bad input gives the safe torque; limits
+// and the friction pyramid hold on random states; the tick allocates nothing.
+
+#include "wbc/controller/controller.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <random>
+
+#include "daemon/config/config.h"
+#include "test/support/no_alloc_guard.h"
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/crba.h"
+#include "wbc/dynamics/jacobians.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/rnea.h"
+#include "wbc/dynamics/wheel_contact.h"
+
+namespace {
+
+const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
+constexpr double kBaseHeight = 0.5785;  // docs/robot-model.md: wheels on the ground
+
+struct Robot {
+  wbcd::LoadedRobot loaded = wbcd::LoadConfigAndModel(kConfig);
+  const wbc::Model& model = loaded.model;
+
+  wbc::ControllerSetup Setup(wbc::Formulation formulation, bool feedforward_only) const {
+    wbc::ControllerSetup setup;
+    setup.config = loaded.config.controller;
+    setup.config.formulation = formulation;
+    setup.wheel_radius_m = loaded.config.robot.wheel_radius_m;
+    setup.end_effector_frame = loaded.config.robot.end_effector_frame;
+    if (feedforward_only) {
+      // Three tasks of the paper (K = 3), no gains: xdd* is exactly the feed-forward.
+      setup.config.regularization = 1e-11;
+      std::vector<wbc::TaskConfig> tasks;
+      for (const wbc::TaskConfig& t : setup.config.tasks) {
+        if (t.type == "posture") continue;
+        wbc::TaskConfig c = t;
+        c.kp.setZero();
+        c.kd.setZero();
+        tasks.push_back(c);
+      }
+      setup.config.tasks = tasks;
+    }
+    return setup;
+  }
+
+  Eigen::VectorXd NominalQ() const {
+    Eigen::VectorXd q = model.NeutralConfiguration();
+    q(2) = kBaseHeight;
+    q.tail(model.num_joints()) = loaded.config.robot.nominal_posture;
+    return q;
+  }
+};
+
+// The constrained dynamics (2) with (6), as one linear system:
+//   [M  -Jc'] [qdd]   [S' tau - h ]
+//   [Jc   0 ] [Fc ] = [-Jcd qd    ]
+struct TrueDynamics {
+  Eigen::VectorXd qdd;
+  Eigen::VectorXd Fc;
+};
+
+TrueDynamics SolveConstrained(const wbc::Model& model, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& v, const Eigen::VectorXd& tau) {
+  wbc::Workspace ws(model);
+  const int n = model.nv();
+  wbc::ForwardKinematics(model, q, v, &ws);
+  const Eigen::MatrixXd M = wbc::CrbaAtPlacements(model, &ws);
+  const Eigen::VectorXd h = wbc::NonlinearEffectsAtKinematics(model, &ws);
+  Eigen::MatrixXd Jc(12, n);
+  Eigen::VectorXd Jcd_qd(12);
+  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
+  for (int k = 0; k < 4; ++k) {
+    const int body = model.FindJoint(wheels[k]);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, n);
+    wbc::WheelContactJacobian(model, ws, body, 0.1, J);
+    Jc.middleRows(3 * k, 3) = J;
+    Jcd_qd.segment<3>(3 * k) = wbc::WheelContactJdotV(model, ws, body, 0.1);
+  }
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + 12, n + 12);
+  K.topLeftCorner(n, n) = M;
+  K.topRightCorner(n, 12) = -Jc.transpose();
+  K.bottomLeftCorner(12, n) = Jc;
+  Eigen::VectorXd rhs(n + 12);
+  rhs.head(n) = -h;
+  rhs.segment(6, n - 6) += tau;
+  rhs.tail(12) = -Jcd_qd;
+  const Eigen::VectorXd x = K.fullPivLu().solve(rhs);
+  return {x.head(n), x.tail(12)};
+}
+
+class FormulationTest : public ::testing::TestWithParam<wbc::Formulation> {};
+
+TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
+  const Robot robot;
+  const wbc::Model& model = robot.model;
+  wbc::Controller controller(model, robot.Setup(GetParam(), /*feedforward_only=*/true));
+  wbc::ControllerState state = controller.MakeState();
+  state.q = robot.NominalQ();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (int i = 0; i < model.nv(); ++i) state.v(i) = u(rng);
+  wbc::ControllerReference ref = controller.MakeReference();
+  ref.a_WG = Eigen::Vector3d(0.3, -0.1, 0.2);
+  ref.qdd_wheel = Eigen::Vector4d(2.0, 2.5, 1.5, 3.0);
+  ref.a_WE = Eigen::Vector3d(0.2, 0.1, -0.1);
+  ref.dw_WE = Eigen::Vector3d(0.1, -0.2, 0.1);
+  wbc::ControllerOutput out = controller.MakeOutput();
+  ASSERT_EQ(controller.Update(state, ref, &out), wbc::ControllerStatus::kOk)
+      << wbc::qp::ToString(out.qp_status) << " " << wbc::ToString(out.status) << " "
+      << wbc::qp::ToString(out.qp_input_error);
+
+  const TrueDynamics truth = SolveConstrained(model, state.q, state.v, out.tau);
+  // Task accelerations from the dynamics library, independent of the controller's task code.
+  wbc::Workspace ws(model);
+  wbc::ForwardKinematics(model, state.q, state.v, &ws);
+  wbc::CrbaAtPlacements(model, &ws);
+  wbc::Centroidal G(model);
+  wbc::ComputeCentroidal(model, ws, wbc::BodySubset::kQuadruped, &G);
+  const Eigen::Vector3d w_G_dot = G.J_G.topRows<3>() * truth.qdd + G.JGdot_v.head<3>();
+  const Eigen::Vector3d a_G = G.J_com_W * truth.qdd + G.a_WG_bias;
+  EXPECT_LT(w_G_dot.norm(), 1e-6);
+  EXPECT_LT((a_G - ref.a_WG).norm(), 1e-6) << a_G.transpose();
+  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
+  for (int k = 0; k < 4; ++k) {
+    const int v = model.body(model.FindJoint(wheels[k])).v_index;
+    EXPECT_NEAR(truth.qdd(v), ref.qdd_wheel(k), 1e-6) << wheels[k];
+  }
+  const wbc::Frame& ee = model.frames()[static_cast<std::size_t>(model.FindFrame("arm_ee"))];
+  wbc::Matrix6Xd J(6, model.nv());
+  wbc::FrameJacobian(model, ws, ee.body, ee.X_BF, wbc::JacobianFrame::kMixed, J);
+  const Eigen::Matrix<double, 6, 1> a_E =
+      J * truth.qdd + wbc::FrameJdotV(model, ws, ee.body, ee.X_BF, wbc::JacobianFrame::kMixed);
+  EXPECT_LT((a_E.head<3>() - ref.dw_WE).norm(), 1e-6) << a_E.transpose();
+  EXPECT_LT((a_E.tail<3>() - ref.a_WE).norm(), 1e-6) << a_E.transpose();
+  // The rolling constraint holds (the contact accelerations of (6) are zero by construction of
+  // the KKT system); the predicted contact forces are the true ones, eq. (9).
+  EXPECT_LT((out.contact_force - truth.Fc).norm(), 1e-8 * truth.Fc.norm())
+      << out.contact_force.transpose() << "\n"
+      << truth.Fc.transpose();
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFormulations, FormulationTest,
+                         ::testing::Values(wbc::Formulation::kNullspaceOpspace,
+                                           wbc::Formulation::kNullspaceJointspace,
+                                           wbc::Formulation::kWeighted),
+                         [](const auto& info) { return std::string(wbc::ToString(info.param)); });
+
+TEST(Controller, BadInputGivesTheSafeTorque) {
+  const Robot robot;
+  wbc::Controller controller(robot.model, robot.Setup(wbc::Formulation::kNullspaceOpspace, false));
+  wbc::ControllerState state = controller.MakeState();
+  state.q = robot.NominalQ();
+  state.v.setConstant(0.1);
+  wbc::ControllerReference ref = controller.MakeReference();
+  ref.posture = robot.loaded.config.robot.nominal_posture;
+  wbc::ControllerOutput out = controller.MakeOutput();
+  Eigen::VectorXd damping(robot.model.num_joints());
+  controller.DampingTorque(state, damping);
+
+  wbc::ControllerState nan_state = state;
+  nan_state.q(10) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(controller.Update(nan_state, ref, &out), wbc::ControllerStatus::kInvalidInput);
+  EXPECT_TRUE(out.tau.isApprox(damping));
+
+  wbc::ControllerState bad_quaternion = state;
+  bad_quaternion.q.segment<4>(3) << 0.0, 0.0, 0.0, 2.0;
+  EXPECT_EQ(controller.Update(bad_quaternion, ref, &out), wbc::ControllerStatus::kInvalidInput);
+
+  wbc::ControllerState beyond_limit = state;
+  beyond_limit.q(7 + 2) = 3.5;  // lf_kfe far above its upper limit of 0 rad
+  EXPECT_EQ(controller.Update(beyond_limit, ref, &out), wbc::ControllerStatus::kInvalidInput);
+
+  wbc::ControllerReference nan_ref = ref;
+  nan_ref.p_WE.x() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(controller.Update(state, nan_ref, &out), wbc::ControllerStatus::kInvalidInput);
+  EXPECT_TRUE(out.tau.isApprox(damping));
+  EXPECT_EQ(out.consecutive_failures, 4);
+
+  EXPECT_EQ(controller.Update(state, ref, &out), wbc::ControllerStatus::kOk);
+  EXPECT_EQ(out.consecutive_failures, 0);
+}
+
+TEST(Controller, TorqueLimitsAndFrictionPyramidHoldOnRandomStates) {
+  const Robot robot;
+  const wbc::Model& model = robot.model;
+  wbc::Controller controller(model, robot.Setup(wbc::Formulation::kNullspaceOpspace, false));
+  wbc::ControllerState state = controller.MakeState();
+  wbc::ControllerReference ref = controller.MakeReference();
+  wbc::ControllerOutput out = controller.MakeOutput();
+  const Eigen::VectorXd tau_max = model.JointEffortLimits();
+  const double mu = robot.loaded.config.controller.friction_mu / std::sqrt(2.0);
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int ok = 0;
+  int failed = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    state.q = robot.NominalQ();
+    for (int j = 0; j < model.num_joints(); ++j) {
+      const wbc::Body& b = model.body(j + 1);
+      double q = state.q(7 + j) + 0.15 * u(rng);
+      if (std::isfinite(b.limits.lower)) q = std::clamp(q, b.limits.lower, b.limits.upper);
+      state.q(7 + j) = q;
+    }
+    for (int i = 0; i < model.nv(); ++i) state.v(i) = 0.3 * u(rng);
+    ref.posture = robot.loaded.config.robot.nominal_posture;
+    ref.p_WG = Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.4735 + 0.03 * u(rng));
+    ref.v_WG = Eigen::Vector3d(1.0, 0.0, 0.0);
+    ref.qd_wheel.setConstant(10.0);
+    ref.p_WE = Eigen::Vector3d(0.8 + 0.1 * u(rng), 0.2 * u(rng), 0.7 + 0.1 * u(rng));
+    const wbc::ControllerStatus status = controller.Update(state, ref, &out);
+    if (status != wbc::ControllerStatus::kOk && failed < 3) {
+      std::printf("trial %d: %s %s %s\n", trial, wbc::ToString(status),
+                  wbc::qp::ToString(out.qp_status), wbc::qp::ToString(out.qp_input_error));
+    }
+    ASSERT_NE(status, wbc::ControllerStatus::kInvalidInput) << trial;
+    ASSERT_TRUE(out.tau.allFinite()) << trial;
+    for (int j = 0; j < model.num_joints(); ++j) {
+      ASSERT_LE(std::abs(out.tau(j)), tau_max(j) + 1e-9) << trial << " joint " << j;
+    }
+    if (status != wbc::ControllerStatus::kOk) {
+      ++failed;
+      continue;
+    }
+    ++ok;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d F = out.contact_force.segment<3>(3 * k);
+      const double fz = F.z();
+      ASSERT_GE(fz, robot.loaded.config.controller.normal_force_min_n - 1e-6) << trial;
+      ASSERT_LE(fz, robot.loaded.config.controller.normal_force_max_n + 1e-6) << trial;
+      // Flat ground: the contact frame's normal is world z; t and b span the plane.
+      ASSERT_LE(F.head<2>().lpNorm<1>(), 2.0 * mu * fz + 1e-6) << trial << " wheel " << k;
+    }
+  }
+  std::printf("random states: %d solved, %d fell back\n", ok, failed);
+  EXPECT_GT(ok, 900);
+}
+
+TEST(Controller, UpdateAllocatesNothing) {
+  if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
+  const Robot robot;
+  for (const wbc::Formulation f :
+       {wbc::Formulation::kNullspaceOpspace, wbc::Formulation::kNullspaceJointspace,
+        wbc::Formulation::kWeighted}) {
+    wbc::Controller controller(robot.model, robot.Setup(f, false));
+    wbc::ControllerState state = controller.MakeState();
+    state.q = robot.NominalQ();
+    wbc::ControllerReference ref = controller.MakeReference();
+    ref.posture = robot.loaded.config.robot.nominal_posture;
+    ref.p_WG.z() = 0.48;
+    wbc::ControllerOutput out = controller.MakeOutput();
+    controller.Update(state, ref, &out);
+    wbcd::test::NoAllocGuard guard;
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (int i = 0; i < 50; ++i) {
+      state.v(6 + i % 22) = 0.01 * i;
+      controller.Update(state, ref, &out);
+    }
+    state.q(0) = std::numeric_limits<double>::quiet_NaN();
+    controller.Update(state, ref, &out);
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(guard.count(), 0) << wbc::ToString(f);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,368 @@
+#include "wbc/controller/controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wbc/dynamics/crba.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/rnea.h"
+#include "wbc/dynamics/wheel_contact.h"
+#include "wbc/errors.h"
+
+namespace wbc {
+namespace {
+
+ConstraintSettings MakeConstraintSettings(const Model& model, const ControllerSetup& setup) {
+  ConstraintSettings s;
+  s.horizon_s = setup.control_period_s;
+  s.friction_mu = setup.config.friction_mu;
+  s.normal_force_min_n = setup.config.normal_force_min_n;
+  s.normal_force_max_n = setup.config.normal_force_max_n;
+  s.q_lower = model.JointLowerLimits();
+  s.q_upper = model.JointUpperLimits();
+  s.qd_max = model.JointVelocityLimits();
+  s.tau_max = model.JointEffortLimits();
+  return s;
+}
+
+}  // namespace
+
+const char* ToString(ControllerStatus status) {
+  switch (status) {
+    case ControllerStatus::kOk:
+      return "ok";
+    case ControllerStatus::kInvalidInput:
+      return "invalid_input";
+    case ControllerStatus::kDynamicsError:
+      return "dynamics_error";
+    case ControllerStatus::kQpFailed:
+      return "qp_failed";
+  }
+  return "unknown";
+}
+
+Controller::Controller(const Model& model, const ControllerSetup& setup)
+    : model_(model),
+      setup_(setup),
+      nv_(model.nv()),
+      na_(model.num_joints()),
+      ws_(model),
+      quadruped_(model),
+      Jc_wheel_(3, model.nv()),
+      contacts_(model.nv()),
+      maps_(model.nv()),
+      joint_cost_(model.nv()),
+      constraints_(MakeConstraintSettings(model, setup), kNumWheels) {
+  if (nv_ > kMaxDof || na_ > kMaxActuated) {
+    throw ConfigError(model.source() + ": the model has " + std::to_string(nv_) +
+                      " DOF; the controller is built for at most " + std::to_string(kMaxDof));
+  }
+  TaskRobotInfo robot;
+  for (int k = 0; k < kNumWheels; ++k) {
+    const std::string& joint = setup.wheel_joints[static_cast<std::size_t>(k)];
+    const int body = model.FindJoint(joint);
+    if (body < 0) throw ConfigError(model.source() + ": no wheel joint '" + joint + "'");
+    wheel_bodies_[static_cast<std::size_t>(k)] = body;
+    robot.wheel_bodies[static_cast<std::size_t>(k)] = body;
+  }
+  robot.end_effector_frame = model.FindFrame(setup.end_effector_frame);
+  if (setup.config.tasks.empty()) throw ConfigError("controller: the task stack is empty");
+  if (static_cast<int>(setup.config.tasks.size()) > NullspaceTaskMaps::kMaxTasks) {
+    throw ConfigError("controller: at most " + std::to_string(NullspaceTaskMaps::kMaxTasks) +
+                      " tasks are supported");
+  }
+  task_rows_.push_back(0);
+  for (const TaskConfig& config : setup.config.tasks) {
+    tasks_.push_back(MakeTask(model, robot, config));
+    task_rows_.push_back(task_rows_.back() + tasks_.back()->dim());
+    task_scalar_weight_.push_back(config.weight.mean());
+  }
+  const int rows = task_rows_.back();
+  if (rows > kMaxStackDim) {
+    throw ConfigError("controller: the tasks have " + std::to_string(rows) + " rows; at most " +
+                      std::to_string(kMaxStackDim) + " are supported");
+  }
+  J_.setZero(rows, nv_);
+  Jd_qd_.setZero(rows);
+  xdd_ref_.setZero(rows);
+  w_diag_.resize(rows);
+  for (std::size_t i = 0; i < tasks_.size(); ++i) {
+    w_diag_.segment(task_rows_[i], tasks_[i]->dim()) = tasks_[i]->weight();
+  }
+  A_T_.setZero(rows, na_);
+  B_.setZero(rows);
+  M_inv_.setZero(nv_, nv_);
+  h_.setZero(nv_);
+  H_.setZero(na_, na_);
+  g_.setZero(na_);
+  tau_max_ = model.JointEffortLimits();
+
+  qp_dims_ = constraints_.dims();
+  problem_ = qp::QpProblem(qp_dims_);
+  qp::ActiveSetSettings qp_settings;
+  qp_settings.max_iterations = setup.config.qp_max_iterations;
+  qp_settings.max_time_s = setup.clock != nullptr ? setup.config.qp_time_budget_s
+                                                  : std::numeric_limits<double>::infinity();
+  qp_settings.clock = setup.clock;
+  solver_ = std::make_unique<qp::ActiveSetSolver>(qp_dims_, qp_settings);
+  result_ = qp::QpResult(qp_dims_);
+  warm_ = qp::ActiveSet(qp_dims_);
+  last_good_tau_ = Eigen::VectorXd::Zero(na_);
+  damping_tau_ = Eigen::VectorXd::Zero(na_);
+  scale_ = Eigen::VectorXd::Ones(na_);
+}
+
+Controller::~Controller() = default;
+
+ControllerState Controller::MakeState() const {
+  ControllerState s;
+  s.q = model_.NeutralConfiguration();
+  s.v = Eigen::VectorXd::Zero(nv_);
+  return s;
+}
+
+ControllerReference Controller::MakeReference() const {
+  ControllerReference r;
+  r.posture = Eigen::VectorXd::Zero(na_);
+  return r;
+}
+
+ControllerOutput Controller::MakeOutput() const {
+  ControllerOutput o;
+  o.tau = Eigen::VectorXd::Zero(na_);
+  o.tau_qp = Eigen::VectorXd::Zero(na_);
+  o.tau_feedback = Eigen::VectorXd::Zero(na_);
+  o.contact_force = Eigen::VectorXd::Zero(3 * kNumWheels);
+  o.task_error = Eigen::VectorXd::Zero(task_rows_.back());
+  return o;
+}
+
+double Controller::Now() const noexcept { return setup_.clock != nullptr ? setup_.clock() : 0.0; }
+
+void Controller::DampingTorque(const ControllerState& state,
+                               Eigen::Ref<Eigen::VectorXd> tau) const noexcept {
+  for (int j = 0; j < na_; ++j) {
+    const double qd = (state.v.size() == nv_) ? state.v(6 + j) : 0.0;
+    const double t = std::isfinite(qd) ? -setup_.damping_nms * qd : 0.0;
+    tau(j) = std::clamp(t, -tau_max_(j), tau_max_(j));
+  }
+}
+
+bool Controller::ValidInput(const ControllerState& state,
+                            const ControllerReference& reference) const noexcept {
+  if (state.q.size() != model_.nq() || state.v.size() != nv_) return false;
+  if (!state.q.allFinite() || !state.v.allFinite()) return false;
+  if (std::abs(state.q.segment<4>(3).norm() - 1.0) > 0.1) return false;
+  if (state.v.cwiseAbs().maxCoeff() > setup_.max_speed) return false;
+  if (!state.ground_normal_W.allFinite() || std::abs(state.ground_normal_W.norm() - 1.0) > 0.1) {
+    return false;
+  }
+  // A joint far beyond its limit is a sensor fault, not a state to control from.
+  constexpr double kLimitMargin = 0.5;  // [rad]
+  for (int i = 1; i < model_.num_bodies(); ++i) {
+    const Body& b = model_.body(i);
+    const double q = state.q(b.q_index);
+    if (q < b.limits.lower - kLimitMargin || q > b.limits.upper + kLimitMargin) return false;
+  }
+  const ControllerReference& r = reference;
+  const bool finite = r.p_WG.allFinite() && r.v_WG.allFinite() && r.a_WG.allFinite() &&
+                      r.w_G.allFinite() && r.R_WB.coeffs().allFinite() && r.w_WB_W.allFinite() &&
+                      r.q_wheel.allFinite() && r.qd_wheel.allFinite() && r.qdd_wheel.allFinite() &&
+                      r.p_WE.allFinite() && r.v_WE.allFinite() && r.a_WE.allFinite() &&
+                      r.R_WE.coeffs().allFinite() && r.w_WE.allFinite() && r.dw_WE.allFinite() &&
+                      r.suspension_x_B.allFinite() && r.posture.size() == na_ &&
+                      r.posture.allFinite();
+  if (!finite) return false;
+  if (std::abs(r.R_WB.norm() - 1.0) > 0.1 || std::abs(r.R_WE.norm() - 1.0) > 0.1) return false;
+  return true;
+}
+
+bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
+  ForwardKinematics(model_, state.q, state.v, &ws_);
+  CrbaAtPlacements(model_, &ws_);
+  if (!FactorizeMassMatrix(&ws_)) return false;
+  M_inv_.setIdentity(nv_, nv_);
+  ws_.M_llt.solveInPlace(M_inv_);
+  h_ = NonlinearEffectsAtKinematics(model_, &ws_);
+  ComputeCentroidal(model_, ws_, BodySubset::kQuadruped, &quadruped_);
+  return M_inv_.allFinite() && h_.allFinite();
+}
+
+void Controller::ComputeContacts(const ControllerState& state) noexcept {
+  int count = 0;
+  for (int k = 0; k < kNumWheels; ++k) {
+    in_contact_[static_cast<std::size_t>(k)] = state.wheel_in_contact[static_cast<std::size_t>(k)];
+    if (in_contact_[static_cast<std::size_t>(k)]) ++count;
+  }
+  Jc_.resize(3 * count, nv_);
+  Jcd_qd_.resize(3 * count);
+  const Eigen::Vector3d n = state.ground_normal_W.normalized();
+  int row = 0;
+  for (int k = 0; k < kNumWheels; ++k) {
+    const int body = wheel_bodies_[static_cast<std::size_t>(k)];
+    // Contact frame (t, b, u): u the ground normal, t the rolling direction (spin axis x n),
+    // b = u x t; it does not spin with the wheel.
+    const Eigen::Vector3d axis =
+        ws_.X_WB[static_cast<std::size_t>(body)].rotation() * model_.body(body).axis_B;
+    Eigen::Vector3d t = axis.cross(n);
+    t = t.norm() > 1e-6 ? t.normalized() : Eigen::Vector3d::UnitX();
+    Eigen::Matrix3d& R = R_WC_[static_cast<std::size_t>(k)];
+    R.col(0) = t;
+    R.col(1) = n.cross(t);
+    R.col(2) = n;
+    if (!in_contact_[static_cast<std::size_t>(k)]) continue;
+    WheelContactJacobian(model_, ws_, body, setup_.wheel_radius_m, Jc_wheel_);
+    Jc_.middleRows(row, 3) = Jc_wheel_;
+    Jcd_qd_.segment(row, 3) = WheelContactJdotV(model_, ws_, body, setup_.wheel_radius_m);
+    row += 3;
+  }
+}
+
+void Controller::ComputeTasks(const ControllerState& state,
+                              const ControllerReference& reference) noexcept {
+  const TaskContext ctx{model_, ws_, quadruped_, state, reference};
+  for (std::size_t i = 0; i < tasks_.size(); ++i) {
+    const int row = task_rows_[i];
+    const int m = tasks_[i]->dim();
+    tasks_[i]->Compute(ctx, J_.middleRows(row, m), Jd_qd_.segment(row, m),
+                       xdd_ref_.segment(row, m));
+  }
+}
+
+bool Controller::ComputeMapsAndCost() noexcept {
+  const ControllerConfig& c = setup_.config;
+  const int K = static_cast<int>(tasks_.size());
+  if (c.formulation == Formulation::kWeighted) {
+    // The baseline: every task's exact acceleration map, no projections.
+    A_T_.noalias() = J_ * contacts_.Aq_T();
+    B_.noalias() = J_ * contacts_.Bq();
+    B_ += Jd_qd_;
+  } else {
+    if (!maps_.Compute(M_inv_, h_, contacts_, J_, Jd_qd_, task_rows_.data(), K,
+                       c.eigen_threshold)) {
+      return false;
+    }
+    A_T_ = maps_.A_T();
+    B_ = maps_.B();
+  }
+  if (c.formulation == Formulation::kNullspaceJointspace) {
+    return joint_cost_.Compute(contacts_, maps_, xdd_ref_, task_rows_.data(), K,
+                               task_scalar_weight_.data(), c.regularization, &H_, &g_);
+  }
+  OperationalSpaceCost(A_T_, B_, xdd_ref_, w_diag_, c.regularization, &H_, &g_);
+  return H_.allFinite() && g_.allFinite();
+}
+
+void Controller::ScaleProblem() noexcept {
+  // The solver sees tau = D tau_s with D = diag(H)^-1/2: unit diagonal, so that its relative
+  // pivot tolerance and the regularization act alike on wheel and leg torques.
+  for (int i = 0; i < na_; ++i) {
+    const double d = H_(i, i);
+    scale_(i) = d > 0.0 ? 1.0 / std::sqrt(d) : 1.0;
+  }
+  for (int j = 0; j < na_; ++j) {
+    for (int i = 0; i < na_; ++i) problem_.H(i, j) = H_(i, j) * scale_(i) * scale_(j);
+  }
+  problem_.g = g_.cwiseProduct(scale_);
+  problem_.A = problem_.A * scale_.asDiagonal();
+  problem_.lb = problem_.lb.cwiseQuotient(scale_);
+  problem_.ub = problem_.ub.cwiseQuotient(scale_);
+}
+
+void Controller::Fallback(const ControllerState& state, ControllerStatus status,
+                          ControllerOutput* out) noexcept {
+  DampingTorque(state, damping_tau_);
+  if (status == ControllerStatus::kInvalidInput) {
+    out->tau = damping_tau_;
+  } else {
+    out->tau = last_good_tau_ + setup_.fallback_decay * (damping_tau_ - last_good_tau_);
+  }
+  last_good_tau_ = out->tau;
+  out->tau_qp.setZero();
+  out->tau_feedback.setZero();
+  out->contact_force.setZero();
+  out->task_error.setZero();
+  out->status = status;
+  out->consecutive_failures = ++consecutive_failures_;
+  have_warm_ = false;
+}
+
+ControllerStatus Controller::Update(const ControllerState& state,
+                                    const ControllerReference& reference,
+                                    ControllerOutput* out) noexcept {
+  const double t0 = Now();
+  out->times = StageTimes{};
+  out->qp_status = qp::QpStatus::kInvalidInput;
+  out->qp_iterations = 0;
+  out->qp_active_constraints = 0;
+  if (!ValidInput(state, reference)) {
+    Fallback(state, ControllerStatus::kInvalidInput, out);
+    return out->status;
+  }
+  if (!ComputeDynamics(state)) {
+    Fallback(state, ControllerStatus::kDynamicsError, out);
+    return out->status;
+  }
+  ComputeContacts(state);
+  ComputeTasks(state, reference);
+  const double t1 = Now();
+  out->times.dynamics = t1 - t0;
+  if (!contacts_.Compute(M_inv_, h_, Jc_, Jcd_qd_)) {
+    Fallback(state, ControllerStatus::kDynamicsError, out);
+    return out->status;
+  }
+  const bool cost_ok = ComputeMapsAndCost();
+  const double t2 = Now();
+  out->times.projections = t2 - t1;
+  if (!cost_ok) {
+    Fallback(state, ControllerStatus::kDynamicsError, out);
+    return out->status;
+  }
+  constraints_.Fill(state.q.tail(na_), state.v.tail(na_), contacts_, in_contact_, R_WC_, &problem_);
+  ScaleProblem();
+  const double t3 = Now();
+  out->times.cost = t3 - t2;
+  const qp::QpStatus qp_status = have_warm_ ? solver_->SolveWarm(problem_, warm_, &result_)
+                                            : solver_->Solve(problem_, &result_);
+  const double t4 = Now();
+  out->times.qp = t4 - t3;
+  out->qp_status = qp_status;
+  out->qp_input_error = result_.input_error;
+  out->qp_iterations = result_.iterations;
+  out->qp_active_constraints = result_.active.size();
+  if (qp_status != qp::QpStatus::kOptimal || !result_.x.allFinite()) {
+    Fallback(state, ControllerStatus::kQpFailed, out);
+    out->qp_status = qp_status;
+    out->times.total = Now() - t0;
+    return out->status;
+  }
+  warm_.rows = result_.active.rows;
+  warm_.bounds = result_.active.bounds;
+  have_warm_ = true;
+  out->tau_qp = result_.x.cwiseProduct(scale_);
+  out->tau_feedback.setZero();
+  out->tau = (out->tau_qp + out->tau_feedback).cwiseMax(-tau_max_).cwiseMin(tau_max_);
+  last_good_tau_ = out->tau;
+  consecutive_failures_ = 0;
+  out->consecutive_failures = 0;
+  // Predicted contact forces (9) and the true task acceleration errors of this torque.
+  out->contact_force.setZero();
+  int active = 0;
+  for (int k = 0; k < kNumWheels; ++k) {
+    if (!in_contact_[static_cast<std::size_t>(k)]) continue;
+    out->contact_force.segment<3>(3 * k).noalias() =
+        contacts_.Ac_T().middleRows(3 * active, 3) * out->tau;
+    out->contact_force.segment<3>(3 * k) += contacts_.Bc().segment(3 * active, 3);
+    ++active;
+  }
+  NullspaceTaskMaps::VectorN qdd(nv_);
+  qdd.noalias() = contacts_.Aq_T() * out->tau;
+  qdd += contacts_.Bq();
+  out->task_error = xdd_ref_ - Jd_qd_;
+  out->task_error.noalias() -= J_ * qdd;
+  out->status = ControllerStatus::kOk;
+  out->times.total = Now() - t0;
+  return out->status;
+}
+
+}  // namespace wbc

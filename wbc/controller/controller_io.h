@@ -1,0 +1,87 @@
+#pragma once
+// What the controller reads and writes each tick. All vectors are sized at Configure; Update
+// writes into them without resizing. Frames: W world (z up), B base, G quadruped CoM frame,
+// E end-effector frame (monogram notation, wbc/README.md).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+
+#include "wbc/qp/qp_problem.h"
+
+namespace wbc {
+
+inline constexpr int kNumWheels = 4;
+
+/// The estimated state of the robot.
+struct ControllerState {
+  Eigen::VectorXd q;  ///< configuration (nq): [p_WB; quaternion x y z w; joints] [m, -, rad]
+  Eigen::VectorXd v;  ///< velocity (nv): [w_WB_B; v_WBo_B; joint rates] [rad/s, m/s, rad/s]
+  std::array<bool, kNumWheels> wheel_in_contact = {true, true, true, true};  ///< LF RF LH RH
+  Eigen::Vector3d ground_normal_W = Eigen::Vector3d::UnitZ();  ///< unit normal of the ground
+};
+
+/// What the planner asks for. Everything in world coordinates unless stated.
+struct ControllerReference {
+  // Quadruped CoM (eq. 26) [m, m/s, m/s^2].
+  Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WG = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_WG = Eigen::Vector3d::Zero();
+  /// Desired average angular velocity of the quadruped, G axes [rad/s] (zero: damp it).
+  Eigen::Vector3d w_G = Eigen::Vector3d::Zero();
+  // Base orientation (eq. 30) [-, rad/s].
+  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d w_WB_W = Eigen::Vector3d::Zero();
+  // Wheels, LF RF LH RH (eq. 27) [rad, rad/s, rad/s^2].
+  Eigen::Vector4d q_wheel = Eigen::Vector4d::Zero();
+  Eigen::Vector4d qd_wheel = Eigen::Vector4d::Zero();
+  Eigen::Vector4d qdd_wheel = Eigen::Vector4d::Zero();
+  // End effector (eq. 29) [m, m/s, m/s^2; -, rad/s, rad/s^2].
+  Eigen::Vector3d p_WE = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WE = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a_WE = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond R_WE = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d w_WE = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dw_WE = Eigen::Vector3d::Zero();
+  /// Wheel-centre x positions relative to the base, base frame (eq. 31) [m].
+  Eigen::Vector4d suspension_x_B = Eigen::Vector4d::Zero();
+  /// Joint posture (na) [rad], for the lowest-priority posture task.
+  Eigen::VectorXd posture;
+};
+
+/// Why Update produced the torque it did.
+enum class ControllerStatus : std::uint8_t {
+  kOk = 0,         ///< the QP solved; tau = feed-forward + feedback
+  kInvalidInput,   ///< NaN or out-of-range state or reference: tau is the safe damping torque
+  kDynamicsError,  ///< M not positive definite or dependent contacts: fallback torque
+  kQpFailed,       ///< the QP did not solve: last good torque decayed towards damping
+};
+
+const char* ToString(ControllerStatus status);
+
+/// Time spent per stage of one Update [s] (zero when no clock is given).
+struct StageTimes {
+  double dynamics = 0.0;
+  double projections = 0.0;
+  double cost = 0.0;
+  double qp = 0.0;
+  double total = 0.0;
+};
+
+struct ControllerOutput {
+  ControllerStatus status = ControllerStatus::kInvalidInput;
+  Eigen::VectorXd tau;            ///< torque to send (na), clamped to the limits [N m]
+  Eigen::VectorXd tau_qp;         ///< the QP's feed-forward torque (na)
+  Eigen::VectorXd tau_feedback;   ///< joint impedance torques (na), eq. (27)
+  Eigen::VectorXd contact_force;  ///< predicted Fc (3 per wheel, world, zero if not in contact)
+  Eigen::VectorXd task_error;     ///< xdd* - predicted xdd per stacked task row
+  qp::QpStatus qp_status = qp::QpStatus::kInvalidInput;
+  qp::QpInputError qp_input_error = qp::QpInputError::kNone;  ///< why, if kInvalidInput
+  int qp_iterations = 0;
+  int qp_active_constraints = 0;
+  int consecutive_failures = 0;
+  StageTimes times;
+};
+
+}  // namespace wbc

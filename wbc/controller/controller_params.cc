@@ -1,0 +1,17 @@
+#include "wbc/controller/controller_params.h"
+
+namespace wbc {
+
+const char* ToString(Formulation formulation) {
+  switch (formulation) {
+    case Formulation::kNullspaceOpspace:
+      return "nullspace_opspace";
+    case Formulation::kNullspaceJointspace:
+      return "nullspace_jointspace";
+    case Formulation::kWeighted:
+      return "weighted";
+  }
+  return "unknown";
+}
+
+}  // namespace wbc

@@ -1,0 +1,42 @@
+#pragma once
+// The controller's parameters as plain data: what config/wbcd.yaml's `controller` section holds
+// (docs/configuration.md). wbc reads no files; daemon/config fills these structs.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace wbc {
+
+enum class Formulation {
+  kNullspaceOpspace,     ///< Algorithm 1 maps, operational-space cost (eq. 12-20)
+  kNullspaceJointspace,  ///< Algorithm 1 maps, joint-space cost with the QR projector (21-23)
+  kWeighted,             ///< plain maps J_i Aq', no projections: the paper's baseline
+};
+
+const char* ToString(Formulation formulation);
+
+/// One task of the stack. Its dimension follows from its type:
+/// com 6, wheels 4, end_effector 6, base_orientation 3, suspension 4, posture = joints.
+struct TaskConfig {
+  std::string name;
+  std::string type;
+  int priority = 0;        ///< 0 = highest; equal priorities are not allowed
+  Eigen::VectorXd weight;  ///< diagonal of W (dimensionless, > 0)
+  Eigen::VectorXd kp;      ///< stiffness [1/s^2] (task-space acceleration per unit error)
+  Eigen::VectorXd kd;      ///< damping [1/s]
+};
+
+struct ControllerConfig {
+  Formulation formulation = Formulation::kNullspaceOpspace;
+  double eigen_threshold = 1e-6;     ///< eq. (20): relative eigenvalue truncation
+  double regularization = 1e-6;      ///< eps of H = A W A' + eps I
+  double friction_mu = 0.6;          ///< friction pyramid coefficient (-)
+  double normal_force_min_n = 10.0;  ///< per wheel [N]
+  double normal_force_max_n = 1500.0;
+  int qp_max_iterations = 200;
+  double qp_time_budget_s = 4e-4;  ///< wall-time budget of one QP solve [s]
+  std::vector<TaskConfig> tasks;   ///< in priority order after loading
+};
+
+}  // namespace wbc

@@ -1,0 +1,191 @@
+#include "wbc/controller/tasks.h"
+
+#include "wbc/dynamics/jacobians.h"
+#include "wbc/errors.h"
+
+namespace wbc {
+
+Task::Task(const TaskConfig& config, int dim) : config_(config), dim_(dim) {
+  if (config.weight.size() != dim || config.kp.size() != dim || config.kd.size() != dim) {
+    throw ConfigError("task '" + config.name + "': weight, kp and kd must have " +
+                      std::to_string(dim) + " entries");
+  }
+  error_ = Eigen::VectorXd::Zero(dim);
+}
+
+void Task::Impedance(const Eigen::Ref<const Eigen::VectorXd>& feedforward,
+                     const Eigen::Ref<const Eigen::VectorXd>& e,
+                     const Eigen::Ref<const Eigen::VectorXd>& ed,
+                     Eigen::Ref<Eigen::VectorXd> xdd_ref) const noexcept {
+  xdd_ref = feedforward + config_.kp.cwiseProduct(e) + config_.kd.cwiseProduct(ed);
+}
+
+Eigen::Vector3d RotationError(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) noexcept {
+  const Eigen::AngleAxisd aa(R_a * R_b.transpose());
+  return aa.angle() * aa.axis();
+}
+
+namespace {
+
+// Eq. (26). Rows: [inv(I_G) kG (G = base axes); p_WG (world)].
+class ComTask final : public Task {
+ public:
+  explicit ComTask(const TaskConfig& config) : Task(config, 6) {}
+
+  void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
+               Eigen::Ref<Eigen::VectorXd> Jd_qd,
+               Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
+    const Centroidal& G = ctx.quadruped;
+    const ControllerReference& r = ctx.reference;
+    J.topRows<3>() = G.J_G.topRows<3>();
+    J.bottomRows<3>() = G.J_com_W;
+    Jd_qd.head<3>() = G.JGdot_v.head<3>();
+    Jd_qd.tail<3>() = G.a_WG_bias;
+    const Eigen::Vector3d w_G = G.J_G.topRows<3>() * ctx.state.v;
+    error_.head<3>().setZero();  // momentum damping only: no orientation reference
+    error_.tail<3>() = r.p_WG - G.p_WG;
+    Eigen::Matrix<double, 6, 1> ff, ed;
+    ff << Eigen::Vector3d::Zero(), r.a_WG;
+    ed << r.w_G - w_G, r.v_WG - G.v_WG;
+    Impedance(ff, error_, ed, xdd_ref);
+  }
+};
+
+// Eq. (27) in joint space: the wheel joints' accelerations.
+class WheelTask final : public Task {
+ public:
+  WheelTask(const Model& model, const TaskRobotInfo& robot, const TaskConfig& config)
+      : Task(config, kNumWheels) {
+    for (int k = 0; k < kNumWheels; ++k) {
+      const Body& wheel = model.body(robot.wheel_bodies[static_cast<std::size_t>(k)]);
+      v_index_[static_cast<std::size_t>(k)] = wheel.v_index;
+      q_index_[static_cast<std::size_t>(k)] = wheel.q_index;
+    }
+  }
+
+  void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
+               Eigen::Ref<Eigen::VectorXd> Jd_qd,
+               Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
+    J.setZero();
+    Jd_qd.setZero();
+    Eigen::Vector4d ed;
+    for (int k = 0; k < kNumWheels; ++k) {
+      const int v = v_index_[static_cast<std::size_t>(k)];
+      J(k, v) = 1.0;
+      error_(k) = ctx.reference.q_wheel(k) - ctx.state.q(q_index_[static_cast<std::size_t>(k)]);
+      ed(k) = ctx.reference.qd_wheel(k) - ctx.state.v(v);
+    }
+    Impedance(ctx.reference.qdd_wheel, error_, ed, xdd_ref);
+  }
+
+ private:
+  std::array<int, kNumWheels> v_index_{};
+  std::array<int, kNumWheels> q_index_{};
+};
+
+// Eq. (29) as a Cartesian impedance of the end-effector frame, mixed (world-axes) velocity.
+class EndEffectorTask final : public Task {
+ public:
+  EndEffectorTask(const Model& model, const TaskRobotInfo& robot, const TaskConfig& config)
+      : Task(config, 6), frame_(robot.end_effector_frame), J6_(6, model.nv()) {
+    const Frame& f = model.frames().at(static_cast<std::size_t>(frame_));
+    body_ = f.body;
+    X_BF_ = f.X_BF;
+  }
+
+  void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
+               Eigen::Ref<Eigen::VectorXd> Jd_qd,
+               Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
+    FrameJacobian(ctx.model, ctx.ws, body_, X_BF_, JacobianFrame::kMixed, J6_);
+    J = J6_;
+    Jd_qd = FrameJdotV(ctx.model, ctx.ws, body_, X_BF_, JacobianFrame::kMixed);
+    const RigidTransform X_WF = ctx.ws.X_WB[static_cast<std::size_t>(body_)] * X_BF_;
+    const Eigen::Matrix<double, 6, 1> V = J6_ * ctx.state.v;
+    const ControllerReference& r = ctx.reference;
+    error_.head<3>() = RotationError(r.R_WE.toRotationMatrix(), X_WF.rotation());
+    error_.tail<3>() = r.p_WE - X_WF.translation();
+    Eigen::Matrix<double, 6, 1> ff, ed;
+    ff << r.dw_WE, r.a_WE;
+    ed << r.w_WE - V.head<3>(), r.v_WE - V.tail<3>();
+    Impedance(ff, error_, ed, xdd_ref);
+  }
+
+ private:
+  int frame_;
+  int body_ = 0;
+  RigidTransform X_BF_;
+  Matrix6Xd J6_;
+};
+
+// Eq. (30): base orientation (use the weights to keep pitch only, as in the paper).
+class BaseOrientationTask final : public Task {
+ public:
+  BaseOrientationTask(const Model& model, const TaskConfig& config)
+      : Task(config, 3), J6_(6, model.nv()) {}
+
+  void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
+               Eigen::Ref<Eigen::VectorXd> Jd_qd,
+               Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
+    FrameJacobian(ctx.model, ctx.ws, 0, RigidTransform::Identity(), JacobianFrame::kMixed, J6_);
+    J = J6_.topRows<3>();
+    Jd_qd = FrameJdotV(ctx.model, ctx.ws, 0, RigidTransform::Identity(), JacobianFrame::kMixed)
+                .head<3>();
+    const Eigen::Matrix3d& R_WB = ctx.ws.X_WB[0].rotation();
+    error_ = RotationError(ctx.reference.R_WB.toRotationMatrix(), R_WB);
+    const Eigen::Vector3d w = J6_.topRows<3>() * ctx.state.v;
+    const Eigen::Vector3d ff = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d ed = ctx.reference.w_WB_W - w;
+    Impedance(ff, error_, ed, xdd_ref);
+  }
+
+ private:
+  Matrix6Xd J6_;
+};
+
+// Joint posture, the lowest priority: keeps the redundancy of the arm and legs well defined.
+class PostureTask final : public Task {
+ public:
+  PostureTask(const Model& model, const TaskConfig& config)
+      : Task(config, model.num_joints()),
+        ed_(model.num_joints()),
+        zero_(Eigen::VectorXd::Zero(model.num_joints())) {}
+
+  void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
+               Eigen::Ref<Eigen::VectorXd> Jd_qd,
+               Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
+    const int na = dim_;
+    J.leftCols<6>().setZero();
+    J.rightCols(na).setIdentity();
+    Jd_qd.setZero();
+    error_ = ctx.reference.posture - ctx.state.q.tail(na);
+    ed_ = -ctx.state.v.tail(na);
+    Impedance(zero_, error_, ed_, xdd_ref);
+  }
+
+ private:
+  Eigen::VectorXd ed_;
+  Eigen::VectorXd zero_;
+};
+
+}  // namespace
+
+std::unique_ptr<Task> MakeTask(const Model& model, const TaskRobotInfo& robot,
+                               const TaskConfig& config) {
+  if (config.type == "com") return std::make_unique<ComTask>(config);
+  if (config.type == "wheels") return std::make_unique<WheelTask>(model, robot, config);
+  if (config.type == "end_effector") {
+    if (robot.end_effector_frame < 0) {
+      throw ConfigError("task '" + config.name + "': the model has no end-effector frame");
+    }
+    return std::make_unique<EndEffectorTask>(model, robot, config);
+  }
+  if (config.type == "base_orientation") {
+    return std::make_unique<BaseOrientationTask>(model, config);
+  }
+  if (config.type == "posture") return std::make_unique<PostureTask>(model, config);
+  throw ConfigError("task '" + config.name + "': type '" + config.type +
+                    "' is not implemented by this build (supported: com, wheels, end_effector, "
+                    "base_orientation, posture)");
+}
+
+}  // namespace wbc

@@ -52,6 +52,19 @@ TEST(WbcdModelInfo, JsonReports23BodiesAnd28Dof) {
   }
 }
 
+TEST(WbcdModelInfo, NominalPostureStandsTheQuadrupedCoMAtThePapersHeight) {
+  // docs/robot-model.md: wheels straight below the HFE joints, base at 0.5785 m, quadruped CoM
+  // at 0.4735 m (the paper's rough-terrain run), computed here by the model's own kinematics.
+  const ToolRun run = RunTool("info " + kUrdf + " --json --config " + std::string(WBCD_SOURCE_DIR) +
+                              "/config/wbcd.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json doc = nlohmann::json::parse(run.output);
+  const nlohmann::json& nominal = doc["nominal_posture"];
+  EXPECT_NEAR(nominal["quadruped_com_height_m"].get<double>(), 0.4735, 5e-4);
+  EXPECT_NEAR(nominal["base_height_m"].get<double>(), 0.5785, 5e-4);
+  EXPECT_NEAR(nominal["quadruped_com_in_base_m"][1].get<double>(), 0.0, 1e-9);
+}
+
 TEST(WbcdModelInfo, TextFormListsEveryJoint) {
   const ToolRun run = RunTool("info " + kUrdf);
   ASSERT_EQ(run.exit_code, 0) << run.output;

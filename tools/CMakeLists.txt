@@ -13,8 +13,14 @@ target_link_libraries(wbcd-model PRIVATE wbcd::wbc wbcd::config nlohmann_json::n
 include(${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake OPTIONAL)
 
-if(WBCD_BUILD_BENCHMARKS AND WBCD_BENCH_SOURCES)
+# The controller tick (issue 5).
+list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)
+list(APPEND WBCD_BENCH_LIBS wbcd::wbc wbcd::config)
+
+if(WBCD_BUILD_BENCHMARKS)
   add_executable(wbcd-bench ${WBCD_BENCH_SOURCES})
   wbcd_target_settings(wbcd-bench)
+  target_include_directories(wbcd-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(wbcd-bench PRIVATE WBCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(wbcd-bench PRIVATE ${WBCD_BENCH_LIBS} benchmark::benchmark_main)
 endif()

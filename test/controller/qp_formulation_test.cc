@@ -34,6 +34,7 @@ struct Fixture {
     xdd_ref = wbcd::test::RandomMatrix(16, 1, &rng);
     w = wbc::NullspaceTaskMaps::VectorS::Ones(16);
     EXPECT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+    maps.set_compute_projected_forces(true);
     EXPECT_TRUE(maps.Compute(d.M_inv, d.h, elim, J, Jd_qd, rows, 3, 1e-9));
   }
 

@@ -1,7 +1,12 @@
 #include "tools/model/model_info.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
+
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/workspace.h"
 
 namespace wbcd::tools {
 namespace {
@@ -17,7 +22,26 @@ const char* GroupName(wbc::BodyGroup group) {
 
 }  // namespace
 
-nlohmann::json ModelInfoJson(const wbc::Model& model, const Eigen::VectorXd& /*posture*/) {
+StandingPosture ComputeStandingPosture(const wbc::Model& model, const Eigen::VectorXd& posture,
+                                       double wheel_radius_m) {
+  Eigen::VectorXd q = model.NeutralConfiguration();
+  q.tail(model.num_joints()) = posture;
+  wbc::Workspace ws(model);
+  StandingPosture out;
+  out.com_B = wbc::ComputeCenterOfMass(model, q, wbc::BodySubset::kQuadruped, &ws);
+  // Base at the origin with identity orientation: the lowest wheel centre is radius above the
+  // ground.
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 1; i < model.num_bodies(); ++i) {
+    if (model.body(i).joint_type != wbc::JointType::kContinuous) continue;
+    lowest = std::min(lowest, ws.X_WB[static_cast<std::size_t>(i)].translation().z());
+  }
+  out.base_height_m = std::isfinite(lowest) ? wheel_radius_m - lowest : 0.0;
+  out.com_height_m = out.base_height_m + out.com_B.z();
+  return out;
+}
+
+nlohmann::json ModelInfoJson(const wbc::Model& model, const StandingPosture* standing) {
   nlohmann::json doc;
   doc["name"] = model.name();
   doc["source"] = model.source();
@@ -56,11 +80,16 @@ nlohmann::json ModelInfoJson(const wbc::Model& model, const Eigen::VectorXd& /*p
     frames.push_back({{"name", f.name}, {"body", model.body(f.body).name}});
   }
   doc["frames"] = frames;
+  if (standing != nullptr) {
+    doc["nominal_posture"] = {{"quadruped_com_in_base_m",
+                               {standing->com_B.x(), standing->com_B.y(), standing->com_B.z()}},
+                              {"base_height_m", standing->base_height_m},
+                              {"quadruped_com_height_m", standing->com_height_m}};
+  }
   return doc;
 }
 
-void PrintModelInfo(const wbc::Model& model, const Eigen::VectorXd& posture, std::ostream& out) {
-  const nlohmann::json doc = ModelInfoJson(model, posture);
+void PrintModelInfo(const wbc::Model& model, const StandingPosture* standing, std::ostream& out) {
   out << "model " << model.name() << " (" << model.source() << ")\n"
       << "  bodies " << model.num_bodies() << ", DOF " << model.nv() << " (nq " << model.nq()
       << "), actuated joints " << model.num_joints() << "\n"
@@ -92,6 +121,12 @@ void PrintModelInfo(const wbc::Model& model, const Eigen::VectorXd& posture, std
   out << std::right;
   for (const wbc::Frame& f : model.frames()) {
     out << "  frame " << f.name << " on body " << model.body(f.body).name << "\n";
+  }
+  if (standing != nullptr) {
+    out << std::setprecision(4) << "  nominal posture, wheels on flat ground: base at "
+        << standing->base_height_m << " m, quadruped CoM at " << standing->com_height_m
+        << " m (in the base frame: " << standing->com_B.x() << ", " << standing->com_B.y() << ", "
+        << standing->com_B.z() << " m)\n";
   }
 }
 

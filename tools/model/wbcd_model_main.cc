@@ -4,10 +4,12 @@
 
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "daemon/config/config.h"
+#include "tools/model/dynamics_command.h"
 #include "tools/model/model_info.h"
 #include "wbc/errors.h"
 
@@ -15,8 +17,11 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: wbcd-model info URDF [--json] [--config YAML]\n"
+    "       wbcd-model dynamics URDF --state STATE.json [--json]\n"
     "  info     bodies, joints (type, axis, limits), DOF, masses; with --config, the quadruped\n"
-    "           CoM in the configuration's nominal posture\n";
+    "           CoM in the configuration's nominal posture\n"
+    "  dynamics M, C+G, G, wheel contact and end-effector Jacobians, quadruped CoM and JG of\n"
+    "           one state (docs/dynamics.md: state file format)\n";
 
 int RunInfo(const std::vector<std::string>& args) {
   std::string urdf;
@@ -42,12 +47,14 @@ int RunInfo(const std::vector<std::string>& args) {
                                    ? std::string("arm_1")
                                    : wbcd::LoadConfig(config_path).robot.arm_root_joint;
   const wbc::Model model = wbc::Model::FromUrdfFile(urdf, arm_root);
-  Eigen::VectorXd posture = Eigen::VectorXd::Zero(model.num_joints());
+  std::optional<wbcd::tools::StandingPosture> standing;
   if (!config_path.empty()) {
     const wbcd::Config config = wbcd::LoadConfig(config_path);
     wbcd::CheckAgainstModel(config, model);
-    posture = config.robot.nominal_posture;
+    standing = wbcd::tools::ComputeStandingPosture(model, config.robot.nominal_posture,
+                                                   config.robot.wheel_radius_m);
   }
+  const wbcd::tools::StandingPosture* posture = standing ? &*standing : nullptr;
   if (json) {
     std::cout << wbcd::tools::ModelInfoJson(model, posture).dump(2) << "\n";
   } else {
@@ -67,6 +74,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   try {
     if (command == "info") return RunInfo(args);
+    if (command == "dynamics") return wbcd::tools::RunDynamicsCommand(args);
     std::cerr << "wbcd-model: unknown command '" << command << "'\n" << kUsage;
     return 2;
   } catch (const wbc::ConfigError& e) {

@@ -3,6 +3,28 @@
 #include "wbc/errors.h"
 
 namespace wbc {
+namespace {
+
+// True if every row of J is a unit row e_k' (a joint-space task: wheels, posture); then the
+// products J X are row gathers of X, which saves the two largest products of a 22-row posture
+// task. `columns` receives k for each row.
+template <typename Rows>
+bool IsSelection(const Rows& J, int* columns) noexcept {
+  for (Eigen::Index r = 0; r < J.rows(); ++r) {
+    int found = -1;
+    for (Eigen::Index c = 0; c < J.cols(); ++c) {
+      const double x = J(r, c);
+      if (x == 0.0) continue;
+      if (x != 1.0 || found >= 0) return false;
+      found = static_cast<int>(c);
+    }
+    if (found < 0) return false;
+    columns[r] = found;
+  }
+  return true;
+}
+
+}  // namespace
 
 NullspaceTaskMaps::NullspaceTaskMaps(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
 
@@ -30,7 +52,19 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     const int m = task_rows[i + 1] - row;
     if (m <= 0 || m > kMaxTaskDim) return false;
     const auto Ji = J.middleRows(row, m);
-    Jp_.noalias() = Ji * N_;
+    int columns[kMaxTaskDim];
+    const bool selection = IsSelection(Ji, columns);
+    if (selection) {
+      Jp_.resize(m, n);
+      Ji_M_inv_.resize(m, n);
+      for (int r = 0; r < m; ++r) {
+        Jp_.row(r) = N_.row(columns[r]);
+        Ji_M_inv_.row(r) = M_inv.row(columns[r]);
+      }
+    } else {
+      Jp_.noalias() = Ji * N_;
+      Ji_M_inv_.noalias() = Ji * M_inv;
+    }
     Jp_M_inv_.noalias() = Jp_ * M_inv;
     TruncatedInverse::Matrix lambda_inv(m, m);
     lambda_inv.noalias() = Jp_M_inv_ * Jp_.transpose();
@@ -38,12 +72,11 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     if (ranks_[i] == 0) ok = false;
     const auto& L = truncated_.L();
     const auto& L_pinv = truncated_.L_pinv();
-    L_Jpre_.middleRows(row, m).noalias() = L * Jp_;
+    if (compute_L_Jpre_) L_Jpre_.middleRows(row, m).noalias() = L * Jp_;
     // Jbar_i|pre' = L J_i|pre inv(M)  (m x n)
     Jbar_T_.noalias() = L * Jp_M_inv_;
     AF_T_.noalias() = Jbar_T_ * force_A;  // (16a)
     BF_.noalias() = Jbar_T_ * force_B;    // (16b)
-    Ji_M_inv_.noalias() = Ji * M_inv;
     L_Ji_Minv_.noalias() = L * Ji_M_inv_;
     BoundedVector<kMaxTaskDim> eta(m);
     eta.noalias() = Jbar_T_ * h;
@@ -57,6 +90,7 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     sum_B.noalias() += L_Ji_Minv_ * Bs_;
     A_T_.middleRows(row, m).noalias() = L_pinv * sum_A;
     B_.segment(row, m).noalias() = L_pinv * sum_B;
+    if (i + 1 == num_tasks) break;  // nothing below the last task needs its coupling
     // Coupling sums for the tasks below (16c, 16d, with h's share; see the header).
     As_T_.noalias() += Jp_.transpose() * AF_T_;
     BF_.noalias() -= Jbar_T_ * h;

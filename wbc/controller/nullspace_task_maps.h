@@ -55,6 +55,10 @@ class NullspaceTaskMaps {
   /// The stacked maps: xdd = A_T tau + B, rows as in J.
   const MatrixSA& A_T() const { return A_T_; }
   const VectorS& B() const { return B_; }
+  /// Whether Compute also forms L_i|pre J_i|pre (only the joint-space cost needs it; off by
+  /// default because it is one of the larger products of a posture task).
+  void set_compute_projected_forces(bool on) { compute_L_Jpre_ = on; }
+
   /// L_i|pre J_i|pre of every task, stacked like J (the joint-space cost needs it: eq. 22).
   const MatrixSN& L_Jpre() const { return L_Jpre_; }
   /// Rank kept by eq. (20) for task i.
@@ -79,6 +83,7 @@ class NullspaceTaskMaps {
   VectorS B_;
   MatrixSN L_Jpre_;
   int ranks_[kMaxTasks] = {};
+  bool compute_L_Jpre_ = false;
 };
 
 }  // namespace wbc

@@ -10,7 +10,8 @@
 //   end_effector     6  [angular; linear] of the end-effector frame,    eq. (29), as a
 //                       world axes                                      Cartesian impedance
 //   base_orientation 3  angular acceleration of the base, world axes    eq. (30)
-//   posture          na joint accelerations                             lowest priority
+//   posture          joint accelerations of the joints with position    lowest priority
+//                    limits (wheels excluded; gains given per joint)
 //
 // Rows are angular first wherever a task has both (Featherstone's convention), and the gains of
 // config/wbcd.yaml follow the same order. Orientation errors are the rotation vector of

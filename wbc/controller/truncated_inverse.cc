@@ -6,7 +6,6 @@ int TruncatedInverse::Compute(const Matrix& lambda_inv, double threshold) noexce
   const Eigen::Index m = lambda_inv.rows();
   L_.setZero(m, m);
   L_pinv_.setZero(m, m);
-  P_.setZero(m, m);
   rank_ = 0;
   if (m == 0 || !lambda_inv.allFinite()) return 0;
   eig_.compute(lambda_inv);
@@ -15,15 +14,16 @@ int TruncatedInverse::Compute(const Matrix& lambda_inv, double threshold) noexce
   const auto& U = eig_.eigenvectors();
   const double sigma_max = sigma(m - 1);
   if (!(sigma_max > 0.0)) return 0;
-  for (Eigen::Index k = 0; k < m; ++k) {
-    if (sigma(k) <= threshold * sigma_max) continue;
-    // Rank-one updates u u' / sigma: m <= 26, so this costs less than forming U_r.
-    const auto u = U.col(k);
-    L_.noalias() += (1.0 / sigma(k)) * u * u.transpose();
-    L_pinv_.noalias() += sigma(k) * u * u.transpose();
-    P_.noalias() += u * u.transpose();
-    ++rank_;
-  }
+  // Eigenvalues ascend, so the kept ones are the last r: U_r = the last r columns of U.
+  Eigen::Index first = m;
+  while (first > 0 && sigma(first - 1) > threshold * sigma_max) --first;
+  rank_ = static_cast<int>(m - first);
+  const auto U_r = U.rightCols(rank_);
+  Matrix scaled(m, rank_);
+  scaled.noalias() = U_r * sigma.tail(rank_).cwiseInverse().asDiagonal();
+  L_.noalias() = scaled * U_r.transpose();
+  scaled.noalias() = U_r * sigma.tail(rank_).asDiagonal();
+  L_pinv_.noalias() = scaled * U_r.transpose();
   return rank_;
 }
 

@@ -4,7 +4,6 @@
 // eigenvalues above `threshold * sigma_max` and form
 //   L         = U_r inv(Sigma_r) U_r'   the task-space inertia of the feasible directions (20)
 //   L_pinv    = U_r Sigma_r U_r'         its pseudo-inverse (used for inv(L) in eq. 15)
-//   P         = U_r U_r'                 the projector onto the feasible directions
 // When the robot lacks the DOF for a task (J rank-deficient), the infeasible directions drop out
 // instead of producing huge task forces.
 
@@ -27,14 +26,12 @@ class TruncatedInverse {
 
   const Matrix& L() const { return L_; }
   const Matrix& L_pinv() const { return L_pinv_; }
-  const Matrix& projector() const { return P_; }
   int rank() const { return rank_; }
 
  private:
   Eigen::SelfAdjointEigenSolver<Matrix> eig_;
   Matrix L_;
   Matrix L_pinv_;
-  Matrix P_;
   int rank_ = 0;
 };
 

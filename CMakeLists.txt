@@ -11,8 +11,11 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
 option(WBCD_BUILD_TESTS "Build the gtest suites" ON)
 option(WBCD_BUILD_BENCHMARKS "Build wbcd-bench (Google Benchmark)" ON)
 option(WBCD_WERROR "Treat warnings as errors (on in CI)" OFF)
-option(WBCD_CHECK_RUNTIME_MALLOC
-       "Compile tests with EIGEN_RUNTIME_NO_MALLOC to prove hot paths allocate nothing" ON)
+# EIGEN_RUNTIME_NO_MALLOC on every target that uses wbc (one definition for all translation
+# units: no ODR mix). Its checks are asserts, so it proves something only without NDEBUG: the
+# debug preset turns it on and scripts/test runs that build too.
+option(WBCD_CHECK_RUNTIME_MALLOC "Compile with EIGEN_RUNTIME_NO_MALLOC (Eigen asserts on heap use)"
+       OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(WbcdTargetSettings)

@@ -9,9 +9,6 @@ function(wbcd_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     WBCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     WBCD_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/data")
-  if(WBCD_CHECK_RUNTIME_MALLOC)
-    target_compile_definitions(${name} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  endif()
   add_test(NAME ${name} COMMAND ${name})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)

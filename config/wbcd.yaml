@@ -22,6 +22,7 @@ robot:
 
 controller:
   formulation: nullspace_opspace  # nullspace_opspace | nullspace_jointspace | weighted
+  nullspace_metric: contact_consistent  # contact_consistent (Nc inv(M)) | inverse_inertia (paper)
   eigen_threshold: 1.0e-6         # eq. (20) truncation of small eigenvalues
   regularization: 1.0e-6          # eps in H = A W A' + eps I
   friction_mu: 0.6

@@ -5,6 +5,9 @@ add_library(wbcd_test_support
 )
 wbcd_target_settings(wbcd_test_support)
 target_include_directories(wbcd_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+# Through wbc it gets Eigen and, when WBCD_CHECK_RUNTIME_MALLOC is on, EIGEN_RUNTIME_NO_MALLOC:
+# the same definition as every test that includes no_alloc_guard.h.
+target_link_libraries(wbcd_test_support PUBLIC wbcd::wbc)
 
 wbcd_add_gtest(model_loader_test SOURCES model_loader_test.cc LIBS wbcd::wbc)
 wbcd_add_gtest(config_loader_test SOURCES config_loader_test.cc LIBS wbcd::config)
@@ -13,6 +16,6 @@ add_dependencies(model_tool_test wbcd-model)
 target_compile_definitions(model_tool_test PRIVATE WBCD_MODEL_TOOL="$<TARGET_FILE:wbcd-model>")
 
 # Each area registers its own tests in a fragment.
-include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/qp/tests.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/controller/tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/qp/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/controller/tests.cmake)

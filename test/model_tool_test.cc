@@ -65,6 +65,14 @@ TEST(WbcdModelInfo, NominalPostureStandsTheQuadrupedCoMAtThePapersHeight) {
   EXPECT_NEAR(nominal["quadruped_com_in_base_m"][1].get<double>(), 0.0, 1e-9);
 }
 
+TEST(WbcdModelInfo, PrintsTheDefaultsTheLoaderApplied) {
+  // The shipped file writes every key: no default.
+  const ToolRun none = RunTool("info " + kUrdf + " --print-defaults");
+  ASSERT_EQ(none.exit_code, 0) << none.output;
+  EXPECT_NE(none.output.find("0 default(s) applied"), std::string::npos) << none.output;
+  EXPECT_EQ(RunTool("info " + kUrdf + " --no-config --print-defaults").exit_code, 2);
+}
+
 TEST(WbcdModelInfo, TextFormListsEveryJoint) {
   const ToolRun run = RunTool("info " + kUrdf);
   ASSERT_EQ(run.exit_code, 0) << run.output;

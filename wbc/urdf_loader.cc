@@ -116,6 +116,7 @@ class UrdfLoader {
         Fail(e->Row(), std::string("link '") + name + "' defined twice");
       link_line_[name] = e->Row();
       link_order_.push_back({name, e->Row()});
+      CheckInertialElement(e, name);
     }
     for (const TiXmlElement* e = robot->FirstChildElement("joint"); e != nullptr;
          e = e->NextSiblingElement("joint")) {
@@ -152,6 +153,11 @@ class UrdfLoader {
         }
       }
       if (joint_line_.count(j.name) != 0) Fail(j.line, "joint '" + j.name + "' defined twice");
+      if ((j.type == "revolute" || j.type == "prismatic") &&
+          e->FirstChildElement("limit") == nullptr) {
+        Fail(j.line, "joint '" + j.name + "' has no <limit> (a " + j.type +
+                         " joint needs lower, upper, effort and velocity)");
+      }
       joint_line_[j.name] = j.line;
       joints_.push_back(j);
     }
@@ -176,6 +182,31 @@ class UrdfLoader {
     }
     root_ = roots.front();
     robot_name_ = robot->Attribute("name") ? robot->Attribute("name") : "";
+  }
+
+  // What urdfdom would reject without a line number: an <inertial> without a numeric <mass> or
+  // <inertia>. Checked here so that the message names the line.
+  void CheckInertialElement(const TiXmlElement* link, const std::string& name) const {
+    const TiXmlElement* inertial = link->FirstChildElement("inertial");
+    if (inertial == nullptr) return;
+    const TiXmlElement* mass = inertial->FirstChildElement("mass");
+    double value = 0.0;
+    if (mass == nullptr) {
+      Fail(inertial->Row(), "link '" + name + "': <inertial> has no <mass>");
+    }
+    if (mass->QueryDoubleAttribute("value", &value) != TIXML_SUCCESS) {
+      Fail(mass->Row(), "link '" + name + "': <mass value> is missing or not a number");
+    }
+    const TiXmlElement* inertia = inertial->FirstChildElement("inertia");
+    if (inertia == nullptr) {
+      Fail(inertial->Row(), "link '" + name + "': <inertial> has no <inertia>");
+    }
+    for (const char* key : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) {
+      if (inertia->QueryDoubleAttribute(key, &value) != TIXML_SUCCESS) {
+        Fail(inertia->Row(),
+             "link '" + name + "': <inertia " + key + "> is missing or not a number");
+      }
+    }
   }
 
   // Pass 2 (urdfdom): the model itself.

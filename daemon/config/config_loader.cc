@@ -72,6 +72,9 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   c.formulation = formulation == "nullspace_opspace"      ? Formulation::kNullspaceOpspace
                   : formulation == "nullspace_jointspace" ? Formulation::kNullspaceJointspace
                                                           : Formulation::kWeighted;
+  c.contact_consistent_nullspace =
+      r.OptionalChoice("nullspace_metric", "contact_consistent",
+                       {"contact_consistent", "inverse_inertia"}) == "contact_consistent";
   c.eigen_threshold = r.OptionalDouble("eigen_threshold", 1e-6, 1e-12, 1e-1);
   c.regularization = r.OptionalDouble("regularization", 1e-6, 0.0, 1.0);
   c.friction_mu = r.RequiredDouble("friction_mu", 0.0, 1.5);

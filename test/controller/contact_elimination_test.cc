@@ -71,9 +71,9 @@ TEST(ContactElimination, AllocatesNothing) {
   const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
   wbc::ContactElimination elim(kNv);
   wbcd::test::NoAllocGuard guard;
-  Eigen::internal::set_is_malloc_allowed(false);
+  wbcd::test::SetEigenMallocAllowed(false);
   for (int i = 0; i < 10; ++i) elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd);
-  Eigen::internal::set_is_malloc_allowed(true);
+  wbcd::test::SetEigenMallocAllowed(true);
   EXPECT_EQ(guard.count(), 0);
 }
 

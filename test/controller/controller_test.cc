@@ -257,14 +257,14 @@ TEST(Controller, UpdateAllocatesNothing) {
     wbc::ControllerOutput out = controller.MakeOutput();
     controller.Update(state, ref, &out);
     wbcd::test::NoAllocGuard guard;
-    Eigen::internal::set_is_malloc_allowed(false);
+    wbcd::test::SetEigenMallocAllowed(false);
     for (int i = 0; i < 50; ++i) {
       state.v(6 + i % 22) = 0.01 * i;
       controller.Update(state, ref, &out);
     }
     state.q(0) = std::numeric_limits<double>::quiet_NaN();
     controller.Update(state, ref, &out);
-    Eigen::internal::set_is_malloc_allowed(true);
+    wbcd::test::SetEigenMallocAllowed(true);
     EXPECT_EQ(guard.count(), 0) << wbc::ToString(f);
   }
 }

@@ -43,7 +43,9 @@ TEST(NullspaceTaskMaps, FirstTaskIsTheExactTaskAcceleration) {
   EXPECT_LT((B1 - (J1 * elim.Bq() + s.Jd_qd.head(6))).norm(), 1e-9 * (1.0 + B1.norm()));
 }
 
-TEST(NullspaceTaskMaps, FullRankMapsAreExactForEveryTaskAndContactSet) {
+class EveryMetric : public ::testing::TestWithParam<wbc::NullspaceMetric> {};
+
+TEST_P(EveryMetric, FullRankMapsAreExactForEveryTaskAndContactSet) {
   std::mt19937 rng(2);
   for (int contacts = 0; contacts <= 4; ++contacts) {
     const auto d = wbcd::test::MakeRandomDynamics(kNv, 3 * contacts, &rng);
@@ -51,6 +53,7 @@ TEST(NullspaceTaskMaps, FullRankMapsAreExactForEveryTaskAndContactSet) {
     wbc::ContactElimination elim(kNv);
     ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
     wbc::NullspaceTaskMaps maps(kNv);
+    maps.set_metric(GetParam());
     ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, kThreshold));
     const Eigen::MatrixXd J = s.J;
     const Eigen::MatrixXd exact_A = J * elim.Aq_T();
@@ -67,6 +70,27 @@ TEST(NullspaceTaskMaps, FullRankMapsAreExactForEveryTaskAndContactSet) {
           << "task " << i << ", " << contacts << " contacts";
     }
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(NullspaceTaskMaps, EveryMetric,
+                         ::testing::Values(wbc::NullspaceMetric::kInverseInertia,
+                                           wbc::NullspaceMetric::kContactConsistent));
+
+TEST(NullspaceTaskMaps, ContactConsistentMetricIsTheConstrainedInverseInertia) {
+  // qdd = Phi (S' tau - h) + ContactAcceleration() is the constrained dynamics, and Phi Jc' = 0:
+  // no contact force moves the robot through Phi.
+  std::mt19937 rng(8);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  wbc::ContactElimination elim(kNv);
+  ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+  const Eigen::MatrixXd Phi = elim.Phi();
+  EXPECT_LT((Phi * Eigen::MatrixXd(d.Jc).transpose()).norm(), 1e-10);
+  EXPECT_LT((Phi - Phi.transpose()).norm(), 1e-12);
+  const Eigen::VectorXd tau = wbcd::test::RandomMatrix(kNa, 1, &rng);
+  Eigen::VectorXd f = -Eigen::VectorXd(d.h);
+  f.tail(kNa) += tau;
+  const Eigen::VectorXd qdd = Phi * f + Eigen::VectorXd(elim.ContactAcceleration());
+  EXPECT_LT((qdd - (elim.Aq_T() * tau + elim.Bq())).norm(), 1e-9 * (1.0 + qdd.norm()));
 }
 
 TEST(NullspaceTaskMaps, ConflictingDirectionsAreTruncated) {
@@ -98,12 +122,12 @@ TEST(NullspaceTaskMaps, AllocatesNothing) {
   wbc::ContactElimination elim(kNv);
   wbc::NullspaceTaskMaps maps(kNv);
   wbcd::test::NoAllocGuard guard;
-  Eigen::internal::set_is_malloc_allowed(false);
+  wbcd::test::SetEigenMallocAllowed(false);
   for (int i = 0; i < 10; ++i) {
     elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd);
     maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, kThreshold);
   }
-  Eigen::internal::set_is_malloc_allowed(true);
+  wbcd::test::SetEigenMallocAllowed(true);
   EXPECT_EQ(guard.count(), 0);
 }
 

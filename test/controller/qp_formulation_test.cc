@@ -171,11 +171,11 @@ TEST(QpFormulation, AllocatesNothing) {
   wbc::MatrixAA H;
   wbc::VectorA g;
   wbcd::test::NoAllocGuard guard;
-  Eigen::internal::set_is_malloc_allowed(false);
+  wbcd::test::SetEigenMallocAllowed(false);
   wbc::OperationalSpaceCost(f.maps.A_T(), f.maps.B(), f.xdd_ref, f.w, 1e-6, &H, &g);
   joint_cost.Compute(f.elim, f.maps, f.xdd_ref, f.rows, 3, weights, 1e-6, &H, &g);
   constraints.Fill(q, q, f.elim, in_contact, R, &problem);
-  Eigen::internal::set_is_malloc_allowed(true);
+  wbcd::test::SetEigenMallocAllowed(true);
   EXPECT_EQ(guard.count(), 0);
 }
 

@@ -6,3 +6,8 @@ wbcd_add_gtest(qp_formulation_test SOURCES controller/qp_formulation_test.cc
                LIBS wbcd::wbc wbcd_test_support)
 wbcd_add_gtest(controller_test SOURCES controller/controller_test.cc
                LIBS wbcd::wbc wbcd::config wbcd_test_support)
+wbcd_add_gtest(conflicting_tasks_test SOURCES controller/conflicting_tasks_test.cc
+               LIBS wbcd::wbc wbcd::config)
+wbcd_add_gtest(tasks_test SOURCES controller/tasks_test.cc LIBS wbcd::wbc wbcd::config)
+wbcd_add_gtest(motion_generator_test SOURCES controller/motion_generator_test.cc
+               LIBS wbcd::wbc wbcd::config wbcd_test_support)

@@ -37,7 +37,7 @@ TEST(DynamicsNoAlloc, EveryAlgorithmAfterTheWorkspaceExists) {
   double sink = 0.0;
 
   wbcd::test::NoAllocGuard guard;
-  Eigen::internal::set_is_malloc_allowed(false);
+  wbcd::test::SetEigenMallocAllowed(false);
   wbc::ForwardKinematics(model, s.q, &ws);
   wbc::ForwardKinematics(model, s.q, s.v, &ws);
   wbc::CrbaAtPlacements(model, &ws);
@@ -66,7 +66,7 @@ TEST(DynamicsNoAlloc, EveryAlgorithmAfterTheWorkspaceExists) {
   wbc::Integrate(model, s.q, s.v, 0.01, q_out);
   wbc::Difference(model, s.q, q_out, v_out);
   sink += tick.Update(s.q, s.v) ? 1.0 : 0.0;
-  Eigen::internal::set_is_malloc_allowed(true);
+  wbcd::test::SetEigenMallocAllowed(true);
   EXPECT_EQ(guard.count(), 0);
   EXPECT_TRUE(std::isfinite(sink));
 }

@@ -391,7 +391,7 @@ TEST(ActiveSetSolver, SolvesAllocateNothing) {
   {
     wbcd::test::NoAllocGuard guard;
 #ifdef EIGEN_RUNTIME_NO_MALLOC
-    Eigen::internal::set_is_malloc_allowed(false);
+    wbcd::test::SetEigenMallocAllowed(false);
 #endif
     statuses[0] = solver.Solve(active, &r);
     statuses[1] = solver.SolveWarm(active, r.active, &r);
@@ -402,7 +402,7 @@ TEST(ActiveSetSolver, SolvesAllocateNothing) {
     statuses[6] = capped_solver.Solve(active, &r);
     statuses[7] = timed_solver.Solve(active, &r);
 #ifdef EIGEN_RUNTIME_NO_MALLOC
-    Eigen::internal::set_is_malloc_allowed(true);
+    wbcd::test::SetEigenMallocAllowed(true);
 #endif
     EXPECT_EQ(guard.count(), 0);
   }

@@ -11,6 +11,7 @@
 // Under AddressSanitizer the allocator belongs to the sanitizer and the guard cannot count:
 // NoAllocGuard::Available() is false there and tests should GTEST_SKIP.
 
+#include <Eigen/Core>
 #include <cstdint>
 
 namespace wbcd::test {
@@ -31,5 +32,17 @@ class NoAllocGuard {
  private:
   std::int64_t start_;
 };
+
+/// Eigen's own runtime check (EIGEN_RUNTIME_NO_MALLOC, on in builds configured with
+/// WBCD_CHECK_RUNTIME_MALLOC=ON, the `debug` preset): with `allowed` false, any heap allocation
+/// by Eigen asserts. Asserts need a build without NDEBUG, so scripts/test runs the suite in the
+/// debug preset too. Elsewhere this does nothing and NoAllocGuard alone proves the point.
+inline void SetEigenMallocAllowed(bool allowed) {
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(allowed);
+#else
+  static_cast<void>(allowed);
+#endif
+}
 
 }  // namespace wbcd::test

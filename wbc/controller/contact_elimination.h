@@ -56,6 +56,11 @@ class ContactElimination {
   /// Jc' Ac' + S' (nv x na) and Jc' Bc (nv): the generalized force that tau and the contacts
   /// apply, Jc' Fc + S' tau, as an affine map of tau; Algorithm 1 uses it.
   const MatrixNA& GeneralizedForce_A() const { return force_A_; }
+  /// Phi = Nc inv(M) = inv(M) - inv(M) Jc' Lc Jc inv(M) (nv x nv, symmetric): the inverse
+  /// inertia of the robot held by its contacts, qdd = Phi (S' tau - h) + ContactAcceleration().
+  const MatrixN& Phi() const { return Phi_; }
+  /// -Jcbar Jcd qd (nv): the acceleration the rolling constraint itself imposes.
+  const VectorN& ContactAcceleration() const { return qdd_contact_; }
   const VectorN& GeneralizedForce_B() const { return force_B_; }
 
  private:
@@ -70,6 +75,8 @@ class ContactElimination {
   VectorN force_B_;
   MatrixNA Aq_T_;
   VectorN Bq_;
+  MatrixN Phi_;
+  VectorN qdd_contact_;
   Eigen::LLT<MatrixC> llt_;
 };
 

@@ -110,6 +110,8 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   last_good_tau_ = Eigen::VectorXd::Zero(na_);
   damping_tau_ = Eigen::VectorXd::Zero(na_);
   scale_ = Eigen::VectorXd::Ones(na_);
+  maps_.set_metric(setup.config.contact_consistent_nullspace ? NullspaceMetric::kContactConsistent
+                                                             : NullspaceMetric::kInverseInertia);
   maps_.set_compute_projected_forces(setup.config.formulation == Formulation::kNullspaceJointspace);
 }
 

@@ -29,6 +29,9 @@ struct TaskConfig {
 
 struct ControllerConfig {
   Formulation formulation = Formulation::kNullspaceOpspace;
+  /// Metric of Algorithm 1's projections: true = contact-consistent Phi = Nc inv(M) (default),
+  /// false = inv(M) as printed in the paper (docs/controller.md, "The paper's claim, measured").
+  bool contact_consistent_nullspace = true;
   double eigen_threshold = 1e-6;     ///< eq. (20): relative eigenvalue truncation
   double regularization = 1e-6;      ///< eps of H = A W A' + eps I
   double friction_mu = 0.6;          ///< friction pyramid coefficient (-)

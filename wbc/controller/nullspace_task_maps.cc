@@ -40,6 +40,11 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
   }
   const auto& force_A = contacts.GeneralizedForce_A();  // Jc' Ac' + S'
   const auto& force_B = contacts.GeneralizedForce_B();  // Jc' Bc
+  // The metric of the projections and task inertias: inv(M) as printed, or the contact-consistent
+  // Phi = Nc inv(M) (see the header). With Phi, Jbar' Jc' = 0: the contact terms of (16a, 16b)
+  // vanish and the contacts' own acceleration -Jcbar Jcd qd enters eta instead.
+  const bool consistent = metric_ == NullspaceMetric::kContactConsistent;
+  const MatrixN& G = consistent ? contacts.Phi() : M_inv;
   A_T_.setZero(J.rows(), na);
   B_.setZero(J.rows());
   L_Jpre_.setZero(J.rows(), n);
@@ -59,13 +64,13 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
       Ji_M_inv_.resize(m, n);
       for (int r = 0; r < m; ++r) {
         Jp_.row(r) = N_.row(columns[r]);
-        Ji_M_inv_.row(r) = M_inv.row(columns[r]);
+        Ji_M_inv_.row(r) = G.row(columns[r]);
       }
     } else {
       Jp_.noalias() = Ji * N_;
-      Ji_M_inv_.noalias() = Ji * M_inv;
+      Ji_M_inv_.noalias() = Ji * G;
     }
-    Jp_M_inv_.noalias() = Jp_ * M_inv;
+    Jp_M_inv_.noalias() = Jp_ * G;
     TruncatedInverse::Matrix lambda_inv(m, m);
     lambda_inv.noalias() = Jp_M_inv_ * Jp_.transpose();
     ranks_[i] = truncated_.Compute(lambda_inv, threshold);
@@ -73,14 +78,16 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     const auto& L = truncated_.L();
     const auto& L_pinv = truncated_.L_pinv();
     if (compute_L_Jpre_) L_Jpre_.middleRows(row, m).noalias() = L * Jp_;
-    // Jbar_i|pre' = L J_i|pre inv(M)  (m x n)
+    // Jbar_i|pre' = L J_i|pre G  (m x n)
     Jbar_T_.noalias() = L * Jp_M_inv_;
     AF_T_.noalias() = Jbar_T_ * force_A;  // (16a)
     BF_.noalias() = Jbar_T_ * force_B;    // (16b)
     L_Ji_Minv_.noalias() = L * Ji_M_inv_;
     BoundedVector<kMaxTaskDim> eta(m);
     eta.noalias() = Jbar_T_ * h;
-    eta.noalias() -= L * Jd_qd.segment(row, m);
+    BoundedVector<kMaxTaskDim> drift = Jd_qd.segment(row, m);
+    if (consistent) drift.noalias() += Ji * contacts.ContactAcceleration();
+    eta.noalias() -= L * drift;
     // (15) with the couplings (16e), (16f) of the higher tasks.
     MatrixTA sum_A(m, na);
     sum_A = AF_T_;

@@ -19,12 +19,34 @@
 // gravity and Coriolis forces that the higher tasks' channels carry. Where a task conflicts with
 // the ones above it (J_i|pre loses rank), eq. (20) removes the conflicting directions from its
 // map, which is what protects the higher-priority tasks in the QP.
+//
+// The metric (NullspaceMetric): the paper builds the projectors with inv(M). With the rolling
+// constraints eliminated, that lets a lower task count on motions that slip the wheels, and the
+// conflict it has with the tasks above goes undetected (test/controller/conflicting_tasks_test.cc
+// measures it). With Phi = Nc inv(M) in place of inv(M), the same algebra holds (Phi is
+// symmetric and N Phi = Phi N'), the maps stay exact in the full-rank case, Jbar' Jc' = 0 drops
+// the contact terms of (16a, 16b), and the contacts' acceleration -Jcbar Jcd qd joins eta.
+
+#include <cstdint>
 
 #include "wbc/controller/contact_elimination.h"
 #include "wbc/controller/fixed_size.h"
 #include "wbc/controller/truncated_inverse.h"
 
 namespace wbc {
+
+/// The inverse inertia that defines the projectors, task inertias and dynamically consistent
+/// inverses of Algorithm 1.
+enum class NullspaceMetric : std::uint8_t {
+  /// inv(M), as printed. The projectors then admit motions that break the rolling constraints,
+  /// so a lower task keeps directions that only such motions could give (see below).
+  kInverseInertia,
+  /// Phi = Nc inv(M) = inv(M) - Jcbar Jc inv(M), the inverse inertia of the robot held by its
+  /// wheel contacts (the support-consistent inertia of Sentis and Khatib 2005). The projectors
+  /// see only motions the contacts allow, so eq. (20) truncates exactly the directions a task
+  /// cannot get without disturbing the ones above it. The default.
+  kContactConsistent,
+};
 
 class NullspaceTaskMaps {
  public:
@@ -55,6 +77,9 @@ class NullspaceTaskMaps {
   /// The stacked maps: xdd = A_T tau + B, rows as in J.
   const MatrixSA& A_T() const { return A_T_; }
   const VectorS& B() const { return B_; }
+  void set_metric(NullspaceMetric metric) { metric_ = metric; }
+  NullspaceMetric metric() const { return metric_; }
+
   /// Whether Compute also forms L_i|pre J_i|pre (only the joint-space cost needs it; off by
   /// default because it is one of the larger products of a posture task).
   void set_compute_projected_forces(bool on) { compute_L_Jpre_ = on; }
@@ -84,6 +109,7 @@ class NullspaceTaskMaps {
   MatrixSN L_Jpre_;
   int ranks_[kMaxTasks] = {};
   bool compute_L_Jpre_ = false;
+  NullspaceMetric metric_ = NullspaceMetric::kContactConsistent;
 };
 
 }  // namespace wbc

@@ -8,4 +8,5 @@ list(APPEND WBC_CONTROLLER_SOURCES
   controller/controller_params.cc
   controller/tasks.cc
   controller/controller.cc
+  controller/motion_generator.cc
 )

@@ -2,6 +2,7 @@
 
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/errors.h"
+#include "wbc/spatial/spatial_inertia.h"
 
 namespace wbc {
 
@@ -142,6 +143,60 @@ class BaseOrientationTask final : public Task {
   Matrix6Xd J6_;
 };
 
+// Eq. (31): the legs' suspension, p_g = the x positions of the wheel centres relative to the
+// base, in base axes. p_rel = R_WB' (p_WC - p_WB) depends on the leg joints only; its rate and
+// its rate's derivative at vd = 0 follow from the world point Jacobians of the wheel centre C
+// and the base origin Bo, with w_B the base angular velocity in base axes (v's first three):
+//   pd_rel  = R' (J_C - J_Bo) v + p_rel x w_B
+//   Jd v    = R' (a_C - a_Bo) - w_B x R' (v_C - v_Bo) + pd_rel x w_B      (a_*: bias accelerations)
+class SuspensionTask final : public Task {
+ public:
+  SuspensionTask(const Model& model, const TaskRobotInfo& robot, const TaskConfig& config)
+      : Task(config, kNumWheels),
+        wheels_(robot.wheel_bodies),
+        J_C_(3, model.nv()),
+        J_Bo_(3, model.nv()),
+        J_rel_(3, model.nv()) {}
+
+  void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
+               Eigen::Ref<Eigen::VectorXd> Jd_qd,
+               Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
+    const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+    const Eigen::Matrix3d& R = ctx.ws.X_WB[0].rotation();
+    const Eigen::Vector3d& p_WB = ctx.ws.X_WB[0].translation();
+    const Eigen::Vector3d w_B = ctx.state.v.head<3>();
+    PointJacobian(ctx.model, ctx.ws, 0, zero, J_Bo_);
+    const Eigen::Vector3d v_Bo = J_Bo_ * ctx.state.v;
+    const Eigen::Vector3d a_Bo = PointJdotV(ctx.model, ctx.ws, 0, zero);
+    Eigen::Vector4d ed;
+    for (int k = 0; k < kNumWheels; ++k) {
+      const int body = wheels_[static_cast<std::size_t>(k)];
+      PointJacobian(ctx.model, ctx.ws, body, zero, J_C_);
+      const Eigen::Vector3d p_rel =
+          R.transpose() * (ctx.ws.X_WB[static_cast<std::size_t>(body)].translation() - p_WB);
+      J_rel_ = R.transpose() * (J_C_ - J_Bo_);
+      J_rel_.leftCols<3>() += Skew(p_rel);
+      const Eigen::Vector3d v_C = J_C_ * ctx.state.v;
+      const Eigen::Vector3d pd_rel = J_rel_ * ctx.state.v;
+      const Eigen::Vector3d a_C = PointJdotV(ctx.model, ctx.ws, body, zero);
+      const Eigen::Vector3d jd = R.transpose() * (a_C - a_Bo) -
+                                 w_B.cross(R.transpose() * (v_C - v_Bo)) + pd_rel.cross(w_B);
+      J.row(k) = J_rel_.row(0);
+      Jd_qd(k) = jd.x();
+      error_(k) = ctx.reference.suspension_x_B(k) - p_rel.x();
+      ed(k) = -pd_rel.x();
+    }
+    const Eigen::Vector4d ff = Eigen::Vector4d::Zero();
+    Impedance(ff, error_, ed, xdd_ref);
+  }
+
+ private:
+  std::array<int, kNumWheels> wheels_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_C_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_Bo_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J_rel_;
+};
+
 // Joint posture, the lowest priority: keeps the redundancy of the arm and legs well defined.
 // Continuous joints (the wheels) are left out: their angle is no posture, the wheel task owns
 // them, and four fewer rows make eq. (20)'s eigen-decomposition of this task about 40 % cheaper.
@@ -221,9 +276,10 @@ std::unique_ptr<Task> MakeTask(const Model& model, const TaskRobotInfo& robot,
     return std::make_unique<BaseOrientationTask>(model, config);
   }
   if (config.type == "posture") return std::make_unique<PostureTask>(model, config);
+  if (config.type == "suspension") return std::make_unique<SuspensionTask>(model, robot, config);
   throw ConfigError("task '" + config.name + "': type '" + config.type +
                     "' is not implemented by this build (supported: com, wheels, end_effector, "
-                    "base_orientation, posture)");
+                    "base_orientation, suspension, posture)");
 }
 
 }  // namespace wbc

@@ -10,6 +10,8 @@
 //   end_effector     6  [angular; linear] of the end-effector frame,    eq. (29), as a
 //                       world axes                                      Cartesian impedance
 //   base_orientation 3  angular acceleration of the base, world axes    eq. (30)
+//   suspension       4  x of each wheel centre relative to the base,    eq. (31)
+//                       base axes
 //   posture          joint accelerations of the joints with position    lowest priority
 //                    limits (wheels excluded; gains given per joint)
 //

@@ -81,7 +81,7 @@ QpStatus ActiveSetSolver::SolveImpl(const QpProblem& problem, const ActiveSet* g
   iterations_ = 0;
   if (error == QpInputError::kNone) {
     LoadConstraints(problem);
-    status = Run(guess);
+    status = Run(guess, start);
     if (status != QpStatus::kNumericalError && !x_.allFinite()) status = QpStatus::kNumericalError;
     WriteResult(problem, result);
   } else if (result_sized) {
@@ -375,9 +375,9 @@ int ActiveSetSolver::MostViolated() noexcept {
   return best;
 }
 
-QpStatus ActiveSetSolver::Run(const ActiveSet* guess) noexcept {
+QpStatus ActiveSetSolver::Run(const ActiveSet* guess, double start) noexcept {
+  // The budget counts from the start of the solve: factorization and warm start included.
   const int meq = dims_.num_eq;
-  const double start = Now();
   const bool timed = std::isfinite(settings_.max_time_s);
   const auto out_of_time = [&]() { return timed && Now() - start > settings_.max_time_s; };
 
@@ -402,6 +402,8 @@ QpStatus ActiveSetSolver::Run(const ActiveSet* guess) noexcept {
   SolveOnWorkingSet();
   while (DropNegativeMultiplier()) {
     ++iterations_;
+    if (iterations_ >= settings_.max_iterations) return QpStatus::kIterationLimit;
+    if (out_of_time()) return QpStatus::kTimeLimit;
     SolveOnWorkingSet();
   }
   if (!EqualitiesConsistent()) return QpStatus::kInfeasible;

@@ -60,7 +60,7 @@ class ActiveSetSolver final : public QpSolver {
 
  private:
   QpStatus SolveImpl(const QpProblem& problem, const ActiveSet* guess, QpResult* result) noexcept;
-  QpStatus Run(const ActiveSet* guess) noexcept;
+  QpStatus Run(const ActiveSet* guess, double start) noexcept;
   bool Factorize(const QpProblem& problem) noexcept;
   void LoadConstraints(const QpProblem& problem) noexcept;
   bool AddWarmConstraints(const ActiveSet& guess) noexcept;

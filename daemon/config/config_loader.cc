@@ -83,6 +83,14 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   if (c.normal_force_min_n > c.normal_force_max_n) {
     r.Fail("normal_force_min_n", "is above normal_force_max_n");
   }
+  if (r.Has("wheel_impedance")) {
+    YamlReader w = r.RequiredMap("wheel_impedance");
+    c.wheel_impedance.enabled = w.OptionalBool("enabled", true);
+    c.wheel_impedance.stiffness_nm_per_rad =
+        w.OptionalDouble("stiffness_nm_per_rad", 0.0, 0.0, 1e4);
+    c.wheel_impedance.damping_nms_per_rad = w.OptionalDouble("damping_nms_per_rad", 0.0, 0.0, 1e3);
+    w.Finish();
+  }
   c.qp_max_iterations = r.OptionalInt("qp_max_iterations", 200, 1, 100000);
   c.qp_time_budget_s = r.OptionalDouble("qp_time_budget_s", 4e-4, 1e-6, 1.0);
   std::map<int, std::string> by_priority;

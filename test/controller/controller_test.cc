@@ -18,6 +18,8 @@
 #include "wbc/dynamics/kinematics.h"
 #include "wbc/dynamics/rnea.h"
 #include "wbc/dynamics/wheel_contact.h"
+#include "wbc/qp/ipopt_solver.h"
+#include "wbc/qp/qp_file.h"
 
 namespace {
 
@@ -151,6 +153,64 @@ INSTANTIATE_TEST_SUITE_P(AllFormulations, FormulationTest,
                                            wbc::Formulation::kNullspaceJointspace,
                                            wbc::Formulation::kWeighted),
                          [](const auto& info) { return std::string(wbc::ToString(info.param)); });
+
+TEST(Controller, WheelImpedanceTorqueIsCompensatedByTheQp) {
+  // Eq. (27)-(28): the wheel impedance torque is added to the QP's torque, and the QP knows it:
+  // the sum still gives exactly the requested task accelerations.
+  const Robot robot;
+  const wbc::Model& model = robot.model;
+  wbc::ControllerSetup setup = robot.Setup(wbc::Formulation::kNullspaceOpspace, true);
+  setup.config.wheel_impedance.enabled = true;
+  setup.config.wheel_impedance.stiffness_nm_per_rad = 20.0;
+  setup.config.wheel_impedance.damping_nms_per_rad = 2.0;
+  wbc::Controller controller(model, setup);
+  wbc::ControllerState state = controller.MakeState();
+  state.q = robot.NominalQ();
+  wbc::ControllerReference ref = controller.MakeReference();
+  ref.q_wheel = Eigen::Vector4d(0.2, -0.1, 0.3, 0.05);  // the wheels lag their references
+  ref.qdd_wheel = Eigen::Vector4d(1.0, 1.0, 1.0, 1.0);
+  ref.a_WG = Eigen::Vector3d(0.1, 0.0, 0.0);
+  wbc::ControllerOutput out = controller.MakeOutput();
+  ASSERT_EQ(controller.Update(state, ref, &out), wbc::ControllerStatus::kOk);
+  EXPECT_GT(out.tau_feedback.norm(), 1.0);
+  EXPECT_NEAR(out.tau_feedback(12), 20.0 * 0.2, 1e-12);  // lf_wheel: K (q^d - q), at rest
+  EXPECT_LT((out.tau - (out.tau_qp + out.tau_feedback)).norm(), 1e-12);
+  const TrueDynamics truth = SolveConstrained(model, state.q, state.v, out.tau);
+  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
+  for (int k = 0; k < 4; ++k) {
+    const int v = model.body(model.FindJoint(wheels[k])).v_index;
+    EXPECT_NEAR(truth.qdd(v), 1.0, 1e-6) << wheels[k];
+  }
+  EXPECT_LT((out.contact_force - truth.Fc).norm(), 1e-8 * truth.Fc.norm());
+}
+
+TEST(Controller, AnyTickCanDumpItsQpAsAnInstanceFile) {
+  const Robot robot;
+  wbc::Controller controller(robot.model, robot.Setup(wbc::Formulation::kNullspaceOpspace, false));
+  wbc::ControllerState state = controller.MakeState();
+  state.q = robot.NominalQ();
+  wbc::ControllerReference ref = controller.MakeReference();
+  ref.posture = robot.loaded.config.robot.nominal_posture;
+  ref.p_WG = Eigen::Vector3d(0.05, 0.0, 0.47);
+  wbc::ControllerOutput out = controller.MakeOutput();
+  ASSERT_EQ(controller.Update(state, ref, &out), wbc::ControllerStatus::kOk);
+  const std::string path = ::testing::TempDir() + "/tick.qp";
+  controller.WriteLastQp(path);
+  const wbc::qp::QpProblem problem = wbc::qp::ReadQpFile(path);
+  wbc::qp::ActiveSetSolver solver(problem.dims());
+  wbc::qp::QpResult result(problem.dims());
+  ASSERT_EQ(solver.Solve(problem, &result), wbc::qp::QpStatus::kOptimal);
+  const Eigen::VectorXd tau = result.x.cwiseProduct(controller.last_scale());
+  EXPECT_LT((tau - out.tau_qp).norm(), 1e-9 * (1.0 + out.tau_qp.norm()));
+  // The reference solver on the problem in torques agrees with the tick's torque.
+  const wbc::qp::QpProblem in_torques = controller.LastProblemInTorques();
+  wbc::qp::IpoptSolver ipopt(in_torques.dims());
+  wbc::qp::QpResult reference(in_torques.dims());
+  ASSERT_EQ(ipopt.Solve(in_torques, &reference), wbc::qp::QpStatus::kOptimal);
+  EXPECT_LT((reference.x - out.tau_qp).norm(), 1e-4 * (1.0 + out.tau_qp.norm()))
+      << reference.x.transpose() << "\n"
+      << out.tau_qp.transpose();
+}
 
 TEST(Controller, BadInputGivesTheSafeTorque) {
   const Robot robot;

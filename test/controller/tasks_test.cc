@@ -11,6 +11,7 @@
 #include "wbc/dynamics/configuration.h"
 #include "wbc/dynamics/crba.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/wheel_contact.h"
 #include "wbc/errors.h"
 
 namespace {
@@ -117,6 +118,49 @@ TEST(Tasks, JdotVAndJacobianAgainstFiniteDifferences) {
         EXPECT_LT((rate_fd - Jv).norm(), 1e-6 * (1.0 + Jv.norm())) << c.type << " trial " << trial;
       }
     }
+  }
+}
+
+TEST(WheelContact, TiltedGroundNormalAgainstFiniteDifferences) {
+  // On a slope (n tilted by 0.2 rad about x), Jcd v is still d/dt (Jc(q(t)) v) with the contact
+  // point re-found at each sample, and the contact point is the wheel's point furthest along -n.
+  TaskFixture f;
+  const wbc::Model& model = f.model();
+  const Eigen::Vector3d n =
+      Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::VectorXd q = model.NeutralConfiguration();
+  for (int j = 0; j < model.num_joints(); ++j) q(7 + j) = 0.3 * u(rng);
+  q(7 + 2) = -1.2;
+  Eigen::VectorXd v(model.nv());
+  for (int i = 0; i < model.nv(); ++i) v(i) = u(rng);
+  constexpr double h = 1e-6;
+  Eigen::VectorXd q_plus(model.nq()), q_minus(model.nq());
+  wbc::Integrate(model, q, v, h, q_plus);
+  wbc::Integrate(model, q, v, -h, q_minus);
+  const int body = model.FindJoint("lf_wheel");
+  wbc::Workspace ws(model);
+  const auto Jc_at = [&](const Eigen::VectorXd& qq) {
+    wbc::ForwardKinematics(model, qq, v, &ws);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, model.nv());
+    wbc::WheelContactJacobian(model, ws, body, 0.1, J, n);
+    return Eigen::MatrixXd(J);
+  };
+  const Eigen::Vector3d fd = (Jc_at(q_plus) * v - Jc_at(q_minus) * v) / (2.0 * h);
+  wbc::ForwardKinematics(model, q, v, &ws);
+  const Eigen::Vector3d jdv = wbc::WheelContactJdotV(model, ws, body, 0.1, n);
+  EXPECT_LT((fd - jdv).norm(), 1e-6 * (1.0 + jdv.norm())) << fd.transpose() << "\n"
+                                                          << jdv.transpose();
+  const Eigen::Vector3d C = ws.X_WB[static_cast<std::size_t>(body)].translation();
+  const Eigen::Vector3d P = wbc::WheelContactPoint(model, ws, body, 0.1, n);
+  const Eigen::Vector3d axis =
+      ws.X_WB[static_cast<std::size_t>(body)].rotation() * Eigen::Vector3d::UnitY();
+  EXPECT_NEAR((P - C).norm(), 0.1, 1e-12);
+  EXPECT_NEAR((P - C).dot(axis), 0.0, 1e-12);  // on the rim, in the wheel plane
+  for (int k = 0; k < 36; ++k) {               // no rim point lies further along -n
+    const Eigen::Vector3d rim = Eigen::AngleAxisd(k * M_PI / 18.0, axis) * (P - C);
+    EXPECT_LE(-(rim).dot(n), -(P - C).dot(n) + 1e-12);
   }
 }
 

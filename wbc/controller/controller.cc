@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "wbc/dynamics/crba.h"
 #include "wbc/dynamics/kinematics.h"
 #include "wbc/dynamics/rnea.h"
 #include "wbc/dynamics/wheel_contact.h"
 #include "wbc/errors.h"
+#include "wbc/qp/qp_file.h"
 
 namespace wbc {
 namespace {
@@ -110,6 +114,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   last_good_tau_ = Eigen::VectorXd::Zero(na_);
   damping_tau_ = Eigen::VectorXd::Zero(na_);
   scale_ = Eigen::VectorXd::Ones(na_);
+  tau_feedback_ = Eigen::VectorXd::Zero(na_);
   maps_.set_metric(setup.config.contact_consistent_nullspace ? NullspaceMetric::kContactConsistent
                                                              : NullspaceMetric::kInverseInertia);
   maps_.set_compute_projected_forces(setup.config.formulation == Formulation::kNullspaceJointspace);
@@ -180,6 +185,21 @@ bool Controller::ValidInput(const ControllerState& state,
   return true;
 }
 
+void Controller::ComputeFeedback(const ControllerState& state,
+                                 const ControllerReference& reference) noexcept {
+  tau_feedback_.setZero();
+  const WheelImpedanceConfig& w = setup_.config.wheel_impedance;
+  if (!w.enabled) return;
+  for (int k = 0; k < kNumWheels; ++k) {
+    const Body& wheel = model_.body(wheel_bodies_[static_cast<std::size_t>(k)]);
+    const int j = wheel.v_index - 6;
+    const double t = w.stiffness_nm_per_rad * (reference.q_wheel(k) - state.q(wheel.q_index)) +
+                     w.damping_nms_per_rad * (reference.qd_wheel(k) - state.v(wheel.v_index));
+    // At most half the wheel's torque: the QP keeps the rest to balance the tasks.
+    tau_feedback_(j) = std::clamp(t, -0.5 * tau_max_(j), 0.5 * tau_max_(j));
+  }
+}
+
 bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
   ForwardKinematics(model_, state.q, state.v, &ws_);
   CrbaAtPlacements(model_, &ws_);
@@ -187,6 +207,8 @@ bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
   M_inv_.setIdentity(nv_, nv_);
   ws_.M_llt.solveInPlace(M_inv_);
   h_ = NonlinearEffectsAtKinematics(model_, &ws_);
+  // Known torques enter eq. (2) like -h (eq. 28; ContactElimination's header).
+  h_.tail(na_) -= tau_feedback_;
   ComputeCentroidal(model_, ws_, BodySubset::kQuadruped, &quadruped_);
   return M_inv_.allFinite() && h_.allFinite();
 }
@@ -214,9 +236,9 @@ void Controller::ComputeContacts(const ControllerState& state) noexcept {
     R.col(1) = n.cross(t);
     R.col(2) = n;
     if (!in_contact_[static_cast<std::size_t>(k)]) continue;
-    WheelContactJacobian(model_, ws_, body, setup_.wheel_radius_m, Jc_wheel_);
+    WheelContactJacobian(model_, ws_, body, setup_.wheel_radius_m, Jc_wheel_, n);
     Jc_.middleRows(row, 3) = Jc_wheel_;
-    Jcd_qd_.segment(row, 3) = WheelContactJdotV(model_, ws_, body, setup_.wheel_radius_m);
+    Jcd_qd_.segment(row, 3) = WheelContactJdotV(model_, ws_, body, setup_.wheel_radius_m, n);
     row += 3;
   }
 }
@@ -272,6 +294,31 @@ void Controller::ScaleProblem() noexcept {
   problem_.ub = problem_.ub.cwiseQuotient(scale_);
 }
 
+qp::QpProblem Controller::LastProblemInTorques() const {
+  // Undo ScaleProblem: tau_s = tau / scale.
+  qp::QpProblem p = problem_;
+  const Eigen::VectorXd inv = scale_.cwiseInverse();
+  p.H = inv.asDiagonal() * problem_.H * inv.asDiagonal();
+  p.g = problem_.g.cwiseProduct(inv);
+  p.A = problem_.A * inv.asDiagonal();
+  p.lb = problem_.lb.cwiseProduct(scale_);
+  p.ub = problem_.ub.cwiseProduct(scale_);
+  return p;
+}
+
+void Controller::WriteLastQp(const std::string& path) const {
+  std::ostringstream text;
+  text << "# wbc::Controller tick: the QP as the solver saw it. Its variables are Jacobi-scaled\n"
+       << "# torques: tau_qp[i] = scale[i] * x[i] [N m] (docs/controller.md, step 9).\n"
+       << "# scale:" << std::setprecision(17);
+  for (Eigen::Index i = 0; i < scale_.size(); ++i) text << " " << scale_(i);
+  text << "\n" << qp::FormatQpText(problem_);
+  std::ofstream out(path);
+  out << text.str();
+  out.close();
+  if (!out) throw ConfigError(path + ": cannot write the QP instance file");
+}
+
 void Controller::Fallback(const ControllerState& state, ControllerStatus status,
                           ControllerOutput* out) noexcept {
   DampingTorque(state, damping_tau_);
@@ -302,6 +349,7 @@ ControllerStatus Controller::Update(const ControllerState& state,
     Fallback(state, ControllerStatus::kInvalidInput, out);
     return out->status;
   }
+  ComputeFeedback(state, reference);
   if (!ComputeDynamics(state)) {
     Fallback(state, ControllerStatus::kDynamicsError, out);
     return out->status;
@@ -343,23 +391,24 @@ ControllerStatus Controller::Update(const ControllerState& state,
   warm_.bounds = result_.active.bounds;
   have_warm_ = true;
   out->tau_qp = result_.x.cwiseProduct(scale_);
-  out->tau_feedback.setZero();
+  out->tau_feedback = tau_feedback_;
   out->tau = (out->tau_qp + out->tau_feedback).cwiseMax(-tau_max_).cwiseMin(tau_max_);
   last_good_tau_ = out->tau;
   consecutive_failures_ = 0;
   out->consecutive_failures = 0;
-  // Predicted contact forces (9) and the true task acceleration errors of this torque.
+  // Predicted contact forces (9) and the true task acceleration errors of this torque. The maps
+  // were built with h - tau_feedback, so they take the QP's part of the torque.
   out->contact_force.setZero();
   int active = 0;
   for (int k = 0; k < kNumWheels; ++k) {
     if (!in_contact_[static_cast<std::size_t>(k)]) continue;
     out->contact_force.segment<3>(3 * k).noalias() =
-        contacts_.Ac_T().middleRows(3 * active, 3) * out->tau;
+        contacts_.Ac_T().middleRows(3 * active, 3) * out->tau_qp;
     out->contact_force.segment<3>(3 * k) += contacts_.Bc().segment(3 * active, 3);
     ++active;
   }
   NullspaceTaskMaps::VectorN qdd(nv_);
-  qdd.noalias() = contacts_.Aq_T() * out->tau;
+  qdd.noalias() = contacts_.Aq_T() * out->tau_qp;
   qdd += contacts_.Bq();
   out->task_error = xdd_ref_ - Jd_qd_;
   out->task_error.noalias() -= J_ * qdd;

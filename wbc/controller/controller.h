@@ -71,8 +71,16 @@ class Controller {
   /// Row offset of task i in the stacked task vectors (K + 1 entries).
   int task_row(int i) const { return task_rows_[static_cast<std::size_t>(i)]; }
   /// The QP of the last Update as the solver saw it, in the Jacobi-scaled torques
-  /// tau = diag(scale) tau_s (for dumping it as an instance file).
+  /// tau_qp = diag(scale) tau_s.
   const qp::QpProblem& last_problem() const { return problem_; }
+  const Eigen::VectorXd& last_scale() const { return scale_; }
+  /// The same QP in the torques tau_qp [N m] themselves (allocates: not for the tick). Its
+  /// conditioning is the unscaled one: Ipopt takes it, the active-set solver's pivot test may not.
+  qp::QpProblem LastProblemInTorques() const;
+  /// Writes last_problem() as a QP instance file (docs/qp.md) with the scale in a comment, for
+  /// `wbcd-qp solve`. Not for the tick: it allocates and does I/O. Throws ConfigError if the file
+  /// cannot be written.
+  void WriteLastQp(const std::string& path) const;
   const qp::QpDimensions& qp_dims() const { return qp_dims_; }
   /// Workspace of the last Update (kinematics, M, C + G), read-only.
   const Workspace& workspace() const { return ws_; }
@@ -81,6 +89,7 @@ class Controller {
  private:
   bool ValidInput(const ControllerState& state,
                   const ControllerReference& reference) const noexcept;
+  void ComputeFeedback(const ControllerState& state, const ControllerReference& reference) noexcept;
   bool ComputeDynamics(const ControllerState& state) noexcept;
   void ComputeContacts(const ControllerState& state) noexcept;
   void ComputeTasks(const ControllerState& state, const ControllerReference& reference) noexcept;
@@ -130,7 +139,8 @@ class Controller {
   bool have_warm_ = false;
   Eigen::VectorXd last_good_tau_;
   Eigen::VectorXd damping_tau_;
-  Eigen::VectorXd scale_;  // Jacobi scaling of the QP variables (na)
+  Eigen::VectorXd scale_;         // Jacobi scaling of the QP variables (na)
+  Eigen::VectorXd tau_feedback_;  // eq. (27) wheel impedance torque (na), zero if disabled
   int consecutive_failures_ = 0;
 };
 

@@ -27,6 +27,15 @@ struct TaskConfig {
   Eigen::VectorXd kd;      ///< damping [1/s]
 };
 
+/// A joint-space impedance torque on the wheel joints, eq. (27): tau_w = K (q^d - q) + D (qd^d -
+/// qd). It enters the contact forces and the task maps as a known torque (eq. 28), so the QP
+/// compensates its effect on every task; the output torque is the QP's plus this one.
+struct WheelImpedanceConfig {
+  bool enabled = false;
+  double stiffness_nm_per_rad = 0.0;  ///< K [N m/rad]
+  double damping_nms_per_rad = 0.0;   ///< D [N m s/rad]
+};
+
 struct ControllerConfig {
   Formulation formulation = Formulation::kNullspaceOpspace;
   /// Metric of Algorithm 1's projections: true = contact-consistent Phi = Nc inv(M) (default),
@@ -38,8 +47,9 @@ struct ControllerConfig {
   double normal_force_min_n = 10.0;  ///< per wheel [N]
   double normal_force_max_n = 1500.0;
   int qp_max_iterations = 200;
-  double qp_time_budget_s = 4e-4;  ///< wall-time budget of one QP solve [s]
-  std::vector<TaskConfig> tasks;   ///< in priority order after loading
+  double qp_time_budget_s = 4e-4;        ///< wall-time budget of one QP solve [s]
+  std::vector<TaskConfig> tasks;         ///< in priority order after loading
+  WheelImpedanceConfig wheel_impedance;  ///< eq. (27) as a joint torque; off by default
 };
 
 }  // namespace wbc

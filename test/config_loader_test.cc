@@ -77,19 +77,11 @@ TEST_P(BrokenYaml, GivesItsOwnErrorWithFileAndLine) {
 }
 
 std::vector<wbcd::test::BadCase> YamlCases() {
-  std::vector<wbcd::test::BadCase> out;
-  for (const auto& c : wbcd::test::ReadBadCorpus(kBadDir + "manifest.txt")) {
-    if (c.file.size() > 5 && c.file.substr(c.file.size() - 5) == ".yaml") out.push_back(c);
-  }
-  return out;
+  return wbcd::test::BadCasesWithExtension(kBadDir + "manifest.txt", ".yaml");
 }
 
 std::string CaseName(const ::testing::TestParamInfo<wbcd::test::BadCase>& info) {
-  std::string name = info.param.file;
-  for (char& ch : name) {
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  }
-  return name;
+  return wbcd::test::BadCaseName(info.param);
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, BrokenYaml, ::testing::ValuesIn(YamlCases()), CaseName);

@@ -10,24 +10,14 @@
 #include <string>
 
 #include "test/support/bad_corpus.h"
+#include "test/support/run_tool.h"
 
 namespace {
 
-struct ToolRun {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
+using wbcd::test::ToolRun;
 
 ToolRun RunTool(const std::string& args) {
-  const std::string command = std::string(WBCD_MODEL_TOOL) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string output;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+  return wbcd::test::RunCommand(std::string(WBCD_MODEL_TOOL) + " " + args);
 }
 
 const std::string kUrdf = std::string(WBCD_SOURCE_DIR) + "/config/towrisir.urdf";

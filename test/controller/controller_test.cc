@@ -97,6 +97,25 @@ TrueDynamics SolveConstrained(const wbc::Model& model, const Eigen::VectorXd& q,
   return {x.head(n), x.tail(12)};
 }
 
+}  // namespace
+
+namespace wbcd::test {
+// Jcd qd of the four wheels, stacked LF RF LH RH, from the dynamics library.
+Eigen::VectorXd ContactJdotV(const wbc::Model& model, const Eigen::VectorXd& q,
+                             const Eigen::VectorXd& v) {
+  wbc::Workspace ws(model);
+  wbc::ForwardKinematics(model, q, v, &ws);
+  Eigen::VectorXd out(12);
+  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
+  for (int k = 0; k < 4; ++k) {
+    out.segment<3>(3 * k) = wbc::WheelContactJdotV(model, ws, model.FindJoint(wheels[k]), 0.1);
+  }
+  return out;
+}
+}  // namespace wbcd::test
+
+namespace {
+
 class FormulationTest : public ::testing::TestWithParam<wbc::Formulation> {};
 
 TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
@@ -141,8 +160,15 @@ TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
       J * truth.qdd + wbc::FrameJdotV(model, ws, ee.body, ee.X_BF, wbc::JacobianFrame::kMixed);
   EXPECT_LT((a_E.head<3>() - ref.dw_WE).norm(), 1e-6) << a_E.transpose();
   EXPECT_LT((a_E.tail<3>() - ref.a_WE).norm(), 1e-6) << a_E.transpose();
-  // The rolling constraint holds (the contact accelerations of (6) are zero by construction of
-  // the KKT system); the predicted contact forces are the true ones, eq. (9).
+  // The controller's own prediction of qdd (11) is the true one, so its contact accelerations
+  // Jc qdd + Jcd qd are zero like the KKT solution's; the predicted contact forces are the true
+  // ones, eq. (9).
+  const Eigen::VectorXd qdd_predicted =
+      controller.contacts().Aq_T() * out.tau_qp + Eigen::VectorXd(controller.contacts().Bq());
+  EXPECT_LT((qdd_predicted - truth.qdd).norm(), 1e-8 * (1.0 + truth.qdd.norm()));
+  const Eigen::VectorXd contact_acceleration =
+      controller.contacts().Jc() * truth.qdd + wbcd::test::ContactJdotV(model, state.q, state.v);
+  EXPECT_LT(contact_acceleration.norm(), 1e-9);
   EXPECT_LT((out.contact_force - truth.Fc).norm(), 1e-8 * truth.Fc.norm())
       << out.contact_force.transpose() << "\n"
       << truth.Fc.transpose();
@@ -210,6 +236,40 @@ TEST(Controller, AnyTickCanDumpItsQpAsAnInstanceFile) {
   EXPECT_LT((reference.x - out.tau_qp).norm(), 1e-4 * (1.0 + out.tau_qp.norm()))
       << reference.x.transpose() << "\n"
       << out.tau_qp.transpose();
+}
+
+TEST(Controller, InfeasibleQpReportsAndFallsBackTowardsDamping) {
+  // Every wheel must push at least 5 kN: 20 kN on a 90 kg robot, an upward acceleration of about
+  // 210 m/s^2 that the joint torque limits (250 N m at the knees) cannot give. The QP is infeasible; the torque is the
+  // last good one moving towards the damping torque, never the solver's iterate.
+  const Robot robot;
+  wbc::ControllerSetup setup = robot.Setup(wbc::Formulation::kNullspaceOpspace, false);
+  wbc::Controller good(robot.model, setup);
+  setup.config.normal_force_min_n = 5000.0;
+  setup.config.normal_force_max_n = 6000.0;
+  wbc::Controller controller(robot.model, setup);
+  wbc::ControllerState state = controller.MakeState();
+  state.q = robot.NominalQ();
+  state.v.tail(robot.model.num_joints()).setConstant(0.5);
+  wbc::ControllerReference ref = controller.MakeReference();
+  ref.posture = robot.loaded.config.robot.nominal_posture;
+  wbc::ControllerOutput out = controller.MakeOutput();
+  Eigen::VectorXd damping(robot.model.num_joints());
+  controller.DampingTorque(state, damping);
+  double previous_distance = std::numeric_limits<double>::infinity();
+  for (int tick = 1; tick <= 200; ++tick) {
+    ASSERT_EQ(controller.Update(state, ref, &out), wbc::ControllerStatus::kQpFailed) << tick;
+    EXPECT_EQ(out.qp_status, wbc::qp::QpStatus::kInfeasible);
+    EXPECT_EQ(out.consecutive_failures, tick);
+    ASSERT_TRUE(out.tau.allFinite());
+    const double distance = (out.tau - damping).norm();
+    EXPECT_LE(distance, previous_distance + 1e-12);
+    previous_distance = distance;
+  }
+  // 0.95^200 = 3.5e-5 of the way left.
+  EXPECT_LT(previous_distance, 1e-3 * (1.0 + damping.norm()));
+  // The same state is fine with the configured band.
+  EXPECT_EQ(good.Update(state, ref, &out), wbc::ControllerStatus::kOk);
 }
 
 TEST(Controller, BadInputGivesTheSafeTorque) {

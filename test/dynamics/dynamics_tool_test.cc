@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "test/support/run_tool.h"
 #include "tools/model/dynamics_command.h"
 #include "wbc/dynamics/tick_dynamics.h"
 #include "wbc/model.h"
@@ -24,15 +25,8 @@ struct ToolRun {
 };
 
 ToolRun RunTool(const std::string& args) {
-  const std::string command = std::string(WBCD_MODEL_TOOL) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  const wbcd::test::ToolRun run = wbcd::test::RunCommand(std::string(WBCD_MODEL_TOOL) + " " + args);
+  return {run.exit_code, run.output};
 }
 
 // JSON doubles round-trip exactly (17 significant digits): the tool must print the library's

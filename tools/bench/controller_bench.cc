@@ -1,7 +1,8 @@
 // BM_ControllerTick: one wbc::Controller::Update on TowrISIR (28 DOF, the stack of
-// config/wbcd.yaml: CoM, wheels, end effector and posture, all constraints, 4 wheels in
-// contact), per formulation, at states that change slowly from tick to tick as in the loop.
-// Counters: p50_us and p99_us of the tick over all iterations, and the mean time per stage.
+// config/wbcd.yaml: CoM, wheels, end effector and posture, the wheel impedance torque, all
+// constraints, 4 wheels in contact), per formulation, at states that change slowly from tick to
+// tick as in the loop. Counters: p50_us and p99_us of the tick over all iterations, and the mean
+// time per stage.
 
 #include <benchmark/benchmark.h>
 
@@ -28,6 +29,10 @@ void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
   setup.wheel_radius_m = robot.config.robot.wheel_radius_m;
   setup.end_effector_frame = robot.config.robot.end_effector_frame;
   setup.clock = &SteadyNow;
+  // All impedances: the task-space ones of the stack and the wheels' joint torque (27).
+  setup.config.wheel_impedance.enabled = true;
+  setup.config.wheel_impedance.stiffness_nm_per_rad = 0.0;
+  setup.config.wheel_impedance.damping_nms_per_rad = 2.0;
   wbc::Controller controller(robot.model, setup);
   wbc::ControllerState state = controller.MakeState();
   state.q(2) = 0.5785;

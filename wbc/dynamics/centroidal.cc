@@ -10,6 +10,26 @@ bool InSubset(const Workspace& ws, BodySubset subset, std::size_t k) {
   return subset == BodySubset::kWholeRobot || ws.in_quadruped[k] != 0;
 }
 
+// One body's centre of mass c (body coordinates) in world: position, velocity and acceleration
+// at vd = 0, c_dot = R (v + w x c), c_ddot = R (a + wd x c + w x (v + w x c)).
+struct BodyCom {
+  double mass;
+  Eigen::Vector3d p_W;
+  Eigen::Vector3d v_W;
+  Eigen::Vector3d a_W;
+};
+
+BodyCom BodyCenterOfMass(const Workspace& ws, std::size_t k) {
+  const double m = ws.inertia[k].mass;
+  const Eigen::Vector3d c = ws.inertia[k].h / m;
+  const Eigen::Matrix3d& R = ws.X_WB[k].rotation();
+  const Eigen::Vector3d w = ws.V[k].head<3>();
+  const Eigen::Vector3d v_c = ws.V[k].tail<3>() + w.cross(c);
+  const Eigen::Vector3d a_c =
+      ws.A_bias[k].tail<3>() + ws.A_bias[k].head<3>().cross(c) + w.cross(v_c);
+  return {m, ws.X_WB[k] * c, R * v_c, R * a_c};
+}
+
 // |r|^2 I - r r' = S(r) S(r)' (parallel-axis term per unit mass).
 Eigen::Matrix3d ParallelAxis(const Eigen::Vector3d& r) {
   Eigen::Matrix3d P = -r * r.transpose();
@@ -44,8 +64,7 @@ Eigen::Vector3d ComputeCenterOfMass(const Model& model, const Eigen::Ref<const E
 
 void ComputeCentroidal(const Model& model, const Workspace& ws, BodySubset subset,
                        Centroidal* out) noexcept {
-  // Pass 1: mass, CoM position, velocity and bias acceleration in world, from each body's CoM
-  // c_i: c_dot = R (v + w x c), c_ddot = R (a + wd x c + w x (v + w x c)) (body coordinates).
+  // Pass 1: mass, CoM position, velocity and bias acceleration in world, from each body's CoM.
   double m = 0.0;
   Eigen::Vector3d mc = Eigen::Vector3d::Zero();
   Eigen::Vector3d mcd = Eigen::Vector3d::Zero();
@@ -53,17 +72,11 @@ void ComputeCentroidal(const Model& model, const Workspace& ws, BodySubset subse
   for (int i = 0; i < ws.num_bodies; ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (!InSubset(ws, subset, k) || ws.inertia[k].mass <= 0.0) continue;
-    const double mi = ws.inertia[k].mass;
-    const Eigen::Vector3d c = ws.inertia[k].h / mi;
-    const Eigen::Matrix3d& R = ws.X_WB[k].rotation();
-    const Eigen::Vector3d w = ws.V[k].head<3>();
-    const Eigen::Vector3d v_c = ws.V[k].tail<3>() + w.cross(c);
-    const Eigen::Vector3d a_c =
-        ws.A_bias[k].tail<3>() + ws.A_bias[k].head<3>().cross(c) + w.cross(v_c);
-    m += mi;
-    mc += mi * (ws.X_WB[k] * c);
-    mcd += mi * (R * v_c);
-    mcdd += mi * (R * a_c);
+    const BodyCom b = BodyCenterOfMass(ws, k);
+    m += b.mass;
+    mc += b.mass * b.p_W;
+    mcd += b.mass * b.v_W;
+    mcdd += b.mass * b.a_W;
   }
   out->mass = m;
   out->p_WG = mc / m;
@@ -81,16 +94,12 @@ void ComputeCentroidal(const Model& model, const Workspace& ws, BodySubset subse
   for (int i = 0; i < ws.num_bodies; ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (!InSubset(ws, subset, k) || ws.inertia[k].mass <= 0.0) continue;
-    const double mi = ws.inertia[k].mass;
-    const Eigen::Vector3d c = ws.inertia[k].h / mi;
+    const BodyCom b = BodyCenterOfMass(ws, k);
+    const double mi = b.mass;
     const Eigen::Matrix3d& R = ws.X_WB[k].rotation();
-    const Eigen::Vector3d w_B = ws.V[k].head<3>();
-    const Eigen::Vector3d v_c = ws.V[k].tail<3>() + w_B.cross(c);
-    const Eigen::Vector3d a_c =
-        ws.A_bias[k].tail<3>() + ws.A_bias[k].head<3>().cross(c) + w_B.cross(v_c);
-    const Eigen::Vector3d r = ws.X_WB[k] * c - out->p_WG;
-    const Eigen::Vector3d rd = R * v_c - out->v_WG;
-    const Eigen::Vector3d w = R * w_B;
+    const Eigen::Vector3d r = b.p_W - out->p_WG;
+    const Eigen::Vector3d rd = b.v_W - out->v_WG;
+    const Eigen::Vector3d w = R * ws.V[k].head<3>();
     const Eigen::Vector3d wd = R * ws.A_bias[k].head<3>();
     const Eigen::Matrix3d J = R * model.bodies()[k].inertia.inertia_com() * R.transpose();
     const Eigen::Vector3d Jw = J * w;
@@ -101,7 +110,7 @@ void ComputeCentroidal(const Model& model, const Workspace& ws, BodySubset subse
     Pd.diagonal().array() += 2.0 * r.dot(rd);
     Id_W += Sw * J - J * Sw + mi * Pd;
     k_W += Jw + mi * r.cross(rd);
-    kd_W += J * wd + w.cross(Jw) + mi * r.cross(R * a_c);
+    kd_W += J * wd + w.cross(Jw) + mi * r.cross(b.a_W);
   }
 
   const Eigen::Matrix3d& R0 = ws.X_WB[0].rotation();

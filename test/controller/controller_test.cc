@@ -240,8 +240,9 @@ TEST(Controller, AnyTickCanDumpItsQpAsAnInstanceFile) {
 
 TEST(Controller, InfeasibleQpReportsAndFallsBackTowardsDamping) {
   // Every wheel must push at least 5 kN: 20 kN on a 90 kg robot, an upward acceleration of about
-  // 210 m/s^2 that the joint torque limits (250 N m at the knees) cannot give. The QP is infeasible; the torque is the
-  // last good one moving towards the damping torque, never the solver's iterate.
+  // 210 m/s^2 that the joint torque limits (250 N m at the knees) cannot give. The QP is
+  // infeasible; the torque is the last good one moving towards the damping torque, never the
+  // solver's iterate.
   const Robot robot;
   wbc::ControllerSetup setup = robot.Setup(wbc::Formulation::kNullspaceOpspace, false);
   wbc::Controller good(robot.model, setup);

@@ -114,6 +114,28 @@ TEST(NullspaceTaskMaps, ConflictingDirectionsAreTruncated) {
   EXPECT_GT((A - exact_A).norm(), 1e-3 * exact_A.norm());
 }
 
+TEST(NullspaceTaskMaps, TaskWithNoFreedomLeftHasRankZero) {
+  // 12 contact rows leave 16 free directions under the contact-consistent metric; the three
+  // higher tasks take all 16, so a fourth task has none: rank 0 and a zero map, not the
+  // round-off directions of its projection.
+  std::mt19937 rng(12);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  Stack s = RandomStack(&rng);
+  s.J.conservativeResize(26, kNv);
+  s.J.bottomRows(10) = wbcd::test::RandomMatrix(10, kNv, &rng);
+  s.Jd_qd.conservativeResize(26);
+  s.Jd_qd.tail(10).setZero();
+  const int rows[5] = {0, 6, 10, 16, 26};
+  wbc::ContactElimination elim(kNv);
+  ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+  wbc::NullspaceTaskMaps maps(kNv);
+  ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, rows, 4, 1e-9));
+  EXPECT_EQ(maps.rank(2), 6);
+  EXPECT_EQ(maps.rank(3), 0);
+  EXPECT_EQ(maps.A_T().bottomRows(10).norm(), 0.0);
+  EXPECT_EQ(maps.B().tail(10).norm(), 0.0);
+}
+
 TEST(NullspaceTaskMaps, AllocatesNothing) {
   if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
   std::mt19937 rng(9);

@@ -51,7 +51,6 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
   N_.setIdentity(n, n);
   As_T_.setZero(n, na);
   Bs_.setZero(n);
-  bool ok = true;
   for (int i = 0; i < num_tasks; ++i) {
     const int row = task_rows[i];
     const int m = task_rows[i + 1] - row;
@@ -73,8 +72,32 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     Jp_M_inv_.noalias() = Jp_ * G;
     TruncatedInverse::Matrix lambda_inv(m, m);
     lambda_inv.noalias() = Jp_M_inv_ * Jp_.transpose();
-    ranks_[i] = truncated_.Compute(lambda_inv, threshold);
-    if (ranks_[i] == 0) ok = false;
+    // Eq. (20)'s threshold is relative to the task's own unprojected inverse inertia,
+    // trace(J_i G J_i'): a task the higher ones leave no freedom gets rank 0, not round-off.
+    double scale = 0.0;
+    for (int r = 0; r < m; ++r) scale += Ji_M_inv_.row(r).dot(Ji.row(r));
+    BoundedVector<kMaxTaskDim> drift = Jd_qd.segment(row, m);
+    if (consistent) drift.noalias() += Ji * contacts.ContactAcceleration();
+    const bool last = i + 1 == num_tasks;
+    if (last && !compute_L_Jpre_) {
+      // The last task needs only its map: with P = L_pinv L (TruncatedInverse), (15) becomes
+      //   A_i' = P (J_i|pre G force_A + J_i G As'),  B_i = P (J_i|pre G (force_B - h) + drift
+      //   + J_i G Bs), which skips the products with L of a large (posture) task.
+      ranks_[i] = truncated_.ComputeProjector(lambda_inv, threshold, scale);
+      const auto& P = truncated_.projector();
+      MatrixTA X(m, na);
+      X.noalias() = Jp_M_inv_ * force_A;
+      X.noalias() += Ji_M_inv_ * As_T_;
+      A_T_.middleRows(row, m).noalias() = P * X;
+      VectorN force_B_minus_h = force_B - h;
+      BoundedVector<kMaxTaskDim> y(m);
+      y.noalias() = Jp_M_inv_ * force_B_minus_h;
+      y += drift;
+      y.noalias() += Ji_M_inv_ * Bs_;
+      B_.segment(row, m).noalias() = P * y;
+      break;
+    }
+    ranks_[i] = truncated_.Compute(lambda_inv, threshold, scale);
     const auto& L = truncated_.L();
     const auto& L_pinv = truncated_.L_pinv();
     if (compute_L_Jpre_) L_Jpre_.middleRows(row, m).noalias() = L * Jp_;
@@ -85,8 +108,6 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     L_Ji_Minv_.noalias() = L * Ji_M_inv_;
     BoundedVector<kMaxTaskDim> eta(m);
     eta.noalias() = Jbar_T_ * h;
-    BoundedVector<kMaxTaskDim> drift = Jd_qd.segment(row, m);
-    if (consistent) drift.noalias() += Ji * contacts.ContactAcceleration();
     eta.noalias() -= L * drift;
     // (15) with the couplings (16e), (16f) of the higher tasks.
     MatrixTA sum_A(m, na);
@@ -105,7 +126,7 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     // N_pre(i+1) = N_pre(i) - Jbar_i|pre J_i|pre.
     N_.noalias() -= Jbar_T_.transpose() * Jp_;
   }
-  return ok && A_T_.allFinite() && B_.allFinite();
+  return A_T_.allFinite() && B_.allFinite();
 }
 
 }  // namespace wbc

@@ -69,7 +69,8 @@ class NullspaceTaskMaps {
   /// \param task_rows the row offset of each task in J, and the end: K + 1 entries, ascending
   /// \param num_tasks K
   /// \param threshold relative eigenvalue threshold of eq. (20)
-  /// \return false if a task has rank 0 or a result is not finite.
+  /// \return false if a result is not finite. A task left with no freedom by the tasks above it
+  /// has rank 0 and a zero map: it asks for nothing (rank() reports it).
   bool Compute(const MatrixN& M_inv, const VectorN& h, const ContactElimination& contacts,
                const MatrixSN& J, const VectorS& Jd_qd, const int* task_rows, int num_tasks,
                double threshold) noexcept;

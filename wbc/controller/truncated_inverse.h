@@ -4,6 +4,7 @@
 // eigenvalues above `threshold * sigma_max` and form
 //   L         = U_r inv(Sigma_r) U_r'   the task-space inertia of the feasible directions (20)
 //   L_pinv    = U_r Sigma_r U_r'         its pseudo-inverse (used for inv(L) in eq. 15)
+//   P         = U_r U_r' = L_pinv L      the projector onto the kept directions
 // When the robot lacks the DOF for a task (J rank-deficient), the infeasible directions drop out
 // instead of producing huge task forces.
 
@@ -21,17 +22,32 @@ class TruncatedInverse {
 
   /// \param lambda_inv symmetric PSD matrix (m x m), m <= kMaxTaskDim
   /// \param threshold  relative eigenvalue threshold in (0, 1)
-  /// \return the rank r kept (0 if lambda_inv is zero or not finite)
-  int Compute(const Matrix& lambda_inv, double threshold) noexcept;
+  /// \param scale      what the threshold is relative to: eigenvalues <= threshold * scale are
+  ///                   dropped. Algorithm 1 passes the trace of the task's unprojected
+  ///                   J G J', so that a task left with no freedom by the tasks above it gets
+  ///                   rank 0 rather than the round-off directions of its projection. A scale
+  ///                   <= 0 means the largest eigenvalue of lambda_inv itself.
+  /// \return the rank r kept (0 if nothing is above the threshold or the input is not finite)
+  int Compute(const Matrix& lambda_inv, double threshold, double scale = 0.0) noexcept;
+
+  /// Only the projector P = U_r U_r' onto the kept directions (L and L_pinv are not formed):
+  /// L_pinv L = P, so a task whose map is all that is needed (the last one of Algorithm 1) can use
+  /// P instead of the two. Same rank rule as Compute.
+  int ComputeProjector(const Matrix& lambda_inv, double threshold, double scale = 0.0) noexcept;
 
   const Matrix& L() const { return L_; }
+  const Matrix& projector() const { return P_; }
   const Matrix& L_pinv() const { return L_pinv_; }
   int rank() const { return rank_; }
 
  private:
+  /// The eigen-decomposition and the rank; false if nothing is kept.
+  bool Decompose(const Matrix& lambda_inv, double threshold, double scale) noexcept;
+
   Eigen::SelfAdjointEigenSolver<Matrix> eig_;
   Matrix L_;
   Matrix L_pinv_;
+  Matrix P_;
   int rank_ = 0;
 };
 

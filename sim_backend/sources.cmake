@@ -1,4 +1,7 @@
-# The Bullet simulation backend (issue 3: the btMultiBody builder). Paths relative to sim_backend/.
+# The Bullet simulation backend (issue 3: the btMultiBody builder; issue 6: world and backend).
+# Paths relative to sim_backend/.
 list(APPEND SIM_BACKEND_SOURCES
   multibody_builder.cc
+  sim_world.cc
+  sim_backend.cc
 )

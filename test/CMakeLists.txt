@@ -19,3 +19,4 @@ target_compile_definitions(model_tool_test PRIVATE WBCD_MODEL_TOOL="$<TARGET_FIL
 include(${CMAKE_CURRENT_SOURCE_DIR}/dynamics/tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/tests.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/controller/tests.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/tests.cmake)

@@ -1,0 +1,10 @@
+# hal: the backend interface and its I/O types (hal::Backend). Knows nothing of the controller.
+add_library(hal backend.cc)
+add_library(wbcd::hal ALIAS hal)
+wbcd_target_settings(hal)
+target_include_directories(hal PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(hal PUBLIC Eigen3::Eigen)
+# The same Eigen definition as wbc (top-level CMakeLists.txt): no ODR mix with the daemon's units.
+if(WBCD_CHECK_RUNTIME_MALLOC)
+  target_compile_definitions(hal PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+endif()

@@ -1,0 +1,92 @@
+#include "sim_backend/sim_backend.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "wbc/errors.h"
+
+namespace wbcd::sim {
+
+namespace {
+// docs/robot-model.md: with the nominal posture the wheels touch the ground at this base height.
+constexpr double kDefaultBaseHeight = 0.5785;
+}  // namespace
+
+SimBackend::SimBackend(const wbc::Model& model, const SimBackendParams& params)
+    : model_(model), params_(params) {}
+
+SimBackend::~SimBackend() = default;
+
+void SimBackend::OnConfigure() {
+  if (!(params_.actuator_bandwidth_hz >= 0.0) || !std::isfinite(params_.actuator_bandwidth_hz)) {
+    throw wbc::ConfigError("sim backend: actuator_bandwidth_hz must be >= 0 and finite");
+  }
+  if (params_.initial_q.size() == 0) {
+    params_.initial_q = model_.NeutralConfiguration();
+    params_.initial_q(2) = kDefaultBaseHeight;
+  }
+  if (params_.initial_v.size() == 0) params_.initial_v = Eigen::VectorXd::Zero(model_.nv());
+  world_ = std::make_unique<SimWorld>(model_, params_.world);
+  world_->SetState(params_.initial_q, params_.initial_v);
+  const int na = model_.num_joints();
+  tau_max_.resize(na);
+  for (int i = 1; i < model_.num_bodies(); ++i) {
+    const wbc::Body& b = model_.bodies()[static_cast<std::size_t>(i)];
+    tau_max_(b.v_index - 6) = b.limits.effort;
+  }
+  tau_applied_ = Eigen::VectorXd::Zero(na);
+  q_ = Eigen::VectorXd::Zero(model_.nq());
+  v_ = Eigen::VectorXd::Zero(model_.nv());
+  // Exact discretization of tau' = 2 pi f (u - tau) over one period with u held.
+  actuator_alpha_ = params_.actuator_bandwidth_hz > 0.0
+                        ? 1.0 - std::exp(-2.0 * std::numbers::pi * params_.actuator_bandwidth_hz *
+                                         params_.world.time_step_s)
+                        : 1.0;
+}
+
+void SimBackend::OnActivate() { tau_applied_.setZero(); }
+
+void SimBackend::OnDeactivate() {
+  tau_applied_.setZero();
+  world_->SetJointTorques(tau_applied_);
+}
+
+hal::IoStatus SimBackend::OnRead(hal::TimeUs /*time_us*/, hal::State* state) noexcept {
+  world_->GetState(&q_, &v_);
+  if (!q_.allFinite() || !v_.allFinite()) return hal::IoStatus::kError;
+  const int na = model_.num_joints();
+  state->stamp_us =
+      std::llround(static_cast<double>(world_->steps()) * params_.world.time_step_s * 1e6);
+  state->joint_position = q_.tail(na);
+  state->joint_velocity = v_.tail(na);
+  state->joint_torque = tau_applied_;
+  const Eigen::Quaterniond R_WB(q_(6), q_(3), q_(4), q_(5));
+  state->imu_orientation_WB = R_WB;
+  state->imu_angular_velocity_B = v_.head<3>();
+  state->base_position_W = q_.head<3>();
+  state->base_velocity_W = R_WB * Eigen::Vector3d(v_.segment<3>(3));
+  for (int k = 0; k < hal::kNumWheels; ++k) {
+    state->wheel_contact[static_cast<std::size_t>(k)] =
+        world_->wheel_contacts()[static_cast<std::size_t>(k)].in_contact;
+  }
+  state->wheel_contact_known = true;
+  return hal::IoStatus::kOk;
+}
+
+hal::IoStatus SimBackend::OnWrite(hal::TimeUs /*time_us*/, const hal::Command& command) noexcept {
+  const auto& u = command.joint_torque;
+  bool clamped = false;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const double limited = std::clamp(u(i), -tau_max_(i), tau_max_(i));
+    clamped = clamped || limited != u(i);
+    tau_applied_(i) += actuator_alpha_ * (limited - tau_applied_(i));
+  }
+  if (clamped) ++torque_limit_clamps_;
+  world_->SetJointTorques(tau_applied_);
+  world_->Step();
+  return hal::IoStatus::kOk;
+}
+
+}  // namespace wbcd::sim

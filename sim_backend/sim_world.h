@@ -1,0 +1,113 @@
+#pragma once
+// SimWorld: the Bullet world of TowrISIR on flat ground, stepped one control period at a time.
+//
+// A double-precision btMultiBodyDynamicsWorld (Featherstone) with the robot built by
+// MultiBodyBuilder from the same wbc::Model as the controller, a static ground plane z = 0,
+// cylinder colliders on the four wheels and a box on the base. Settings, each against a Bullet
+// 3.24 default that would distort the closed loop (robot-and-rig.md "Debian 12 facts that bite",
+// ecosystem-notes.md section 4):
+//  - link damping 0 and coordinate velocity clamp 1e4 rad/s (defaults 0.04 and 100), set by
+//    MultiBodyBuilder::Build;
+//  - exactly one internal step per Step(): stepSimulation(dt, 0) (the default 1/60 s fixed
+//    substep would accumulate and interpolate instead);
+//  - the joint torques are re-applied before every step (Bullet clears them after each one);
+//  - friction combines as the product of both objects' coefficients, so the ground gets 1.0 and
+//    the wheel carries the configured coefficient (likewise rolling friction, r0 f1 + r1 f0);
+//  - URDF joint damping is ignored by Bullet, and the builder adds no joint limits: the model
+//    here is the ideal rigid robot the controller assumes.
+
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim_backend/multibody_builder.h"
+#include "wbc/model.h"
+
+class btMultiBodyConstraintSolver;
+class btMultiBodyLinkCollider;
+
+namespace wbcd::sim {
+
+inline constexpr int kNumWheels = 4;
+
+/// Parameters of the world (SI units). Defaults: the URDF's collision geometry, rubber on
+/// concrete.
+struct SimWorldParams {
+  double time_step_s = 0.001;  ///< one Step() [s]: the control period
+  Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< [m/s^2]
+  std::array<std::string, kNumWheels> wheel_joints = {"lf_wheel", "rf_wheel", "lh_wheel",
+                                                      "rh_wheel"};
+  double wheel_radius_m = 0.1;          ///< cylinder radius, axis = wheel joint axis (y) [m]
+  double wheel_width_m = 0.05;          ///< cylinder length [m]
+  double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground (ground has 1.0) [-]
+  double wheel_rolling_friction = 0.0;  ///< rolling resistance coefficient [m]
+  Eigen::Vector3d base_box_m = Eigen::Vector3d(0.8, 0.36, 0.18);  ///< base collider size [m]
+  int solver_iterations = 10;  ///< multibody constraint solver iterations per step
+};
+
+/// Contact state of one wheel after the last step.
+struct WheelContact {
+  bool in_contact = false;
+  double normal_force_n = 0.0;  ///< sum of the normal impulses / dt [N]
+  double min_distance_m = 0.0;  ///< most negative contact distance (penetration < 0) [m]
+};
+
+class SimWorld {
+ public:
+  /// Builds the world. Throws wbc::ConfigError for a wheel joint the model lacks or a bad
+  /// parameter.
+  SimWorld(const wbc::Model& model, const SimWorldParams& params);
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  /// Places the robot at q (nq), v (nv) (wbc conventions, wbc/model.h) and resets time to 0.
+  void SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+
+  /// The true state (wbc conventions). Allocation-free when q, v are already sized.
+  void GetState(Eigen::VectorXd* q, Eigen::VectorXd* v) const noexcept;
+
+  /// Joint torques (na, model joint order) [N m] applied at every following Step().
+  void SetJointTorques(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept;
+
+  /// One step of time_step_s: applies the stored torques, steps, updates the wheel contacts.
+  void Step() noexcept;
+
+  /// Simulated time since SetState: steps() * time_step_s [s].
+  double time_s() const { return static_cast<double>(steps_) * params_.time_step_s; }
+  /// Steps since SetState.
+  std::int64_t steps() const { return steps_; }
+  const SimWorldParams& params() const { return params_; }
+  const std::array<WheelContact, kNumWheels>& wheel_contacts() const { return contacts_; }
+  const btMultiBody& multibody() const { return *mb_; }
+  const wbc::Model& model() const { return model_; }
+
+ private:
+  void UpdateContacts() noexcept;
+
+  const wbc::Model& model_;
+  SimWorldParams params_;
+  MultiBodyBuilder builder_;
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  std::unique_ptr<btMultiBody> mb_;
+  std::unique_ptr<btCollisionShape> ground_shape_;
+  std::unique_ptr<btCollisionObject> ground_;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
+  std::array<const btCollisionObject*, kNumWheels> wheel_colliders_{};
+  std::array<int, kNumWheels> wheel_links_{};  // Bullet link index of each wheel
+  Eigen::VectorXd tau_;                        // na
+  std::array<WheelContact, kNumWheels> contacts_{};
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace wbcd::sim

@@ -1,0 +1,42 @@
+#pragma once
+// Helpers of the simulation tests: the robot of config/wbcd.yaml, its nominal standing state, and
+// the trivial "estimator" of ideal sensors (hal::State -> wbc state), which the daemon will own.
+
+#include <Eigen/Geometry>
+#include <string>
+
+#include "daemon/config/config.h"
+#include "hal/backend.h"
+#include "wbc/model.h"
+
+namespace wbcd::test {
+
+inline const std::string kSimConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
+/// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
+inline constexpr double kStandingBaseHeight = 0.5785;
+
+inline Eigen::VectorXd NominalStandingQ(const LoadedRobot& robot, double lift_m = 0.0) {
+  Eigen::VectorXd q = robot.model.NeutralConfiguration();
+  q(2) = kStandingBaseHeight + lift_m;
+  q.tail(robot.model.num_joints()) = robot.config.robot.nominal_posture;
+  return q;
+}
+
+/// q (nq) and v (nv) in wbc conventions from ideal sensors. Allocation-free for sized q, v.
+inline void StateFromSensors(const hal::State& s, Eigen::VectorXd* q, Eigen::VectorXd* v) {
+  const int na = static_cast<int>(s.joint_position.size());
+  q->head<3>() = s.base_position_W;
+  q->segment<4>(3) = s.imu_orientation_WB.coeffs();  // x y z w
+  q->tail(na) = s.joint_position;
+  v->head<3>() = s.imu_angular_velocity_B;
+  v->segment<3>(3) = s.imu_orientation_WB.conjugate() * s.base_velocity_W;
+  v->tail(na) = s.joint_velocity;
+}
+
+/// Tilt of the base z axis from the world z axis [rad].
+inline double BaseTilt(const Eigen::Quaterniond& R_WB) {
+  const double c = (R_WB * Eigen::Vector3d::UnitZ()).z();
+  return std::acos(std::min(1.0, std::max(-1.0, c)));
+}
+
+}  // namespace wbcd::test

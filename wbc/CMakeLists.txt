@@ -21,4 +21,11 @@ target_include_directories(wbc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 if(WBCD_CHECK_RUNTIME_MALLOC)
   target_compile_definitions(wbc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 endif()
-target_link_libraries(wbc PUBLIC Eigen3::Eigen PRIVATE wbcd::urdfdom PkgConfig::TINYXML PkgConfig::IPOPT)
+target_link_libraries(wbc PUBLIC Eigen3::Eigen PRIVATE wbcd::urdfdom PkgConfig::TINYXML)
+
+# The Ipopt reference QP solver: tests, offline tools, the planner. Never in the tick, and kept
+# out of `wbc` so that the daemon does not link Ipopt.
+add_library(wbc_ipopt qp/ipopt_solver.cc)
+add_library(wbcd::ipopt ALIAS wbc_ipopt)
+wbcd_target_settings(wbc_ipopt)
+target_link_libraries(wbc_ipopt PUBLIC wbcd::wbc PRIVATE PkgConfig::IPOPT)

@@ -4,7 +4,7 @@ wbcd_add_gtest(qp_active_set_solver_test
   LIBS wbcd::wbc wbcd_test_support)
 wbcd_add_gtest(qp_ipopt_solver_test
   SOURCES qp/ipopt_solver_test.cc
-  LIBS wbcd::wbc wbcd_test_support
+  LIBS wbcd::wbc wbcd::ipopt wbcd_test_support
   TIMEOUT 600)
 wbcd_add_gtest(qp_file_test
   SOURCES qp/qp_file_test.cc

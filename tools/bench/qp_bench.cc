@@ -57,9 +57,11 @@ BENCHMARK(BM_QpActiveSetCold)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 // A control loop: each of 8 base problems with active constraints drifts slowly (g and the row
 // bounds follow sinusoids of period 1000 ticks, amplitude 5% of their scale) and every tick is
 // warm-started from the same base's previous active set.
+// Arg: the period of the drift in ticks. 1000 is a slowly changing loop (the active set rarely
+// changes), 50 a fast one that exercises additions and drops of the warm start.
 void BM_QpActiveSetWarm(benchmark::State& state) {
   constexpr int kBases = 8;
-  constexpr int kPeriod = 1000;
+  const int kPeriod = static_cast<int>(state.range(0));
   constexpr double kAmplitude = 0.05;
   std::vector<QpProblem> base;
   for (std::uint64_t seed = 1; base.size() < kBases; seed += 2) {
@@ -106,7 +108,7 @@ void BM_QpActiveSetWarm(benchmark::State& state) {
   state.counters["qp_iterations"] =
       benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_QpActiveSetWarm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_QpActiveSetWarm)->Arg(1000)->Arg(50)->Unit(benchmark::kMicrosecond);
 
 void BM_QpIpopt(benchmark::State& state) {
   const bool active_only = state.range(0) != 0;

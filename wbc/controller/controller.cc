@@ -340,6 +340,7 @@ void Controller::Fallback(const ControllerState& state, ControllerStatus status,
 ControllerStatus Controller::Update(const ControllerState& state,
                                     const ControllerReference& reference,
                                     ControllerOutput* out) noexcept {
+  if (out == nullptr) return ControllerStatus::kInvalidInput;
   const double t0 = Now();
   out->times = StageTimes{};
   out->qp_status = qp::QpStatus::kInvalidInput;

@@ -4,4 +4,5 @@ list(APPEND SIM_BACKEND_SOURCES
   multibody_builder.cc
   sim_world.cc
   sim_backend.cc
+  closed_loop.cc
 )

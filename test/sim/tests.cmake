@@ -5,3 +5,8 @@ wbcd_add_gtest(sim_backend_test
 wbcd_add_gtest(sim_closed_loop_test
   SOURCES sim/closed_loop_test.cc
   LIBS wbcd::sim_backend wbcd::config wbcd_test_support)
+wbcd_add_gtest(sim_tool_test
+  SOURCES sim/sim_tool_test.cc
+  LIBS wbcd_test_support nlohmann_json::nlohmann_json)
+add_dependencies(sim_tool_test wbcd-sim)
+target_compile_definitions(sim_tool_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")

@@ -1,0 +1,132 @@
+#include "sim_backend/closed_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/errors.h"
+
+namespace wbcd::sim {
+namespace {
+
+double HostSeconds() noexcept {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The setup with a host clock for the controller's stage times, unless one was given.
+ClosedLoopSetup WithClock(ClosedLoopSetup setup) {
+  if (setup.controller.clock == nullptr) setup.controller.clock = &HostSeconds;
+  return setup;
+}
+
+}  // namespace
+
+double DriveProfile::x(double t) const {
+  const double tr = ramp_s();
+  return t < tr ? 0.5 * accel_m_s2 * t * t : 0.5 * accel_m_s2 * tr * tr + speed_m_s * (t - tr);
+}
+
+ClosedLoop::ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup)
+    : model_(model),
+      setup_(WithClock(setup)),
+      controller_(model, setup_.controller),
+      backend_(model, setup_.backend),
+      ws_(model) {
+  if (!(setup_.drive.accel_m_s2 > 0.0)) throw wbc::ConfigError("drive: accel_m_s2 must be > 0");
+  if (setup_.backend.initial_q.size() != model.nq()) {
+    throw wbc::ConfigError("ClosedLoop: initial_q must have nq entries");
+  }
+  ee_frame_ = model.FindFrame(setup_.controller.end_effector_frame);
+  if (ee_frame_ < 0) {
+    throw wbc::ConfigError("ClosedLoop: no frame " + setup_.controller.end_effector_frame);
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    const std::string& name = setup_.controller.wheel_joints[static_cast<std::size_t>(i)];
+    const int body = model.FindJoint(name);
+    if (body < 0) throw wbc::ConfigError("ClosedLoop: no wheel joint " + name);
+    wheel_q_index_[static_cast<std::size_t>(i)] =
+        model.bodies()[static_cast<std::size_t>(body)].q_index;
+  }
+
+  const Eigen::VectorXd& q0 = setup_.backend.initial_q;
+  p_WG0_ = wbc::ComputeCenterOfMass(model, q0, wbc::BodySubset::kQuadruped, &ws_);
+  wbc::ForwardKinematics(model, q0, &ws_);
+  const wbc::Frame& ee = model.frames()[static_cast<std::size_t>(ee_frame_)];
+  const wbc::RigidTransform X_WE0 = ws_.X_WB[static_cast<std::size_t>(ee.body)] * ee.X_BF;
+  p_WE0_ = X_WE0.translation();
+  for (int i = 0; i < kNumWheels; ++i)
+    q_wheel0_(i) = q0(wheel_q_index_[static_cast<std::size_t>(i)]);
+
+  state_ = controller_.MakeState();
+  ref_ = controller_.MakeReference();
+  out_ = controller_.MakeOutput();
+  ref_.posture = setup_.nominal_posture;
+  ref_.R_WE = Eigen::Quaterniond(X_WE0.rotation());
+  backend_.Configure();
+  backend_.Activate();
+  sensors_ = backend_.MakeState();
+  cmd_ = backend_.MakeCommand();
+}
+
+bool ClosedLoop::Step(TickRecord* rec) {
+  const double t = backend_.world().time_s();
+  const double t0 = HostSeconds();
+  if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
+  const int na = static_cast<int>(sensors_.joint_position.size());
+  state_.q.head<3>() = sensors_.base_position_W;
+  state_.q.segment<4>(3) = sensors_.imu_orientation_WB.coeffs();  // x y z w
+  state_.q.tail(na) = sensors_.joint_position;
+  state_.v.head<3>() = sensors_.imu_angular_velocity_B;
+  state_.v.segment<3>(3) = sensors_.imu_orientation_WB.conjugate() * sensors_.base_velocity_W;
+  state_.v.tail(na) = sensors_.joint_velocity;
+  state_.wheel_in_contact = sensors_.wheel_contact;
+
+  const DriveProfile& d = setup_.drive;
+  const double r = setup_.controller.wheel_radius_m;
+  const Eigen::Vector3d dx(d.x(t), 0.0, 0.0), dv(d.v(t), 0.0, 0.0), da(d.a(t), 0.0, 0.0);
+  ref_.p_WG = p_WG0_ + dx;
+  ref_.v_WG = dv;
+  ref_.a_WG = da;
+  ref_.p_WE = p_WE0_ + dx;
+  ref_.v_WE = dv;
+  ref_.a_WE = da;
+  ref_.q_wheel = q_wheel0_ + Eigen::Vector4d::Constant(d.x(t) / r);
+  ref_.qd_wheel.setConstant(d.v(t) / r);
+  ref_.qdd_wheel.setConstant(d.a(t) / r);
+  rec->status = controller_.Update(state_, ref_, &out_);
+  cmd_.joint_torque = out_.tau;
+  if (backend_.Write(0, cmd_) != hal::IoStatus::kOk) return false;
+  rec->tick_s = HostSeconds() - t0;
+
+  // Truth at the state the controller saw (ideal sensors: the same).
+  rec->t_s = t;
+  rec->p_WG_ref = ref_.p_WG;
+  rec->p_WG = wbc::ComputeCenterOfMass(model_, state_.q, wbc::BodySubset::kQuadruped, &ws_);
+  wbc::ForwardKinematics(model_, state_.q, &ws_);
+  const wbc::Frame& ee = model_.frames()[static_cast<std::size_t>(ee_frame_)];
+  rec->p_WE = (ws_.X_WB[static_cast<std::size_t>(ee.body)] * ee.X_BF).translation();
+  rec->p_WE_ref = ref_.p_WE;
+  const Eigen::Matrix3d R = sensors_.imu_orientation_WB.toRotationMatrix();
+  rec->rpy =
+      Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                      std::atan2(R(1, 0), R(0, 0)));
+  rec->base_z_m = sensors_.base_position_W.z();
+  rec->tilt_rad = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  rec->q_wheel_ref = ref_.q_wheel;
+  rec->wheels_in_contact = 0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const std::size_t w = static_cast<std::size_t>(i);
+    rec->q_wheel(i) = state_.q(wheel_q_index_[w]);
+    rec->normal_force_n[w] = backend_.world().wheel_contacts()[w].normal_force_n;
+    if (sensors_.wheel_contact[w]) ++rec->wheels_in_contact;
+  }
+  rec->qp_status = out_.qp_status;
+  rec->qp_iterations = out_.qp_iterations;
+  rec->qp_time_s = out_.times.qp;
+  return std::isfinite(rec->p_WG.norm()) && std::isfinite(rec->p_WE.norm());
+}
+
+}  // namespace wbcd::sim

@@ -1,0 +1,132 @@
+// wbcd-sim, run as a user would: a 1 s flat-ground drive (config/scenarios/drive.yaml shortened
+// with --set) writes the CSV, the summary and (with gnuplot) the plots; bad scenarios and bad
+// overrides exit 1 with one line naming file:line:key.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "test/support/run_tool.h"
+
+namespace {
+
+using wbcd::test::ToolRun;
+
+const std::string kDrive = std::string(WBCD_SOURCE_DIR) + "/config/scenarios/drive.yaml";
+
+ToolRun RunSim(const std::string& args) {
+  return wbcd::test::RunCommand(std::string(WBCD_SIM_TOOL) + " " + args);
+}
+
+std::filesystem::path TempRoot() {
+  return std::filesystem::temp_directory_path() /
+         ("wbcd_sim_tool_test_" + std::to_string(getpid()));
+}
+
+// Removes this process's temporary folder after all tests.
+class TempRootCleanUp : public ::testing::Environment {
+ public:
+  void TearDown() override { std::filesystem::remove_all(TempRoot()); }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanUp =
+    ::testing::AddGlobalTestEnvironment(new TempRootCleanUp);
+
+std::string TempDir(const std::string& name) {
+  const std::filesystem::path dir = TempRoot() / name;
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(WbcdSimTool, DriveOneSecondWritesCsvSummaryAndPlots) {
+  const std::string out = TempDir("drive");
+  const ToolRun run = RunSim("run " + kDrive + " --out " + out + " --set duration_s=1.0");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  std::ifstream csv(out + "/timeseries.csv");
+  ASSERT_TRUE(csv.good());
+  std::string header, line;
+  std::getline(csv, header);
+  for (const char* column :
+       {"t", "com_x_des", "com_x", "com_z_des", "com_z", "pitch", "wheel_lf_des", "wheel_rh",
+        "ee_x_des", "ee_z", "fn_lf", "qp_status", "qp_iterations", "qp_time_us"}) {
+    EXPECT_NE(("," + header + ",").find("," + std::string(column) + ","), std::string::npos)
+        << column << " missing from: " << header;
+  }
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    if (!line.empty()) ++rows;
+  }
+  EXPECT_EQ(rows, 1000);  // 1 s at 1 kHz
+
+  const nlohmann::json summary = nlohmann::json::parse(ReadFile(out + "/summary.json"));
+  for (const char* key :
+       {"com_x_rms_m", "com_z_rms_m", "com_max_err_m", "wheel_rms_rad", "ee_pos_rms_m",
+        "base_pitch_max_rad", "qp_failures", "realtime_factor", "fell"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_LT(summary["com_x_rms_m"].get<double>(), 0.01);
+  EXPECT_FALSE(summary["fell"].get<bool>());
+  EXPECT_EQ(summary["qp_failures"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(summary["sim_time_s"].get<double>(), 1.0);
+
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    for (const char* png : {"com_x.png", "com_z.png", "wheel_error.png"}) {
+      const std::string path = out + "/" + png;
+      ASSERT_TRUE(std::filesystem::exists(path)) << path << "\n" << run.output;
+      EXPECT_GT(std::filesystem::file_size(path), 1000u) << path;
+    }
+  } else {
+    std::printf("gnuplot not installed: plot check skipped\n");
+    EXPECT_NE(run.output.find("gnuplot not found"), std::string::npos) << run.output;
+  }
+  std::filesystem::remove_all(out);
+}
+
+TEST(WbcdSimTool, UnknownKeyExits1NamingFileLineKey) {
+  const std::string file = std::string(WBCD_TEST_DATA_DIR) + "/sim/unknown_key.yaml";
+  const ToolRun run = RunSim("run " + file + " --out " + TempDir("unknown"));
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("unknown_key.yaml:7: drive.acel_m_s2: unknown key"), std::string::npos)
+      << run.output;
+}
+
+TEST(WbcdSimTool, OverridesAreValidatedLikeTheFile) {
+  const std::string out = TempDir("set");
+  ToolRun run = RunSim("run " + kDrive + " --out " + out + " --set drive.speed_m_s=9");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("drive.yaml:7: drive.speed_m_s: 9 is out of range"), std::string::npos)
+      << run.output;
+
+  run = RunSim("run " + kDrive + " --out " + out + " --set drive.sped=1");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("has no key drive.sped"), std::string::npos) << run.output;
+
+  run = RunSim("run " + kDrive + " --out " + out + " --set duration_s=abc");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("drive.yaml:4: duration_s: expected a number"), std::string::npos)
+      << run.output;
+
+  run = RunSim("run " + kDrive);  // no --out
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("usage: wbcd-sim run"), std::string::npos) << run.output;
+
+  run = RunSim("run " + kDrive + " --out " + out + " --set duration_s=");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("empty value"), std::string::npos) << run.output;
+  std::filesystem::remove_all(out);
+}
+
+}  // namespace

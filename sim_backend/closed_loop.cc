@@ -24,6 +24,16 @@ ClosedLoopSetup WithClock(ClosedLoopSetup setup) {
 
 }  // namespace
 
+void StateFromSensors(const hal::State& s, Eigen::VectorXd* q, Eigen::VectorXd* v) noexcept {
+  const int na = static_cast<int>(s.joint_position.size());
+  q->head<3>() = s.base_position_W;
+  q->segment<4>(3) = s.imu_orientation_WB.coeffs();  // x y z w
+  q->tail(na) = s.joint_position;
+  v->head<3>() = s.imu_angular_velocity_B;
+  v->segment<3>(3) = s.imu_orientation_WB.conjugate() * s.base_velocity_W;
+  v->tail(na) = s.joint_velocity;
+}
+
 double DriveProfile::x(double t) const {
   const double tr = ramp_s();
   return t < tr ? 0.5 * accel_m_s2 * t * t : 0.5 * accel_m_s2 * tr * tr + speed_m_s * (t - tr);
@@ -75,13 +85,7 @@ bool ClosedLoop::Step(TickRecord* rec) {
   const double t = backend_.world().time_s();
   const double t0 = HostSeconds();
   if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
-  const int na = static_cast<int>(sensors_.joint_position.size());
-  state_.q.head<3>() = sensors_.base_position_W;
-  state_.q.segment<4>(3) = sensors_.imu_orientation_WB.coeffs();  // x y z w
-  state_.q.tail(na) = sensors_.joint_position;
-  state_.v.head<3>() = sensors_.imu_angular_velocity_B;
-  state_.v.segment<3>(3) = sensors_.imu_orientation_WB.conjugate() * sensors_.base_velocity_W;
-  state_.v.tail(na) = sensors_.joint_velocity;
+  StateFromSensors(sensors_, &state_.q, &state_.v);
   state_.wheel_in_contact = sensors_.wheel_contact;
 
   const DriveProfile& d = setup_.drive;

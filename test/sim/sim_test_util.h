@@ -22,17 +22,6 @@ inline Eigen::VectorXd NominalStandingQ(const LoadedRobot& robot, double lift_m 
   return q;
 }
 
-/// q (nq) and v (nv) in wbc conventions from ideal sensors. Allocation-free for sized q, v.
-inline void StateFromSensors(const hal::State& s, Eigen::VectorXd* q, Eigen::VectorXd* v) {
-  const int na = static_cast<int>(s.joint_position.size());
-  q->head<3>() = s.base_position_W;
-  q->segment<4>(3) = s.imu_orientation_WB.coeffs();  // x y z w
-  q->tail(na) = s.joint_position;
-  v->head<3>() = s.imu_angular_velocity_B;
-  v->segment<3>(3) = s.imu_orientation_WB.conjugate() * s.base_velocity_W;
-  v->tail(na) = s.joint_velocity;
-}
-
 /// Tilt of the base z axis from the world z axis [rad].
 inline double BaseTilt(const Eigen::Quaterniond& R_WB) {
   const double c = (R_WB * Eigen::Vector3d::UnitZ()).z();

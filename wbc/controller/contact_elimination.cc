@@ -42,11 +42,13 @@ bool ContactElimination::Compute(const MatrixN& M_inv, const VectorN& h, const M
     Bc_.noalias() -= Lc_ * Jcd_qd;
     force_A_.noalias() += Jc.transpose() * Ac_T_;
     force_B_.noalias() = Jc.transpose() * Bc_;
-    Phi_ = M_inv;
-    Phi_.noalias() -= M_inv_Jc_T_ * Jcbar_T_;
-    VectorC Lc_Jcd_qd(k);
-    Lc_Jcd_qd.noalias() = Lc_ * Jcd_qd;
-    qdd_contact_.noalias() = -M_inv_Jc_T_ * Lc_Jcd_qd;
+    if (compute_phi_) {
+      Phi_ = M_inv;
+      Phi_.noalias() -= M_inv_Jc_T_ * Jcbar_T_;
+      VectorC Lc_Jcd_qd(k);
+      Lc_Jcd_qd.noalias() = Lc_ * Jcd_qd;
+      qdd_contact_.noalias() = -M_inv_Jc_T_ * Lc_Jcd_qd;
+    }
   } else {
     Phi_ = M_inv;
     qdd_contact_.setZero(n);

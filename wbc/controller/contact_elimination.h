@@ -41,6 +41,10 @@ class ContactElimination {
   bool Compute(const MatrixN& M_inv, const VectorN& h, const MatrixCN& Jc,
                const VectorC& Jcd_qd) noexcept;
 
+  /// Whether Compute forms Phi and ContactAcceleration (on by default; only Algorithm 1 with the
+  /// contact-consistent metric reads them, so the controller turns them off otherwise).
+  void set_compute_phi(bool on) { compute_phi_ = on; }
+
   int nv() const { return nv_; }
   int na() const { return nv_ - 6; }
   int contact_rows() const { return static_cast<int>(Jc_.rows()); }
@@ -77,6 +81,7 @@ class ContactElimination {
   VectorN Bq_;
   MatrixN Phi_;
   VectorN qdd_contact_;
+  bool compute_phi_ = true;
   Eigen::LLT<MatrixC> llt_;
 };
 

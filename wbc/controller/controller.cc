@@ -115,6 +115,8 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   damping_tau_ = Eigen::VectorXd::Zero(na_);
   scale_ = Eigen::VectorXd::Ones(na_);
   tau_feedback_ = Eigen::VectorXd::Zero(na_);
+  contacts_.set_compute_phi(setup.config.formulation != Formulation::kWeighted &&
+                            setup.config.contact_consistent_nullspace);
   maps_.set_metric(setup.config.contact_consistent_nullspace ? NullspaceMetric::kContactConsistent
                                                              : NullspaceMetric::kInverseInertia);
   maps_.set_compute_projected_forces(setup.config.formulation == Formulation::kNullspaceJointspace);

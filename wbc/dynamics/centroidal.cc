@@ -1,6 +1,7 @@
 #include "wbc/dynamics/centroidal.h"
 
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/spatial/spatial_inertia.h"
 
 namespace wbc {
 
@@ -104,8 +105,7 @@ void ComputeCentroidal(const Model& model, const Workspace& ws, BodySubset subse
     const Eigen::Matrix3d J = R * model.bodies()[k].inertia.inertia_com() * R.transpose();
     const Eigen::Vector3d Jw = J * w;
     I_W += J + mi * ParallelAxis(r);
-    Eigen::Matrix3d Sw;
-    Sw << 0.0, -w.z(), w.y(), w.z(), 0.0, -w.x(), -w.y(), w.x(), 0.0;
+    const Eigen::Matrix3d Sw = Skew(w);
     Eigen::Matrix3d Pd = -rd * r.transpose() - r * rd.transpose();
     Pd.diagonal().array() += 2.0 * r.dot(rd);
     Id_W += Sw * J - J * Sw + mi * Pd;

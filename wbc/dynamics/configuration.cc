@@ -3,15 +3,11 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "wbc/spatial/spatial_inertia.h"
+
 namespace wbc {
 
 namespace {
-
-Eigen::Matrix3d SkewOf(const Eigen::Vector3d& a) {
-  Eigen::Matrix3d S;
-  S << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-  return S;
-}
 
 // V(w) = I + (1 - cos t)/t^2 S + (t - sin t)/t^3 S^2, t = |w| (the SE(3) exponential's
 // translation factor), with Taylor series near t = 0.
@@ -27,7 +23,7 @@ Eigen::Matrix3d LeftJacobianSO3(const Eigen::Vector3d& w) {
     a = (1.0 - std::cos(t)) / t2;
     b = (t - std::sin(t)) / (t2 * t);
   }
-  const Eigen::Matrix3d S = SkewOf(w);
+  const Eigen::Matrix3d S = Skew(w);
   return Eigen::Matrix3d::Identity() + a * S + b * S * S;
 }
 
@@ -41,7 +37,7 @@ Eigen::Matrix3d LeftJacobianSO3Inverse(const Eigen::Vector3d& w) {
   } else {
     c = (1.0 - t * std::sin(t) / (2.0 * (1.0 - std::cos(t)))) / t2;
   }
-  const Eigen::Matrix3d S = SkewOf(w);
+  const Eigen::Matrix3d S = Skew(w);
   return Eigen::Matrix3d::Identity() - 0.5 * S + c * S * S;
 }
 

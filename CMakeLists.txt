@@ -24,6 +24,7 @@ include(WbcdTesting)
 
 add_subdirectory(wbc)
 add_subdirectory(hal)
+add_subdirectory(planner)
 add_subdirectory(sim_backend)
 add_subdirectory(daemon)
 add_subdirectory(tools)

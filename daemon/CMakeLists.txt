@@ -2,6 +2,7 @@
 add_library(wbcd_config
   config/yaml_reader.cc
   config/config_loader.cc
+  config/yaml_overrides.cc
 )
 add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)

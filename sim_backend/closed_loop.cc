@@ -5,7 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "wbc/controller/tasks.h"
 #include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
 #include "wbc/errors.h"
 
@@ -34,9 +36,9 @@ void StateFromSensors(const hal::State& s, Eigen::VectorXd* q, Eigen::VectorXd* 
   v->tail(na) = s.joint_velocity;
 }
 
-double DriveProfile::x(double t) const {
-  const double tr = ramp_s();
-  return t < tr ? 0.5 * accel_m_s2 * t * t : 0.5 * accel_m_s2 * tr * tr + speed_m_s * (t - tr);
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) noexcept {
+  return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                         std::atan2(R(1, 0), R(0, 0)));
 }
 
 ClosedLoop::ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup)
@@ -61,20 +63,31 @@ ClosedLoop::ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup)
         model.bodies()[static_cast<std::size_t>(body)].q_index;
   }
 
+  // The mission starts from the initial configuration.
   const Eigen::VectorXd& q0 = setup_.backend.initial_q;
-  p_WG0_ = wbc::ComputeCenterOfMass(model, q0, wbc::BodySubset::kQuadruped, &ws_);
+  planner::MissionStart start;
+  start.p_WG0 = wbc::ComputeCenterOfMass(model, q0, wbc::BodySubset::kQuadruped, &ws_);
   wbc::ForwardKinematics(model, q0, &ws_);
-  const wbc::Frame& ee = model.frames()[static_cast<std::size_t>(ee_frame_)];
-  const wbc::RigidTransform X_WE0 = ws_.X_WB[static_cast<std::size_t>(ee.body)] * ee.X_BF;
-  p_WE0_ = X_WE0.translation();
+  const wbc::RigidTransform X_WE0 = wbc::FramePose(model, ws_, ee_frame_);
+  start.X_WE0 = planner::Pose{X_WE0.translation(), Eigen::Quaterniond(X_WE0.rotation())};
   for (int i = 0; i < kNumWheels; ++i)
-    q_wheel0_(i) = q0(wheel_q_index_[static_cast<std::size_t>(i)]);
+    start.q_wheel0(i) = q0(wheel_q_index_[static_cast<std::size_t>(i)]);
+  start.posture = setup_.nominal_posture;
+  start.wheel_radius_m = setup_.controller.wheel_radius_m;
+  start.end_effector_frame = setup_.controller.end_effector_frame;
+  planner::Path path;
+  path.drive = setup_.drive;
+  path.p_WB0 = q0.head<3>();
+  const planner::Pose ee0_rel{start.X_WE0.p - path.p_WB0, start.X_WE0.R};
+  std::unique_ptr<planner::EndEffectorPlan> plan =
+      setup_.arm_plan ? setup_.arm_plan(path, ee0_rel)
+                      : std::make_unique<planner::HoldPlan>(path, ee0_rel);
+  mission_ = std::make_unique<planner::Mission>(model, path, start, std::move(plan));
+  if (setup_.reach_check_s > 0.0) mission_->CheckReach(setup_.reach_check_s);
 
   state_ = controller_.MakeState();
   ref_ = controller_.MakeReference();
   out_ = controller_.MakeOutput();
-  ref_.posture = setup_.nominal_posture;
-  ref_.R_WE = Eigen::Quaterniond(X_WE0.rotation());
   backend_.Configure();
   backend_.Activate();
   sensors_ = backend_.MakeState();
@@ -87,19 +100,7 @@ bool ClosedLoop::Step(TickRecord* rec) {
   if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
   StateFromSensors(sensors_, &state_.q, &state_.v);
   state_.wheel_in_contact = sensors_.wheel_contact;
-
-  const DriveProfile& d = setup_.drive;
-  const double r = setup_.controller.wheel_radius_m;
-  const Eigen::Vector3d dx(d.x(t), 0.0, 0.0), dv(d.v(t), 0.0, 0.0), da(d.a(t), 0.0, 0.0);
-  ref_.p_WG = p_WG0_ + dx;
-  ref_.v_WG = dv;
-  ref_.a_WG = da;
-  ref_.p_WE = p_WE0_ + dx;
-  ref_.v_WE = dv;
-  ref_.a_WE = da;
-  ref_.q_wheel = q_wheel0_ + Eigen::Vector4d::Constant(d.x(t) / r);
-  ref_.qd_wheel.setConstant(d.v(t) / r);
-  ref_.qdd_wheel.setConstant(d.a(t) / r);
+  mission_->Reference(t, &ref_);
   rec->status = controller_.Update(state_, ref_, &out_);
   cmd_.joint_torque = out_.tau;
   if (backend_.Write(0, cmd_) != hal::IoStatus::kOk) return false;
@@ -107,17 +108,23 @@ bool ClosedLoop::Step(TickRecord* rec) {
 
   // Truth at the state the controller saw (ideal sensors: the same).
   rec->t_s = t;
+  rec->phase = mission_->plan().PhaseAt(t);
   rec->p_WG_ref = ref_.p_WG;
   rec->p_WG = wbc::ComputeCenterOfMass(model_, state_.q, wbc::BodySubset::kQuadruped, &ws_);
   wbc::ForwardKinematics(model_, state_.q, &ws_);
-  const wbc::Frame& ee = model_.frames()[static_cast<std::size_t>(ee_frame_)];
-  rec->p_WE = (ws_.X_WB[static_cast<std::size_t>(ee.body)] * ee.X_BF).translation();
+  const wbc::RigidTransform X_WE = wbc::FramePose(model_, ws_, ee_frame_);
+  rec->p_WE = X_WE.translation();
   rec->p_WE_ref = ref_.p_WE;
+  const Eigen::Matrix3d R_WE_ref = ref_.R_WE.toRotationMatrix();
+  rec->ee_rot_err_rad = wbc::RotationError(R_WE_ref, X_WE.rotation()).norm();
   const Eigen::Matrix3d R = sensors_.imu_orientation_WB.toRotationMatrix();
-  rec->rpy =
-      Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-                      std::atan2(R(1, 0), R(0, 0)));
-  rec->base_z_m = sensors_.base_position_W.z();
+  const Eigen::Vector3d& p_WB = sensors_.base_position_W;
+  rec->p_BE = R.transpose() * (rec->p_WE - p_WB);
+  rec->p_BE_ref = R.transpose() * (rec->p_WE_ref - p_WB);
+  rec->rpy_BE = RollPitchYaw(R.transpose() * X_WE.rotation());
+  rec->rpy_BE_ref = RollPitchYaw(R.transpose() * R_WE_ref);
+  rec->rpy = RollPitchYaw(R);
+  rec->base_z_m = p_WB.z();
   rec->tilt_rad = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
   rec->q_wheel_ref = ref_.q_wheel;
   rec->wheels_in_contact = 0;

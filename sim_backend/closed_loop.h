@@ -1,17 +1,20 @@
 #pragma once
 // ClosedLoop: wbc::Controller driving SimBackend in lockstep, one control period per Step, with
-// the straight flat-ground drive references of issue 6 (the planner's missions will replace
-// them). Ideal sensors: the controller state is read straight from hal::State.
+// the references of a planner::Mission (the drive, door or wall of issue 6). Ideal state
+// estimation: the controller state is read straight from the sensors (hal::State); with sensor
+// noise or latency configured in the backend the controller sees them.
 //
-// References, all moved forward by the drive's x(t) along world x: the initial quadruped CoM,
-// the nominal posture, the initial end-effector pose and the initial wheel angles (x / r, v / r,
-// a / r). This is the drive of test/sim/closed_loop_test.cc, as a library for wbcd-sim.
+// What ClosedLoop adds to the mission is only what needs the simulator: the initial state it
+// starts the mission from, and the truth it records for the logs (TickRecord).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <functional>
 #include <memory>
 
+#include "planner/end_effector_plan.h"
+#include "planner/mission.h"
 #include "sim_backend/sim_backend.h"
 #include "wbc/controller/controller.h"
 #include "wbc/dynamics/workspace.h"
@@ -19,26 +22,26 @@
 
 namespace wbcd::sim {
 
-/// Straight drive along world x: 0 to speed_m_s at constant accel_m_s2, then constant speed.
-struct DriveProfile {
-  double speed_m_s = 0.0;   ///< cruise speed [m/s]
-  double accel_m_s2 = 0.5;  ///< ramp acceleration [m/s^2], > 0
-  double ramp_s() const { return speed_m_s / accel_m_s2; }
-  double a(double t) const { return t < ramp_s() ? accel_m_s2 : 0.0; }
-  double v(double t) const { return t < ramp_s() ? accel_m_s2 * t : speed_m_s; }
-  double x(double t) const;
-};
+/// Builds the arm's plan from the planned path and the initial end-effector pose relative to the
+/// initial base position (the HoldPlan when empty).
+using ArmPlanFactory = std::function<std::unique_ptr<planner::EndEffectorPlan>(
+    const planner::Path& path, const planner::Pose& ee0_rel)>;
 
 struct ClosedLoopSetup {
   wbc::ControllerSetup controller;
   Eigen::VectorXd nominal_posture;  ///< posture reference (na) [rad]
   SimBackendParams backend;         ///< backend.initial_q must be set (nq)
-  DriveProfile drive;
+  planner::DriveProfile drive;
+  ArmPlanFactory arm_plan;  ///< empty: hold the initial pose
+  /// Sample the plan with the arm IK before starting and refuse an unreachable one
+  /// (wbc::ConfigError naming the time); the horizon [s], 0 = no check.
+  double reach_check_s = 0.0;
 };
 
-/// What one tick did, for logs and summaries. Truth from the simulator (ideal sensors).
+/// What one tick did, for logs and summaries. Truth from the simulator.
 struct TickRecord {
   double t_s = 0.0;                                    ///< simulated time of the read [s]
+  int phase = 0;                                       ///< the mission's phase at t
   Eigen::Vector3d p_WG_ref = Eigen::Vector3d::Zero();  ///< quadruped CoM reference [m]
   Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();      ///< quadruped CoM [m]
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();       ///< base roll, pitch, yaw (ZYX) [rad]
@@ -46,10 +49,21 @@ struct TickRecord {
   double tilt_rad = 0.0;  ///< angle of the base z axis from the world z axis [rad]
   Eigen::Vector4d q_wheel_ref = Eigen::Vector4d::Zero();  ///< [rad]
   Eigen::Vector4d q_wheel = Eigen::Vector4d::Zero();      ///< [rad]
-  Eigen::Vector3d p_WE_ref = Eigen::Vector3d::Zero();     ///< end-effector position ref [m]
-  Eigen::Vector3d p_WE = Eigen::Vector3d::Zero();         ///< end-effector position [m]
-  std::array<double, kNumWheels> normal_force_n{};        ///< wheel contact normal forces [N]
+  Eigen::Vector3d p_WE_ref = Eigen::Vector3d::Zero();     ///< end-effector position ref, W [m]
+  Eigen::Vector3d p_WE = Eigen::Vector3d::Zero();         ///< end-effector position, W [m]
+  double ee_rot_err_rad = 0.0;                            ///< angle of R_WE_ref R_WE' [rad]
+  /// End-effector pose in the (measured) base frame, desired and actual: the paper's Fig. 6(c)
+  /// panels. Position [m], roll pitch yaw (ZYX) [rad].
+  Eigen::Vector3d p_BE_ref = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_BE = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy_BE_ref = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy_BE = Eigen::Vector3d::Zero();
+  std::array<double, kNumWheels> normal_force_n{};  ///< wheel contact normal forces [N]
   int wheels_in_contact = 0;
+  double door_angle_rad = 0.0;     ///< 0 without a door [rad]
+  bool ee_in_contact = false;      ///< the end effector's sphere touches something
+  double ee_normal_force_n = 0.0;  ///< its contact normal force [N]
+  int ee_contact_object = 0;       ///< what it touches (sim_world.h ContactObject)
   wbc::ControllerStatus status = wbc::ControllerStatus::kOk;
   wbc::qp::QpStatus qp_status = wbc::qp::QpStatus::kOptimal;
   int qp_iterations = 0;
@@ -57,16 +71,19 @@ struct TickRecord {
   double tick_s = 0.0;     ///< host time of read + controller + write (physics) [s]
 };
 
-/// q (nq) and v (nv) in wbc conventions (wbc/model.h) from ideal sensors: the base pose from the
+/// q (nq) and v (nv) in wbc conventions (wbc/model.h) from the sensors: the base pose from the
 /// GPS and the IMU, the base twist in base axes, the joints in the model's order. Allocation-free
 /// for sized q and v. (With real sensors this is the daemon's estimator's job.)
 void StateFromSensors(const hal::State& sensors, Eigen::VectorXd* q, Eigen::VectorXd* v) noexcept;
 
+/// Roll, pitch, yaw (ZYX convention: R = Rz(yaw) Ry(pitch) Rx(roll)) [rad].
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) noexcept;
+
 class ClosedLoop {
  public:
-  /// Builds the controller (with a steady host clock if setup has none) and the backend,
-  /// configures and activates it. Keeps `model`.
-  /// Throws wbc::ConfigError for a bad setup.
+  /// Builds the controller (with a steady host clock if setup has none), the mission and the
+  /// backend, configures and activates it. Keeps `model`.
+  /// Throws wbc::ConfigError for a bad setup or an unreachable arm plan.
   ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup);
 
   /// One tick: read, references at t, controller, write (one physics step). Fills `record`.
@@ -74,6 +91,7 @@ class ClosedLoop {
   bool Step(TickRecord* record);
 
   const SimBackend& backend() const { return backend_; }
+  const planner::Mission& mission() const { return *mission_; }
 
  private:
   const wbc::Model& model_;
@@ -81,14 +99,12 @@ class ClosedLoop {
   wbc::Controller controller_;
   SimBackend backend_;
   wbc::Workspace ws_;
+  std::unique_ptr<planner::Mission> mission_;
   wbc::ControllerState state_;
   wbc::ControllerReference ref_;
   wbc::ControllerOutput out_;
   hal::State sensors_;
   hal::Command cmd_;
-  Eigen::Vector3d p_WG0_;
-  Eigen::Vector3d p_WE0_;
-  Eigen::Vector4d q_wheel0_;
   std::array<int, kNumWheels> wheel_q_index_{};
   int ee_frame_ = -1;
 };

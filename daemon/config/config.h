@@ -69,8 +69,10 @@ struct Config {
 
 /// Loads and validates `path`. Throws wbc::ConfigError naming file, line and key for unknown
 /// keys, missing required keys, wrong types and out-of-range values. Defaults that were applied
-/// are appended to `defaults` if it is not null.
-Config LoadConfig(const std::string& path, std::vector<std::string>* defaults = nullptr);
+/// are appended to `defaults` if it is not null. `overrides` ("a.b=value", yaml_overrides.h)
+/// are applied to the file before it is read.
+Config LoadConfig(const std::string& path, std::vector<std::string>* defaults = nullptr,
+                  const std::vector<std::string>& overrides = {});
 
 /// Checks that the configured joint list is the model's, in the same order; throws naming the
 /// joint and the file and line of the entry (a joint in the YAML but not the URDF, the reverse,
@@ -84,7 +86,8 @@ struct LoadedRobot {
   wbc::Model model;
 };
 LoadedRobot LoadConfigAndModel(const std::string& config_path,
-                               std::vector<std::string>* defaults = nullptr);
+                               std::vector<std::string>* defaults = nullptr,
+                               const std::vector<std::string>& overrides = {});
 
 const char* ToString(BackendType backend);
 

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "daemon/config/config.h"
+#include "daemon/config/yaml_overrides.h"
 #include "daemon/config/yaml_reader.h"
 #include "wbc/errors.h"
 
@@ -160,9 +161,12 @@ RealtimeConfig ReadRealtime(YamlReader r) {
 
 }  // namespace
 
-Config LoadConfig(const std::string& path, std::vector<std::string>* defaults) {
+Config LoadConfig(const std::string& path, std::vector<std::string>* defaults,
+                  const std::vector<std::string>& overrides) {
   auto log = std::make_shared<DefaultsLog>();
-  YamlReader root = YamlReader::FromFile(path, log);
+  YamlReader root = overrides.empty()
+                        ? YamlReader::FromFile(path, log)
+                        : YamlReader(LoadWithOverrides(path, overrides), path, "", log);
   Config config;
   config.source = path;
   config.version = root.RequiredInt("version", 1, 1000);
@@ -235,8 +239,9 @@ void CheckAgainstModel(const Config& config, const wbc::Model& model) {
   }
 }
 
-LoadedRobot LoadConfigAndModel(const std::string& config_path, std::vector<std::string>* defaults) {
-  Config config = LoadConfig(config_path, defaults);
+LoadedRobot LoadConfigAndModel(const std::string& config_path, std::vector<std::string>* defaults,
+                               const std::vector<std::string>& overrides) {
+  Config config = LoadConfig(config_path, defaults, overrides);
   wbc::Model model = wbc::Model::FromUrdfFile(config.robot.urdf_path, config.robot.arm_root_joint);
   CheckAgainstModel(config, model);
   return LoadedRobot{std::move(config), std::move(model)};

@@ -32,7 +32,7 @@ struct LoopResult {
 };
 
 // The drive of wbcd::sim::ClosedLoop (the code wbcd-sim runs), from the nominal standing state.
-LoopResult RunClosedLoop(double seconds, const wbcd::sim::DriveProfile& drive) {
+LoopResult RunClosedLoop(double seconds, const wbcd::planner::DriveProfile& drive) {
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(wbcd::test::kSimConfig);
   wbcd::sim::ClosedLoopSetup setup;
   setup.controller.config = robot.config.controller;
@@ -80,7 +80,7 @@ LoopResult RunClosedLoop(double seconds, const wbcd::sim::DriveProfile& drive) {
 }
 
 TEST(SimClosedLoopTest, StandsStillFor2Seconds) {
-  const LoopResult res = RunClosedLoop(2.0, wbcd::sim::DriveProfile{0.0, 0.5});
+  const LoopResult res = RunClosedLoop(2.0, wbcd::planner::DriveProfile{0.0, 0.5});
   EXPECT_DOUBLE_EQ(res.sim_s, 2.0);
   EXPECT_EQ(res.failures, 0);
   EXPECT_EQ(res.contact_lost, 0);
@@ -94,7 +94,7 @@ TEST(SimClosedLoopTest, StandsStillFor2Seconds) {
 
 TEST(SimClosedLoopTest, DrivesStraightAtHalfAMetrePerSecond) {
   // 0 to 0.5 m/s at 0.5 m/s^2 (1 s), then cruising.
-  const LoopResult res = RunClosedLoop(3.0, wbcd::sim::DriveProfile{0.5, 0.5});
+  const LoopResult res = RunClosedLoop(3.0, wbcd::planner::DriveProfile{0.5, 0.5});
   EXPECT_EQ(res.failures, 0);
   EXPECT_EQ(res.contact_lost, 0);
   // Issue 6's door target is a CoM x RMS of 1 cm at 1 m/s; at half the speed the maximum error

@@ -83,7 +83,8 @@ TEST(WbcdSimTool, DriveOneSecondWritesCsvSummaryAndPlots) {
   EXPECT_DOUBLE_EQ(summary["sim_time_s"].get<double>(), 1.0);
 
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    for (const char* png : {"com_x.png", "com_z.png", "wheel_error.png"}) {
+    for (const char* png :
+         {"fig6a_com.png", "fig6b_wheels.png", "fig6c_end_effector.png", "contact.png"}) {
       const std::string path = out + "/" + png;
       ASSERT_TRUE(std::filesystem::exists(path)) << path << "\n" << run.output;
       EXPECT_GT(std::filesystem::file_size(path), 1000u) << path;
@@ -107,7 +108,7 @@ TEST(WbcdSimTool, OverridesAreValidatedLikeTheFile) {
   const std::string out = TempDir("set");
   ToolRun run = RunSim("run " + kDrive + " --out " + out + " --set drive.speed_m_s=9");
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find("drive.yaml:7: drive.speed_m_s: 9 is out of range"), std::string::npos)
+  EXPECT_NE(run.output.find("drive.yaml:9: drive.speed_m_s: 9 is out of range"), std::string::npos)
       << run.output;
 
   run = RunSim("run " + kDrive + " --out " + out + " --set drive.sped=1");

@@ -3,8 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <memory>
 
+#include "daemon/config/yaml_overrides.h"
 #include "daemon/config/yaml_reader.h"
 #include "wbc/errors.h"
 
@@ -13,76 +13,163 @@ namespace {
 
 using wbc::ConfigError;
 
-std::vector<std::string> SplitDots(const std::string& key) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = key.find('.', start);
-    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
-    if (dot == std::string::npos) break;
-    start = dot + 1;
+constexpr const char* kConfigPrefix = "config.";
+
+std::vector<BumpSpec> ReadBumps(YamlReader& world) {
+  std::vector<BumpSpec> bumps;
+  if (!world.Has("bumps")) return bumps;
+  for (YamlReader& b : world.RequiredMapList("bumps")) {
+    BumpSpec s;
+    s.x_center_m = b.RequiredDouble("x_center_m", -1e3, 1e3);
+    s.height_m = b.RequiredDouble("height_m", 0.001, 0.2);
+    s.length_m = b.RequiredDouble("length_m", 0.05, 10.0);
+    b.Finish();
+    bumps.push_back(s);
   }
-  return parts;
+  return bumps;
 }
 
-// Replaces the value of an existing key (the key node keeps its line for messages).
-void ApplyOverride(YAML::Node root, const std::string& path, const std::string& assignment) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set " + assignment + ": expected key.path=value");
+DoorSpec ReadDoor(YamlReader d) {
+  DoorSpec s;
+  s.geometry.hinge_xy_m = Eigen::Vector2d(d.RequiredDouble("hinge_x_m", -1e3, 1e3),
+                                          d.RequiredDouble("hinge_y_m", -1e3, 1e3));
+  s.geometry.closed_yaw_rad = d.RequiredDouble("closed_yaw_rad", -7.0, 7.0);
+  s.geometry.panel_length_m = d.RequiredDouble("panel_length_m", 0.1, 3.0);
+  s.geometry.thickness_m = d.RequiredDouble("thickness_m", 0.005, 0.3);
+  s.panel_height_m = d.RequiredDouble("panel_height_m", 0.1, 3.0);
+  s.panel_bottom_z_m = d.RequiredDouble("panel_bottom_z_m", 0.0, 2.0);
+  s.mass_kg = d.RequiredDouble("mass_kg", 0.1, 200.0);
+  s.stiffness_nm_per_rad = d.RequiredDouble("stiffness_nm_per_rad", 0.0, 1e4);
+  s.damping_nms_per_rad = d.RequiredDouble("damping_nms_per_rad", 0.0, 1e4);
+  s.friction = d.RequiredDouble("friction", 0.0, 2.0);
+  d.Finish();
+  return s;
+}
+
+WallSpec ReadWall(YamlReader w) {
+  WallSpec s;
+  s.x_start_m = w.RequiredDouble("x_start_m", -1e3, 1e3);
+  s.x_end_m = w.RequiredDouble("x_end_m", -1e3, 1e3);
+  if (!(s.x_end_m > s.x_start_m)) w.Fail("x_end_m", "must be greater than x_start_m");
+  s.face_y_m = w.RequiredDouble("face_y_m", -10.0, 10.0);
+  if (std::abs(s.face_y_m) < 0.3)
+    w.Fail("face_y_m", "the wall would stand on the path (|y| < 0.3 m)");
+  s.height_m = w.RequiredDouble("height_m", 0.1, 5.0);
+  s.thickness_m = w.RequiredDouble("thickness_m", 0.01, 2.0);
+  s.friction = w.RequiredDouble("friction", 0.0, 2.0);
+  w.Finish();
+  return s;
+}
+
+planner::DoorPlanParams ReadDoorMission(YamlReader m) {
+  planner::DoorPlanParams p;
+  p.contact_time_s = m.RequiredDouble("contact_time_s", 0.0, 3600.0);
+  p.contact_radius_m = m.RequiredDouble("contact_radius_m", 0.01, 3.0);
+  p.height_m = m.RequiredDouble("height_m", 0.0, 2.0);
+  p.push_depth_m = m.RequiredDouble("push_depth_m", 0.0, 0.1);
+  p.open_angle_rad = m.RequiredDouble("open_angle_rad", 0.0, 1.6);
+  p.reach_duration_s = m.RequiredDouble("reach_duration_s", 0.1, 60.0);
+  p.settle_duration_s = m.RequiredDouble("settle_duration_s", 0.1, 60.0);
+  p.push_duration_s = m.RequiredDouble("push_duration_s", 0.1, 60.0);
+  p.release_duration_s = m.RequiredDouble("release_duration_s", 0.1, 60.0);
+  p.retract_m = m.RequiredDouble("retract_m", 0.0, 1.0);
+  p.retract_x_rel_m = m.RequiredDouble("retract_x_rel_m", -1.0, 1.5);
+  m.Finish();
+  return p;
+}
+
+planner::WallPlanParams ReadWallMission(YamlReader m, Scenario* s) {
+  planner::WallPlanParams p;
+  p.contact_start_s = m.RequiredDouble("contact_start_s", 0.0, 3600.0);
+  p.contact_end_s = m.RequiredDouble("contact_end_s", 0.0, 3600.0);
+  p.lead_s = m.RequiredDouble("lead_s", 0.0, 10.0);
+  p.approach_duration_s = m.RequiredDouble("approach_duration_s", 0.1, 60.0);
+  p.retreat_duration_s = m.RequiredDouble("retreat_duration_s", 0.1, 60.0);
+  p.x_rel_m = m.RequiredDouble("x_rel_m", -1.0, 1.5);
+  p.height_m = m.RequiredDouble("height_m", 0.0, 2.0);
+  p.push_depth_m = m.RequiredDouble("push_depth_m", 0.0, 0.1);
+  p.stroke_amplitude_m = m.RequiredDouble("stroke_amplitude_m", 0.0, 0.5);
+  p.stroke_period_s = m.RequiredDouble("stroke_period_s", 0.1, 60.0);
+  s->wall_force_min_n = m.RequiredDouble("normal_force_min_n", 0.0, 1e4);
+  s->wall_force_max_n = m.RequiredDouble("normal_force_max_n", 0.0, 1e4);
+  if (!(s->wall_force_max_n > s->wall_force_min_n)) {
+    m.Fail("normal_force_max_n", "must be greater than normal_force_min_n");
   }
-  if (eq + 1 == assignment.size()) throw ConfigError("--set " + assignment + ": empty value");
-  const std::string key = assignment.substr(0, eq);
-  const std::vector<std::string> parts = SplitDots(key);
-  YAML::Node node = root;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i].empty() || !node.IsMap() || !node[parts[i]]) {
-      throw ConfigError("--set " + assignment + ": " + path + " has no key " + key);
-    }
-    YAML::Node child = node[parts[i]];
-    if (i + 1 == parts.size()) {
-      if (child.IsMap() || child.IsSequence()) {
-        throw ConfigError("--set " + assignment + ": " + key + " is not a scalar");
-      }
-      YAML::Node value;
-      try {
-        value = YAML::Load(assignment.substr(eq + 1));
-      } catch (const YAML::Exception& e) {
-        throw ConfigError("--set " + assignment + ": bad value: " + e.msg);
-      }
-      child = value;  // yaml-cpp: writes through to the entry of `node`
-    }
-    node.reset(child);  // rebinds (operator= would overwrite the tree)
-  }
+  m.Finish();
+  return p;
 }
 
 }  // namespace
 
-Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  YamlReader probe = YamlReader::FromFile(path, nullptr);
-  (void)probe;  // FromFile gives the file's error messages (missing file, syntax)
-  YAML::Node root = YAML::LoadFile(path);
-  if (!root.IsMap()) throw ConfigError(path + ": the scenario must be a mapping");
-  for (const std::string& o : overrides) ApplyOverride(root, path, o);
+const char* ToString(MissionKind kind) {
+  switch (kind) {
+    case MissionKind::kDrive:
+      return "drive";
+    case MissionKind::kDoor:
+      return "door";
+    case MissionKind::kWall:
+      return "wall";
+  }
+  return "?";
+}
 
-  YamlReader r(root, path, "", nullptr);
+Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   Scenario s;
   s.file = path;
+  std::vector<std::string> own;
+  for (const std::string& o : overrides) {
+    if (o.rfind(kConfigPrefix, 0) == 0) {
+      s.config_overrides.push_back(o.substr(std::char_traits<char>::length(kConfigPrefix)));
+    } else {
+      own.push_back(o);
+    }
+  }
+  const YAML::Node root = LoadWithOverrides(path, own);
+  YamlReader r(root, path, "", nullptr);
   s.duration_s = r.RequiredDouble("duration_s", 0.001, 3600.0);
   const std::string cfg = r.RequiredString("controller_config");
   const std::filesystem::path cfg_path(cfg);
   s.controller_config = cfg_path.is_absolute()
                             ? cfg
                             : (std::filesystem::path(path).parent_path() / cfg_path).string();
+  const std::string mission = r.RequiredChoice("mission", {"drive", "door", "wall"});
+  s.mission = mission == "door"   ? MissionKind::kDoor
+              : mission == "wall" ? MissionKind::kWall
+                                  : MissionKind::kDrive;
+  s.realtime = r.OptionalBool("realtime", false);
+
   YamlReader drive = r.RequiredMap("drive");
-  s.speed_m_s = drive.RequiredDouble("speed_m_s", 0.0, 3.0);
-  s.accel_m_s2 = drive.RequiredDouble("accel_m_s2", 0.01, 5.0);
+  s.drive.speed_m_s = drive.RequiredDouble("speed_m_s", 0.0, 3.0);
+  s.drive.accel_m_s2 = drive.RequiredDouble("accel_m_s2", 0.01, 5.0);
   drive.Finish();
+
   YamlReader world = r.RequiredMap("world");
-  world.RequiredChoice("ground", {"flat"});
   s.wheel_friction = world.RequiredDouble("wheel_friction", 0.0, 2.0);
   s.wheel_rolling_friction = world.RequiredDouble("wheel_rolling_friction", 0.0, 0.1);
+  s.bumps = ReadBumps(world);
+  if (world.Has("door")) s.door = ReadDoor(world.RequiredMap("door"));
+  if (world.Has("wall")) s.wall = ReadWall(world.RequiredMap("wall"));
+  YamlReader ee = world.RequiredMap("end_effector");
+  s.ee_radius_m = ee.RequiredDouble("radius_m", 0.005, 0.2);
+  s.ee_friction = ee.RequiredDouble("friction", 0.0, 2.0);
+  ee.Finish();
   world.Finish();
+
+  // A mission's section is read (and checked) whenever present, so that `--set mission=drive`
+  // works on door.yaml; it is required for its own mission.
+  if (s.mission == MissionKind::kDoor && !s.door)
+    r.Fail("mission", "mission door needs world.door");
+  if (s.mission == MissionKind::kWall && !s.wall)
+    r.Fail("mission", "mission wall needs world.wall");
+  if (s.mission == MissionKind::kDoor || r.Has("door_mission")) {
+    s.door_plan = ReadDoorMission(r.RequiredMap("door_mission"));
+    s.door_plan.ee_radius_m = s.ee_radius_m;
+  }
+  if (s.mission == MissionKind::kWall || r.Has("wall_mission")) {
+    s.wall_plan = ReadWallMission(r.RequiredMap("wall_mission"), &s);
+    if (s.wall) s.wall_plan.face_y_m = s.wall->face_y_m;
+    s.wall_plan.ee_radius_m = s.ee_radius_m;
+  }
   r.Finish();
   return s;
 }

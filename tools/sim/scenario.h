@@ -1,23 +1,72 @@
 #pragma once
-// Scenario files of wbcd-sim (config/scenarios/*.yaml), read with the strict YamlReader: unknown
-// keys, missing keys, wrong types and out-of-range values are errors naming file:line:key.
-// `--set key.path=value` overrides are applied to the parsed YAML before it is read, so they go
-// through the same validation; a --set key must already exist in the file.
+// Scenario files of wbcd-sim (config/scenarios/*.yaml; schema in docs/simulation.md), read with
+// the strict YamlReader: unknown keys, missing keys, wrong types and out-of-range values are
+// errors naming file:line:key.
+//
+// `--set key.path=value` overrides (daemon/config/yaml_overrides.h) go through the same
+// validation. A key starting with `config.` overrides the controller configuration the scenario
+// names (e.g. `--set config.controller.formulation=weighted`); any other key the scenario file.
 
+#include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "planner/door_plan.h"
+#include "planner/drive_profile.h"
+#include "planner/wall_plan.h"
+
 namespace wbcd::sim {
 
-/// Only flat ground for now (bumps, door and wall are later work).
+enum class MissionKind { kDrive, kDoor, kWall };
+const char* ToString(MissionKind kind);
+
+struct BumpSpec {
+  double x_center_m = 0.0;  ///< along world x [m]
+  double height_m = 0.0;    ///< [m]
+  double length_m = 0.0;    ///< along x [m]
+};
+
+/// The door of world.door: where it is (the planner's DoorGeometry) and how it moves.
+struct DoorSpec {
+  planner::DoorGeometry geometry;
+  double panel_height_m = 1.0;        ///< [m]
+  double panel_bottom_z_m = 0.3;      ///< [m]
+  double mass_kg = 5.0;               ///< [kg]
+  double stiffness_nm_per_rad = 5.0;  ///< virtual torsional spring at the hinge [N m/rad]
+  double damping_nms_per_rad = 2.0;   ///< [N m s/rad]
+  double friction = 0.3;              ///< Coulomb coefficient with the end effector [-]
+};
+
+struct WallSpec {
+  double x_start_m = 0.0, x_end_m = 0.0;  ///< extent along world x [m]
+  double face_y_m = 0.7;                  ///< the face towards the path [m]
+  double height_m = 1.5;                  ///< [m]
+  double thickness_m = 0.1;               ///< [m]
+  double friction = 0.2;                  ///< Coulomb coefficient with the end effector [-]
+};
+
 struct Scenario {
-  std::string file;                     ///< the scenario file
-  double duration_s = 0.0;              ///< simulated time [s]
-  std::string controller_config;        ///< wbcd.yaml path, resolved against the scenario's folder
-  double speed_m_s = 0.0;               ///< drive.speed_m_s: cruise speed along world x [m/s]
-  double accel_m_s2 = 0.0;              ///< drive.accel_m_s2: ramp acceleration [m/s^2]
-  double wheel_friction = 0.8;          ///< world.wheel_friction: Coulomb coefficient [-]
-  double wheel_rolling_friction = 0.0;  ///< world.wheel_rolling_friction [m]
+  std::string file;               ///< the scenario file
+  double duration_s = 0.0;        ///< simulated time [s]
+  std::string controller_config;  ///< wbcd.yaml path, resolved against the scenario's folder
+  std::vector<std::string> config_overrides;  ///< --set config.* without the prefix
+  MissionKind mission = MissionKind::kDrive;
+  bool realtime = false;  ///< pace the loop to the wall clock (else lockstep, as fast as possible)
+  planner::DriveProfile drive;
+  // world
+  double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground [-]
+  double wheel_rolling_friction = 0.0;  ///< [m]
+  std::vector<BumpSpec> bumps;
+  std::optional<DoorSpec> door;
+  std::optional<WallSpec> wall;
+  double ee_radius_m = 0.04;  ///< the end effector's sphere collider [m]
+  double ee_friction = 0.3;   ///< its Coulomb coefficient [-]
+  // missions
+  planner::DoorPlanParams door_plan;  ///< mission: door
+  planner::WallPlanParams wall_plan;  ///< mission: wall
+  double wall_force_min_n = 0.0;      ///< contact counts when the normal force is in this band
+  double wall_force_max_n = 0.0;      ///< [N]
 };
 
 /// Loads `path` with the `overrides` ("a.b=value") applied. Throws wbc::ConfigError.

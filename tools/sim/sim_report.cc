@@ -23,18 +23,45 @@ double Rms(double sum_sq, std::int64_t n) {
   return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
 }
 
+nlohmann::json ErrorsJson(const ErrorSums& s) {
+  return {{"ticks", s.n},
+          {"com_x_rms_m", Rms(s.com_x2, s.n)},
+          {"com_z_rms_m", Rms(s.com_z2, s.n)},
+          {"wheel_rms_rad", Rms(s.wheel2, s.n)},
+          {"ee_pos_rms_m", Rms(s.ee_pos2, s.n)},
+          {"ee_rot_rms_rad", Rms(s.ee_rot2, s.n)}};
+}
+
 }  // namespace
 
-SimReport::SimReport(const std::string& dir) : dir_(dir) {
+void ErrorSums::Add(const TickRecord& r) {
+  ++n;
+  const Eigen::Vector3d e = r.p_WG - r.p_WG_ref;
+  com_x2 += e.x() * e.x();
+  com_z2 += e.z() * e.z();
+  wheel2 += (r.q_wheel - r.q_wheel_ref).squaredNorm() / 4.0;  // mean over the four wheels
+  ee_pos2 += (r.p_WE - r.p_WE_ref).squaredNorm();
+  ee_rot2 += r.ee_rot_err_rad * r.ee_rot_err_rad;
+}
+
+SimReport::SimReport(const std::string& dir, const ReportSetup& setup)
+    : dir_(dir),
+      setup_(setup),
+      phases_(setup.phase_names.size()),
+      phase_begin_(setup.phase_names.size(), -1.0),
+      phase_end_(setup.phase_names.size(), -1.0) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   const std::string path = dir_ + "/timeseries.csv";
   csv_ = std::fopen(path.c_str(), "w");
   if (csv_ == nullptr) throw wbc::ConfigError(path + ": cannot open for writing");
   std::fputs(
-      "t,com_x_des,com_y_des,com_z_des,com_x,com_y,com_z,roll,pitch,yaw,"
+      "t,phase,com_x_des,com_y_des,com_z_des,com_x,com_y,com_z,roll,pitch,yaw,"
       "wheel_lf_des,wheel_rf_des,wheel_lh_des,wheel_rh_des,wheel_lf,wheel_rf,wheel_lh,wheel_rh,"
-      "ee_x_des,ee_y_des,ee_z_des,ee_x,ee_y,ee_z,fn_lf,fn_rf,fn_lh,fn_rh,"
+      "ee_x_des,ee_y_des,ee_z_des,ee_x,ee_y,ee_z,ee_rot_err,"
+      "ee_bx_des,ee_by_des,ee_bz_des,ee_bx,ee_by,ee_bz,"
+      "ee_broll_des,ee_bpitch_des,ee_byaw_des,ee_broll,ee_bpitch,ee_byaw,"
+      "fn_lf,fn_rf,fn_lh,fn_rh,ee_contact,ee_object,ee_fn,door_angle,"
       "controller_status,qp_status,qp_iterations,qp_time_us\n",
       csv_);
 }
@@ -44,7 +71,7 @@ SimReport::~SimReport() {
 }
 
 void SimReport::Add(const TickRecord& r) {
-  std::fprintf(csv_, "%.4f", r.t_s);
+  std::fprintf(csv_, "%.4f,%d", r.t_s, r.phase);
   const auto put3 = [this](const Eigen::Vector3d& v) {
     std::fprintf(csv_, ",%.7g,%.7g,%.7g", v.x(), v.y(), v.z());
   };
@@ -58,19 +85,43 @@ void SimReport::Add(const TickRecord& r) {
   put4(r.q_wheel);
   put3(r.p_WE_ref);
   put3(r.p_WE);
+  std::fprintf(csv_, ",%.6g", r.ee_rot_err_rad);
+  put3(r.p_BE_ref);
+  put3(r.p_BE);
+  put3(r.rpy_BE_ref);
+  put3(r.rpy_BE);
   for (double f : r.normal_force_n) std::fprintf(csv_, ",%.6g", f);
+  std::fprintf(csv_, ",%d,%d,%.6g,%.6g", r.ee_in_contact ? 1 : 0, r.ee_contact_object,
+               r.ee_normal_force_n, r.door_angle_rad);
   std::fprintf(csv_, ",%s,%s,%d,%.3f\n", wbc::ToString(r.status), wbc::qp::ToString(r.qp_status),
                r.qp_iterations, r.qp_time_s * 1e6);
 
-  ++n_;
+  all_.Add(r);
+  if (r.phase >= 0 && r.phase < static_cast<int>(phases_.size())) {
+    const std::size_t p = static_cast<std::size_t>(r.phase);
+    phases_[p].Add(r);
+    if (phase_begin_[p] < 0.0) phase_begin_[p] = r.t_s;
+    phase_end_[p] = r.t_s;
+  }
+  if (setup_.contact_window.Contains(r.t_s)) {
+    contact_.Add(r);
+    ++window_ticks_;
+    if (r.ee_in_contact) ++ee_contact_ticks_;
+    if (r.ee_contact_object == kWallContactObject &&
+        r.ee_normal_force_n >= setup_.wall_force_min_n &&
+        r.ee_normal_force_n <= setup_.wall_force_max_n) {
+      ++wall_ok_ticks_;
+    }
+    const double f = r.ee_in_contact ? r.ee_normal_force_n : 0.0;
+    wall_force_min_seen_ = window_ticks_ == 1 ? f : std::min(wall_force_min_seen_, f);
+    wall_force_max_seen_ = std::max(wall_force_max_seen_, f);
+    wall_force_sum_ += f;
+  }
   const Eigen::Vector3d e = r.p_WG - r.p_WG_ref;
-  sum_ex2_ += e.x() * e.x();
-  sum_ez2_ += e.z() * e.z();
   com_max_err_ = std::max(com_max_err_, e.norm());
-  sum_wheel2_ += (r.q_wheel - r.q_wheel_ref).squaredNorm() / 4.0;
-  sum_ee2_ += (r.p_WE - r.p_WE_ref).squaredNorm();
   pitch_max_ = std::max(pitch_max_, std::abs(r.rpy.y()));
   tilt_max_ = std::max(tilt_max_, r.tilt_rad);
+  door_max_ = std::max(door_max_, r.door_angle_rad);
   if (r.qp_status != wbc::qp::QpStatus::kOptimal) ++qp_failures_;
   if (r.status != wbc::ControllerStatus::kOk) ++controller_failures_;
   if (r.wheels_in_contact < kNumWheels) ++contact_lost_ticks_;
@@ -84,17 +135,37 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
                               const std::string& scenario) {
   std::fclose(csv_);
   csv_ = nullptr;
+  const bool windowed = !setup_.contact_window.empty();
+  const ErrorSums& ee = windowed ? contact_ : all_;
   nlohmann::json j;
   j["scenario"] = scenario;
+  j["mission"] = setup_.mission;
   j["sim_time_s"] = sim_s;
-  j["ticks"] = n_;
-  j["com_x_rms_m"] = Rms(sum_ex2_, n_);
-  j["com_z_rms_m"] = Rms(sum_ez2_, n_);
+  j["ticks"] = all_.n;
+  j["com_x_rms_m"] = Rms(all_.com_x2, all_.n);
+  j["com_z_rms_m"] = Rms(all_.com_z2, all_.n);
   j["com_max_err_m"] = com_max_err_;
-  j["wheel_rms_rad"] = Rms(sum_wheel2_, n_);
-  j["ee_pos_rms_m"] = Rms(sum_ee2_, n_);
+  j["wheel_rms_rad"] = Rms(all_.wheel2, all_.n);
+  // Over the contact phase when the mission has one (the targets), else the whole run.
+  j["ee_pos_rms_m"] = Rms(ee.ee_pos2, ee.n);
+  j["ee_rot_rms_rad"] = Rms(ee.ee_rot2, ee.n);
+  j["ee_rms_window_s"] =
+      windowed ? nlohmann::json::array({setup_.contact_window.begin_s, setup_.contact_window.end_s})
+               : nlohmann::json(nullptr);
   j["base_pitch_max_rad"] = pitch_max_;
   j["base_tilt_max_rad"] = tilt_max_;
+  j["door_max_angle_rad"] = door_max_;
+  const double window_n = static_cast<double>(std::max<std::int64_t>(window_ticks_, 1));
+  j["ee_contact_fraction"] = windowed ? static_cast<double>(ee_contact_ticks_) / window_n : 0.0;
+  if (setup_.mission == "wall") {
+    j["wall_contact_fraction"] = static_cast<double>(wall_ok_ticks_) / window_n;
+    j["wall_force_band_n"] = {setup_.wall_force_min_n, setup_.wall_force_max_n};
+    j["wall_force_min_n"] = wall_force_min_seen_;
+    j["wall_force_max_n"] = wall_force_max_seen_;
+    j["wall_force_mean_n"] = wall_force_sum_ / window_n;
+  } else {
+    j["wall_contact_fraction"] = nullptr;  // no wall in this mission
+  }
   j["qp_failures"] = qp_failures_;
   j["controller_failures"] = controller_failures_;
   j["contact_lost_ticks"] = contact_lost_ticks_;
@@ -106,6 +177,16 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   j["realtime_factor"] = tick_sum_s_ > 0.0 ? sim_s / tick_sum_s_ : 0.0;
   j["realtime_factor_with_logging"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
   j["fell"] = fell_;
+  nlohmann::json phases = nlohmann::json::object();
+  for (std::size_t p = 0; p < phases_.size(); ++p) {
+    if (phases_[p].n == 0) continue;
+    nlohmann::json ph = ErrorsJson(phases_[p]);
+    ph["t_begin_s"] = phase_begin_[p];
+    ph["t_end_s"] = phase_end_[p];
+    // A phase name can repeat in a plan's list only once; keep the index for the CSV's column.
+    phases[setup_.phase_names[p]] = ph;
+  }
+  j["phases"] = phases;
   const std::string text = j.dump(2) + "\n";
   std::ofstream(dir_ + "/summary.json") << text;
   WritePlots();
@@ -121,19 +202,51 @@ void SimReport::WritePlots() const {
   {
     std::ofstream gp(script);
     gp << "set datafile separator ','\n"
-          "set terminal pngcairo size 900,500\n"
-          "set grid\nset xlabel 't [s]'\n"
+          "set grid\nset key below\n"
           "data = '"
        << dir_ << "/timeseries.csv'\n"
-       << "set output '" << dir_ << "/com_x.png'\nset ylabel 'CoM x [m]'\n"
-       << "plot data using 1:(column('com_x_des')) with lines title 'desired', "
+       << "des(c) = column(c.'_des')\n"
+       // Fig. 6(1a)/(2a): quadruped CoM, forward x and vertical z, desired and actual.
+       << "set terminal pngcairo size 1000,700\n"
+       << "set output '" << dir_ << "/fig6a_com.png'\n"
+       << "set multiplot layout 2,2 title 'quadruped CoM (Fig. 6a)'\n"
+       << "set xlabel 't [s]'\n"
+       << "set ylabel 'x [m]'\nplot data using 1:(des('com_x')) with lines title 'desired', "
           "data using 1:(column('com_x')) with lines title 'actual'\n"
-       << "set output '" << dir_ << "/com_z.png'\nset ylabel 'CoM z [m]'\n"
-       << "plot data using 1:(column('com_z_des')) with lines title 'desired', "
+       << "set ylabel 'x error [m]'\nplot data using 1:(column('com_x')-des('com_x')) with "
+          "lines title 'actual - desired'\n"
+       << "set ylabel 'z [m]'\nplot data using 1:(des('com_z')) with lines title 'desired', "
           "data using 1:(column('com_z')) with lines title 'actual'\n"
-       << "set output '" << dir_ << "/wheel_error.png'\nset ylabel 'wheel angle error [rad]'\n"
-       << "plot for [w in 'lf rf lh rh'] data using 1:(column('wheel_'.w) - "
-          "column('wheel_'.w.'_des')) with lines title w\n";
+       << "set ylabel 'z error [m]'\nplot data using 1:(column('com_z')-des('com_z')) with "
+          "lines title 'actual - desired'\n"
+       << "unset multiplot\n"
+       // Fig. 6(1b)/(2b): the FL wheel desired and actual, the four wheels' errors.
+       << "set output '" << dir_ << "/fig6b_wheels.png'\n"
+       << "set multiplot layout 2,1 title 'wheel rotation (Fig. 6b)'\n"
+       << "set ylabel 'FL wheel [rad]'\nplot data using 1:(des('wheel_lf')) with lines title "
+          "'desired', data using 1:(column('wheel_lf')) with lines title 'actual'\n"
+       << "set ylabel 'error [rad]'\nplot for [w in 'lf rf lh rh'] data using "
+          "1:(column('wheel_'.w)-des('wheel_'.w)) with lines title w\n"
+       << "unset multiplot\n"
+       // Fig. 6(1c)/(2c): the end effector in the base frame, orientation and position.
+       << "set terminal pngcairo size 1200,700\n"
+       << "set output '" << dir_ << "/fig6c_end_effector.png'\n"
+       << "set multiplot layout 2,3 title 'end effector in the base frame (Fig. 6c)'\n"
+       << "do for [a in 'roll pitch yaw'] { set ylabel a.' [rad]'; plot data using "
+          "1:(des('ee_b'.a)) with lines title 'desired', data using 1:(column('ee_b'.a)) with "
+          "lines title 'actual' }\n"
+       << "do for [a in 'x y z'] { set ylabel a.' [m]'; plot data using 1:(des('ee_b'.a)) with "
+          "lines title 'desired', data using 1:(column('ee_b'.a)) with lines title 'actual' }\n"
+       << "unset multiplot\n"
+       // The environment: door angle and the end effector's contact force.
+       << "set terminal pngcairo size 1000,500\n"
+       << "set output '" << dir_ << "/contact.png'\n"
+       << "set multiplot layout 1,2 title 'environment'\n"
+       << "set ylabel 'door angle [rad]'\nplot data using 1:(column('door_angle')) with lines "
+          "title 'door'\n"
+       << "set ylabel 'end-effector normal force [N]'\nplot data using 1:(column('ee_fn')) with "
+          "lines title 'ee'\n"
+       << "unset multiplot\n";
   }
   const std::string cmd = "gnuplot '" + script + "'";
   if (std::system(cmd.c_str()) != 0) {

@@ -1,12 +1,14 @@
 #pragma once
 // Outputs of wbcd-sim: DIR/timeseries.csv (one row per tick), DIR/summary.json and the gnuplot
-// figures (DIR/*.png, skipped with a warning when gnuplot is not installed).
+// figures of the paper's Fig. 6 (DIR/fig6_*.png, skipped with a warning when gnuplot is not
+// installed). The metrics and the columns are listed in docs/simulation.md.
 
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "planner/end_effector_plan.h"
 #include "sim_backend/closed_loop.h"
 
 namespace wbcd::sim {
@@ -14,11 +16,32 @@ namespace wbcd::sim {
 /// Base tilt [rad] or base height [m] beyond which the robot counts as fallen.
 inline constexpr double kFallTiltRad = 0.5;
 inline constexpr double kFallBaseHeightM = 0.25;
+/// TickRecord::ee_contact_object of a wall (sim_world.h ContactObject::kWall).
+inline constexpr int kWallContactObject = 4;
+
+/// What the report needs to know about the mission.
+struct ReportSetup {
+  std::string mission = "drive";
+  std::vector<std::string> phase_names = {"drive"};
+  /// The end effector's contact phase: ee_pos_rms_m and ee_rot_rms_rad are taken over it (over
+  /// the whole run when empty), and so is wall_contact_fraction.
+  planner::TimeWindow contact_window;
+  /// The band of normal force in which a wall contact counts [N] (mission wall).
+  double wall_force_min_n = 0.0;
+  double wall_force_max_n = 0.0;
+};
+
+/// Sums for the RMS errors over a set of ticks.
+struct ErrorSums {
+  std::int64_t n = 0;
+  double com_x2 = 0.0, com_z2 = 0.0, wheel2 = 0.0, ee_pos2 = 0.0, ee_rot2 = 0.0;
+  void Add(const TickRecord& r);
+};
 
 class SimReport {
  public:
   /// Creates `dir` if needed and opens timeseries.csv. Throws wbc::ConfigError.
-  explicit SimReport(const std::string& dir);
+  SimReport(const std::string& dir, const ReportSetup& setup);
   ~SimReport();
   SimReport(const SimReport&) = delete;
   SimReport& operator=(const SimReport&) = delete;
@@ -37,10 +60,14 @@ class SimReport {
   void WritePlots() const;
 
   std::string dir_;
+  ReportSetup setup_;
   std::FILE* csv_ = nullptr;
-  std::int64_t n_ = 0;
-  double sum_ex2_ = 0.0, sum_ez2_ = 0.0, sum_wheel2_ = 0.0, sum_ee2_ = 0.0;
-  double com_max_err_ = 0.0, pitch_max_ = 0.0, tilt_max_ = 0.0;
+  ErrorSums all_, contact_;
+  std::vector<ErrorSums> phases_;
+  std::vector<double> phase_begin_, phase_end_;
+  double com_max_err_ = 0.0, pitch_max_ = 0.0, tilt_max_ = 0.0, door_max_ = 0.0;
+  std::int64_t window_ticks_ = 0, wall_ok_ticks_ = 0, ee_contact_ticks_ = 0;
+  double wall_force_min_seen_ = 0.0, wall_force_max_seen_ = 0.0, wall_force_sum_ = 0.0;
   std::int64_t qp_failures_ = 0, controller_failures_ = 0, contact_lost_ticks_ = 0;
   int qp_iterations_max_ = 0;
   bool fell_ = false;

@@ -1,10 +1,13 @@
 // wbcd-sim run SCENARIO.yaml --out DIR [--set key=value ...]
 //
-// Runs wbc::Controller on the Bullet simulation backend in lockstep for the scenario (flat-ground
-// straight drive only for now) and writes DIR/timeseries.csv, DIR/summary.json and the gnuplot
-// figures. Exit 0 on a completed run (even if the robot fell: see summary.json), 1 on a bad
-// command line or configuration (one line on stderr), 2 if the loop broke (backend refused I/O
-// or the state became non-finite).
+// Runs wbc::Controller on the Bullet simulation backend for the scenario's mission (drive, door,
+// wall; config/scenarios/) and writes DIR/timeseries.csv, DIR/summary.json and the gnuplot
+// figures. Lockstep (as fast as possible) unless the scenario says `realtime: true`, which paces
+// one tick per control period on CLOCK_MONOTONIC. Exit 0 on a completed run (even if the robot
+// fell: see summary.json), 1 on a bad command line or configuration (one line on stderr), 2 if
+// the loop broke (backend refused I/O or the state became non-finite).
+
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -14,6 +17,8 @@
 #include <vector>
 
 #include "daemon/config/config.h"
+#include "planner/door_plan.h"
+#include "planner/wall_plan.h"
 #include "sim_backend/closed_loop.h"
 #include "tools/sim/scenario.h"
 #include "tools/sim/sim_report.h"
@@ -25,6 +30,40 @@ namespace {
 constexpr double kStandingBaseHeightM = 0.5785;
 
 constexpr const char* kUsage = "usage: wbcd-sim run SCENARIO.yaml --out DIR [--set key=value ...]";
+
+wbcd::sim::ArmPlanFactory ArmPlan(const wbcd::sim::Scenario& s) {
+  using wbcd::planner::EndEffectorPlan;
+  using wbcd::planner::Path;
+  using wbcd::planner::Pose;
+  switch (s.mission) {
+    case wbcd::sim::MissionKind::kDoor:
+      return [s](const Path& path, const Pose& ee0) -> std::unique_ptr<EndEffectorPlan> {
+        return std::make_unique<wbcd::planner::DoorPlan>(path, ee0, s.door->geometry, s.door_plan);
+      };
+    case wbcd::sim::MissionKind::kWall:
+      return [s](const Path& path, const Pose& ee0) -> std::unique_ptr<EndEffectorPlan> {
+        return std::make_unique<wbcd::planner::WallPlan>(path, ee0, s.wall_plan);
+      };
+    case wbcd::sim::MissionKind::kDrive:
+      break;
+  }
+  return {};
+}
+
+// Sleeps until `deadline` on CLOCK_MONOTONIC (absolute: no drift from the loop's own time).
+void SleepUntil(const timespec& deadline) {
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
+  }
+}
+
+timespec AddNs(timespec t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) {
+    t.tv_nsec -= 1000000000L;
+    ++t.tv_sec;
+  }
+  return t;
+}
 
 int Run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -45,7 +84,8 @@ int Run(int argc, char** argv) {
   if (scenario_path.empty() || out_dir.empty()) throw wbc::ConfigError(kUsage);
 
   const wbcd::sim::Scenario scenario = wbcd::sim::LoadScenario(scenario_path, overrides);
-  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(scenario.controller_config);
+  const wbcd::LoadedRobot robot =
+      wbcd::LoadConfigAndModel(scenario.controller_config, nullptr, scenario.config_overrides);
   const wbc::Model& model = robot.model;
 
   wbcd::sim::ClosedLoopSetup setup;
@@ -57,20 +97,35 @@ int Run(int argc, char** argv) {
   setup.backend.initial_q = model.NeutralConfiguration();
   setup.backend.initial_q(2) = kStandingBaseHeightM;
   setup.backend.initial_q.tail(model.num_joints()) = robot.config.robot.nominal_posture;
-  setup.backend.world.time_step_s = robot.config.control_period_s;
-  setup.backend.world.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  setup.backend.world.wheel_friction = scenario.wheel_friction;
-  setup.backend.world.wheel_rolling_friction = scenario.wheel_rolling_friction;
-  setup.drive.speed_m_s = scenario.speed_m_s;
-  setup.drive.accel_m_s2 = scenario.accel_m_s2;
+  wbcd::sim::SimWorldParams& world = setup.backend.world;
+  world.time_step_s = robot.config.control_period_s;
+  world.wheel_radius_m = robot.config.robot.wheel_radius_m;
+  world.wheel_friction = scenario.wheel_friction;
+  world.wheel_rolling_friction = scenario.wheel_rolling_friction;
+  setup.drive = scenario.drive;
+  setup.arm_plan = ArmPlan(scenario);
+  setup.reach_check_s = scenario.duration_s;
 
   wbcd::sim::ClosedLoop loop(model, setup);
-  wbcd::sim::SimReport report(out_dir);
+  wbcd::sim::ReportSetup report_setup;
+  report_setup.phase_names = loop.mission().plan().PhaseNames();
+  report_setup.contact_window = loop.mission().plan().ContactWindow();
+  report_setup.wall_force_min_n = scenario.wall_force_min_n;
+  report_setup.wall_force_max_n = scenario.wall_force_max_n;
+  report_setup.mission = wbcd::sim::ToString(scenario.mission);
+  wbcd::sim::SimReport report(out_dir, report_setup);
   const long steps = std::lround(scenario.duration_s / robot.config.control_period_s);
+  const long period_ns = std::lround(robot.config.control_period_s * 1e9);
   wbcd::sim::TickRecord record;
   int code = 0;
   const auto start = std::chrono::steady_clock::now();
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
   for (long k = 0; k < steps; ++k) {
+    if (scenario.realtime) {
+      next = AddNs(next, period_ns);
+      SleepUntil(next);
+    }
     if (!loop.Step(&record)) {
       std::fprintf(stderr, "wbcd-sim: closed loop broke at t = %.3f s\n", record.t_s);
       code = 2;

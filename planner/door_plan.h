@@ -1,0 +1,82 @@
+#pragma once
+// The door mission's arm (paper sec. 4.1, Fig. 5a and 6(1c)): the robot drives past a hinged
+// door beside its path; the end effector meets the door at contact_time_s, pushes it open while
+// the robot passes, turning with the panel, then lets go and folds back.
+//
+// Door frame D: origin on the hinge axis, x_D along the panel from the hinge, z_D = world z; its
+// yaw is closed_yaw_rad + angle. The robot is on the -y_D side and a positive angle opens the
+// door away from it (sim_backend's door uses the same convention). The contact point is at
+// contact_radius_m along x_D on the -y_D face; the end-effector frame (the centre of its sphere
+// collider) sits ee_radius_m off the face, pointing its x axis into the panel (+y_D).
+//
+// Phases (t_c = contact_time_s):
+//   drive    [0, t_c - settle - reach)     the initial pose carried along the path
+//   reach    [.., t_c - settle)            blend, in the path frame, to the pre-contact pose
+//   settle   [t_c - settle, t_c)           blend from the path frame to the door face: the
+//                                          end effector stops in the world and the door comes
+//                                          to it (no impact at 1 m/s)
+//   push     [t_c, t_c + push)             the planned door angle rises 0 -> open_angle_rad
+//                                          (minimum jerk) with the reference push_depth_m inside
+//                                          the face, so the arm's impedance (eq. 28-29) presses
+//   release  [t_c + push, .. + release)    blend from the door to the retract pose in the path
+//                                          frame: the pre-contact pose moved retract_m towards
+//                                          the path (out of the closing door's sweep) at
+//                                          retract_x_rel_m ahead of the base, the hand's
+//                                          orientation kept
+//   drive    after                         the retract pose carried along the path
+
+#include "planner/end_effector_plan.h"
+
+namespace wbcd::planner {
+
+/// Where the door is (the world's door, sim_backend/ and config/scenarios/door.yaml).
+struct DoorGeometry {
+  Eigen::Vector2d hinge_xy_m = Eigen::Vector2d::Zero();  ///< hinge axis position in W [m]
+  double closed_yaw_rad = -1.5707963267948966;           ///< panel direction when closed [rad]
+  double panel_length_m = 0.6;                           ///< hinge to free edge [m]
+  double thickness_m = 0.04;                             ///< [m]
+};
+
+struct DoorPlanParams {
+  double contact_time_s = 7.0;      ///< the end effector meets the door [s]
+  double contact_radius_m = 0.4;    ///< contact point's distance from the hinge [m]
+  double height_m = 0.8;            ///< world z of the end effector at the door [m]
+  double push_depth_m = 0.01;       ///< reference inside the face while pushing [m]
+  double open_angle_rad = 0.75;     ///< planned door angle at the end of the push [rad]
+  double reach_duration_s = 2.0;    ///< [s]
+  double settle_duration_s = 0.6;   ///< [s]
+  double push_duration_s = 0.9;     ///< [s]
+  double release_duration_s = 1.0;  ///< [s]
+  double retract_m = 0.3;           ///< retract pose: this much nearer the path [m] ...
+  double retract_x_rel_m = 0.2;     ///< ... and this far ahead of the planned base [m]
+  double ee_radius_m = 0.04;        ///< radius of the end effector's sphere [m]
+};
+
+class DoorPlan final : public EndEffectorPlan {
+ public:
+  /// Throws wbc::ConfigError if the phases overlap t = 0 or the contact point is off the panel.
+  DoorPlan(const Path& path, const Pose& ee0_rel, const DoorGeometry& door,
+           const DoorPlanParams& params);
+
+  Pose At(double t) const noexcept override;
+  int PhaseAt(double t) const noexcept override;
+  std::vector<std::string> PhaseNames() const override;
+  TimeWindow ContactWindow() const override;
+
+  /// The end-effector pose on the door at door angle `angle_rad` with the reference `depth_m`
+  /// inside the face (world).
+  Pose OnDoor(double angle_rad, double depth_m) const;
+  /// The planned door angle at t [rad].
+  double PlannedAngle(double t) const;
+
+ private:
+  Path path_;
+  Pose ee0_rel_;
+  DoorGeometry door_;
+  DoorPlanParams p_;
+  Pose pre_contact_rel_;  // OnDoor(0, 0) relative to the planned base at t_c
+  Pose retract_rel_;      // after the release, relative to the planned base
+  double t_reach_ = 0.0, t_settle_ = 0.0, t_push_end_ = 0.0, t_release_end_ = 0.0;
+};
+
+}  // namespace wbcd::planner

@@ -18,6 +18,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::wbc wbcd::config)
 
+# The simulated closed loop (issue 6): its real-time factor.
+list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/closed_loop_bench.cc)
+list(APPEND WBCD_BENCH_LIBS wbcd::sim_backend)
+
 if(WBCD_BUILD_BENCHMARKS)
   add_executable(wbcd-bench ${WBCD_BENCH_SOURCES})
   wbcd_target_settings(wbcd-bench)

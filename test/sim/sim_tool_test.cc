@@ -130,4 +130,33 @@ TEST(WbcdSimTool, OverridesAreValidatedLikeTheFile) {
   std::filesystem::remove_all(out);
 }
 
+// `--set config.<key>` reaches the controller configuration (wbcd.yaml) with its validation.
+TEST(WbcdSimTool, ConfigOverridesReachTheControllerConfiguration) {
+  const std::string out = TempDir("config_set");
+  ToolRun run = RunSim("run " + kDrive + " --out " + out +
+                       " --set duration_s=0.2 --set config.controller.formulation=weighted");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+
+  run = RunSim("run " + kDrive + " --out " + out +
+               " --set duration_s=0.2 --set config.controller.formulation=fastest");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("wbcd.yaml:"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("controller.formulation"), std::string::npos) << run.output;
+
+  run = RunSim("run " + kDrive + " --out " + out + " --set config.controller.no_such_key=1");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("has no key controller.no_such_key"), std::string::npos) << run.output;
+  std::filesystem::remove_all(out);
+}
+
+// A mission whose arm cannot reach its targets is refused before the robot moves.
+TEST(WbcdSimTool, UnreachableMissionIsRefusedNamingTheTime) {
+  const std::string wall = std::string(WBCD_SOURCE_DIR) + "/config/scenarios/wall.yaml";
+  const ToolRun run =
+      RunSim("run " + wall + " --out " + TempDir("reach") + " --set world.wall.face_y_m=2.5");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("cannot reach the end-effector target at t = "), std::string::npos)
+      << run.output;
+}
+
 }  // namespace

@@ -10,3 +10,10 @@ wbcd_add_gtest(sim_tool_test
   LIBS wbcd_test_support nlohmann_json::nlohmann_json)
 add_dependencies(sim_tool_test wbcd-sim)
 target_compile_definitions(sim_tool_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
+# The two missions against the issue's targets (label scenario: Release only, scripts/test).
+wbcd_add_gtest(sim_scenario_test
+  SOURCES sim/scenario_test.cc
+  LIBS wbcd_test_support nlohmann_json::nlohmann_json
+  LABELS scenario)
+add_dependencies(sim_scenario_test wbcd-sim)
+target_compile_definitions(sim_scenario_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")

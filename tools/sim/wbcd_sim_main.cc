@@ -125,6 +125,12 @@ int Run(int argc, char** argv) {
     if (scenario.realtime) {
       next = AddNs(next, period_ns);
       SleepUntil(next);
+      // A late tick moves the schedule instead of being caught up by a burst of ticks.
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      if (now.tv_sec > next.tv_sec || (now.tv_sec == next.tv_sec && now.tv_nsec > next.tv_nsec)) {
+        next = now;
+      }
     }
     if (!loop.Step(&record)) {
       std::fprintf(stderr, "wbcd-sim: closed loop broke at t = %.3f s\n", record.t_s);

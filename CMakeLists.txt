@@ -23,6 +23,7 @@ include(WbcdDependencies)
 include(WbcdTesting)
 
 add_subdirectory(wbc)
+add_subdirectory(lcmtypes)
 add_subdirectory(hal)
 add_subdirectory(sim_backend)
 add_subdirectory(daemon)

@@ -7,3 +7,9 @@ add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(wbcd_config PUBLIC wbcd::wbc PRIVATE yaml-cpp)
+
+# Lock-free primitives between the RT thread and the others (header-only, issue 7).
+add_library(wbcd_rt INTERFACE)
+add_library(wbcd::rt ALIAS wbcd_rt)
+target_include_directories(wbcd_rt INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_compile_features(wbcd_rt INTERFACE cxx_std_20)

@@ -1,0 +1,28 @@
+# Daemon tests (issue 7): lock-free primitives, LCM types, systemd units. Paths relative to
+# test/. scripts/test-sanitizers builds the target wbcd_daemon_tests under tsan and asan and runs
+# `ctest -R daemon`: every test registered here but systemd_units_test starts with daemon_.
+
+find_package(Threads REQUIRED)
+
+# The malloc-counting guard without wbc: the daemon tests then build in seconds under the
+# sanitizers (no Eigen-heavy library to instrument). Only a path to Eigen's headers is needed.
+add_library(wbcd_daemon_test_support STATIC support/no_alloc_guard.cc)
+wbcd_target_settings(wbcd_daemon_test_support)
+target_include_directories(wbcd_daemon_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wbcd_daemon_test_support PUBLIC Eigen3::Eigen)
+
+wbcd_add_gtest(daemon_latest_mailbox_test
+  SOURCES daemon/latest_mailbox_test.cc
+  LIBS wbcd::rt wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_spsc_ring_test
+  SOURCES daemon/spsc_ring_test.cc
+  LIBS wbcd::rt wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_rt_stress_test
+  SOURCES daemon/rt_stress_test.cc
+  LIBS wbcd::rt Threads::Threads)
+wbcd_add_gtest(daemon_lcmtypes_test
+  SOURCES daemon/lcmtypes_test.cc
+  LIBS wbcd::lcmtypes)
+
+add_custom_target(wbcd_daemon_tests DEPENDS
+  daemon_latest_mailbox_test daemon_spsc_ring_test daemon_rt_stress_test daemon_lcmtypes_test)

@@ -24,7 +24,7 @@
 namespace {
 
 #if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-constexpr std::uint64_t kDefaultItems = 300'000;
+constexpr std::uint64_t kDefaultItems = 1'000'000;
 #else
 constexpr std::uint64_t kDefaultItems = 3'000'000;
 #endif

@@ -28,6 +28,7 @@ add_subdirectory(hal)
 add_subdirectory(sim_backend)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+add_subdirectory(systemd)
 
 if(WBCD_BUILD_TESTS)
   enable_testing()

@@ -13,3 +13,7 @@ add_library(wbcd_rt INTERFACE)
 add_library(wbcd::rt ALIAS wbcd_rt)
 target_include_directories(wbcd_rt INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_features(wbcd_rt INTERFACE cxx_std_20)
+
+# TODO(issue 7): the daemon and planner binaries, once they exist, go where the units expect
+# them (systemd/wbcd.service, wbcd-planner.service: /usr/lib/wbcd/NAME):
+#   install(TARGETS wbcd wbcd-planner RUNTIME DESTINATION lib/wbcd)

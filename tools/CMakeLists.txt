@@ -25,3 +25,6 @@ if(WBCD_BUILD_BENCHMARKS)
   target_compile_definitions(wbcd-bench PRIVATE WBCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(wbcd-bench PRIVATE ${WBCD_BENCH_LIBS} benchmark::benchmark_main)
 endif()
+
+include(GNUInstallDirs)
+install(TARGETS wbcd-model wbcd-sim wbcd-qp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -26,3 +26,23 @@ wbcd_add_gtest(daemon_lcmtypes_test
 
 add_custom_target(wbcd_daemon_tests DEPENDS
   daemon_latest_mailbox_test daemon_spsc_ring_test daemon_rt_stress_test daemon_lcmtypes_test)
+
+# systemd-analyze verify on every unit (not under the sanitizers: no "daemon" in its name). The
+# daemon binaries are passed as NAME=PATH once they are targets; until then the script verifies
+# against stubs and says so (TODO(issue 7): add wbcd and wbcd-planner here).
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  set(built_daemon_binaries)
+  foreach(binary IN ITEMS wbcd wbcd-planner)
+    if(TARGET ${binary})
+      list(APPEND built_daemon_binaries "${binary}=$<TARGET_FILE:${binary}>")
+    endif()
+  endforeach()
+  add_test(NAME systemd_units_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/daemon/systemd_units_test.sh
+            ${PROJECT_SOURCE_DIR}/systemd ${CMAKE_CURRENT_BINARY_DIR}/systemd_units_test
+            ${built_daemon_binaries})
+  set_tests_properties(systemd_units_test PROPERTIES TIMEOUT 60)
+else()
+  message(STATUS "wbcd: systemd-analyze not found: systemd_units_test is not registered")
+endif()

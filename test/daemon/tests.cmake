@@ -46,3 +46,13 @@ if(SYSTEMD_ANALYZE)
 else()
   message(STATUS "wbcd: systemd-analyze not found: systemd_units_test is not registered")
 endif()
+
+# The types jar as lcm-spy sees it: lcm.util.ClassDiscoverer (the class scan lcm-spy runs)
+# lists all five wbcd types.
+if(WBCD_LCMTYPES_JAR)
+  add_test(NAME lcmtypes_jar_test
+    COMMAND sh -c "n=$(${Java_JAVA_EXECUTABLE} -cp ${WBCD_LCM_JAR}:${WBCD_LCMTYPES_JAR} \
+lcm.util.ClassDiscoverer | grep -cE ' class wbcd\\.(robot_state_t|reference_t|command_t|\
+wbc_status_t|hal_status_t)$'); echo \"wbcd types found: $n\"; test \"$n\" -eq 5")
+  set_tests_properties(lcmtypes_jar_test PROPERTIES TIMEOUT 60)
+endif()

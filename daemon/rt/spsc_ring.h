@@ -45,7 +45,9 @@
 //     consumer's CAS (release), the consumer's copy out of that buffer, done in its previous
 //     TryPop, happens before the producer's next copy into it.
 //   - cell CAS in TryPop, acq_rel on success (the mirror image of the above), relaxed on failure
-//     (nothing is taken, nothing is read).
+//     (nothing is taken, nothing is read). compare_exchange_strong, not _weak: a spurious
+//     failure would make the consumer skip item t as overwritten although the producer never
+//     counted it, breaking pushed == popped + dropped.
 //   - cell load in TryPop, relaxed: it only supplies the CAS's expected value. It cannot see a
 //     word older than item t's: the acquire load of head_ (>= t + 1) happens after the exchange
 //     that wrote item t, and coherence forbids reading an earlier value of the same atomic. It

@@ -44,11 +44,11 @@ if(WBCD_LCM_JAVA)
   find_package(Java 11 COMPONENTS Development)
   find_file(WBCD_LCM_JAR lcm.jar PATHS /usr/share/java NO_DEFAULT_PATH)  # liblcm-java
   if(NOT Java_FOUND)
-    message(STATUS "wbcd: no Java compiler found (package default-jdk-headless): "
+    message(WARNING "wbcd: no Java compiler found (package default-jdk-headless): "
                    "wbcd_lcmtypes.jar is not built, lcm-spy will not decode wbcd types. "
                    "Run scripts/setup, or -DWBCD_LCM_JAVA=OFF to silence this.")
   elseif(NOT WBCD_LCM_JAR)
-    message(STATUS "wbcd: /usr/share/java/lcm.jar not found (package liblcm-java): "
+    message(WARNING "wbcd: /usr/share/java/lcm.jar not found (package liblcm-java): "
                    "wbcd_lcmtypes.jar is not built. Run scripts/setup, or -DWBCD_LCM_JAVA=OFF.")
   else()
     set(jar ${CMAKE_CURRENT_BINARY_DIR}/wbcd_lcmtypes.jar)

@@ -1,6 +1,7 @@
 # Daemon tests (issue 7): lock-free primitives, LCM types, systemd units. Paths relative to
 # test/. scripts/test-sanitizers builds the target wbcd_daemon_tests under tsan and asan and runs
-# `ctest -R daemon`: every test registered here but systemd_units_test starts with daemon_.
+# `ctest -R daemon`: every test registered here starts with daemon_ except systemd_units_test
+# and lcmtypes_jar_test, which have nothing to sanitize.
 
 find_package(Threads REQUIRED)
 
@@ -55,4 +56,7 @@ if(WBCD_LCMTYPES_JAR)
 lcm.util.ClassDiscoverer | grep -cE ' class wbcd\\.(robot_state_t|reference_t|command_t|\
 wbc_status_t|hal_status_t)$'); echo \"wbcd types found: $n\"; test \"$n\" -eq 5")
   set_tests_properties(lcmtypes_jar_test PROPERTIES TIMEOUT 60)
+  # Built with the daemon tests too, so that building only wbcd_daemon_tests leaves no test
+  # without what it checks.
+  add_dependencies(wbcd_daemon_tests wbcd_lcmtypes_jar)
 endif()

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <utility>
 
 #include "test/daemon/lifetime_tracker.h"
 #include "test/support/no_alloc_guard.h"
@@ -14,6 +15,10 @@ namespace {
 
 using wbcd::rt::LatestMailbox;
 using wbcd::test::Tracked;
+
+// The RT side calls these in the tick: they must be noexcept (style-anchors.md, practice 7).
+static_assert(noexcept(std::declval<LatestMailbox<int>&>().Write(1)));
+static_assert(noexcept(std::declval<LatestMailbox<int>&>().ReadLatest(nullptr)));
 
 TEST(LatestMailbox, NothingToReadBeforeTheFirstWrite) {
   LatestMailbox<int> box;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <utility>
 
 #include "test/daemon/lifetime_tracker.h"
 #include "test/support/no_alloc_guard.h"
@@ -16,6 +17,11 @@ namespace {
 
 using wbcd::rt::SpscRing;
 using wbcd::test::Tracked;
+
+// The RT side calls these in the tick: they must be noexcept (style-anchors.md, practice 7).
+static_assert(noexcept(std::declval<SpscRing<int, 4>&>().TryPush(1)));
+static_assert(noexcept(std::declval<SpscRing<int, 4>&>().TryPop(nullptr)));
+static_assert(SpscRing<int, 16>::capacity() == 16);
 
 TEST(SpscRing, EmptyPopLeavesTheOutputAlone) {
   SpscRing<int, 4> ring;

@@ -70,6 +70,26 @@ struct Payload {
   }
 };
 
+// The second thread signals that it runs before the first one starts: thread start-up is slow
+// (much slower under ThreadSanitizer), and a producer that finished before the consumer began
+// would test nothing concurrent.
+class StartLine {
+ public:
+  void Arrive() { ready_.store(true, std::memory_order_release); }
+  void Wait() const {
+    while (!ready_.load(std::memory_order_acquire)) std::this_thread::yield();
+  }
+
+ private:
+  std::atomic<bool> ready_{false};
+};
+
+// A paced producer yields every kPace items. When the two threads share one core (a loaded
+// machine: the CI and development VMs have two cores for several jobs), an unpaced producer
+// pushes everything within a few time slices and the consumer sees almost nothing; pacing keeps
+// them interleaved. The tiny-ring test stays unpaced for maximal contention on two free cores.
+constexpr std::uint64_t kPace = 4096;
+
 struct Report {
   std::uint64_t received = 0;
   std::uint64_t out_of_order = 0;  // not strictly after the previous one: reordered or duplicate
@@ -85,11 +105,13 @@ void Check(const Payload& p, Report* r) {
 }
 
 template <std::size_t N>
-void RingStress(std::uint64_t items, bool slow_consumer) {
+void RingStress(std::uint64_t items, bool slow_consumer, bool paced) {
   auto ring = std::make_unique<wbcd::rt::SpscRing<Payload, N>>();
   std::atomic<bool> done{false};
   Report report;
+  StartLine start;
   std::thread consumer([&] {
+    start.Arrive();
     Payload p;
     std::uint64_t spins = 0;
     for (;;) {
@@ -103,11 +125,17 @@ void RingStress(std::uint64_t items, bool slow_consumer) {
         // Every push happened before `done`: one last drain sees them all.
         while (ring->TryPop(&p)) Check(p, &report);
         break;
+      } else {
+        std::this_thread::yield();  // empty: let a producer sharing this core run
       }
     }
     static_cast<void>(spins);
   });
-  for (std::uint64_t i = 1; i <= items; ++i) ring->TryPush(Payload::Make(i));
+  start.Wait();
+  for (std::uint64_t i = 1; i <= items; ++i) {
+    ring->TryPush(Payload::Make(i));
+    if (paced && (i % kPace) == 0) std::this_thread::yield();
+  }
   done.store(true, std::memory_order_release);
   consumer.join();
 
@@ -125,18 +153,26 @@ void RingStress(std::uint64_t items, bool slow_consumer) {
               static_cast<unsigned long long>(ring->dropped()));
 }
 
-TEST(SpscRingStress, SmallRingSlowConsumerDropsOldestOnly) { RingStress<64>(Items(), true); }
+TEST(SpscRingStress, SmallRingSlowConsumerDropsOldestOnly) {
+  RingStress<64>(Items(), /*slow_consumer=*/true, /*paced=*/true);
+}
 
-TEST(SpscRingStress, LargeRingFastConsumer) { RingStress<4096>(Items(), false); }
+TEST(SpscRingStress, LargeRingFastConsumer) {
+  RingStress<4096>(Items(), /*slow_consumer=*/false, /*paced=*/true);
+}
 
-TEST(SpscRingStress, TinyRingMaximalContention) { RingStress<2>(Items(), false); }
+TEST(SpscRingStress, TinyRingMaximalContention) {
+  RingStress<2>(Items(), /*slow_consumer=*/false, /*paced=*/false);
+}
 
 TEST(LatestMailboxStress, LatestValueWinsWithoutTornReads) {
   const std::uint64_t items = Items();
   wbcd::rt::LatestMailbox<Payload> box;
   std::atomic<bool> done{false};
   Report report;
+  StartLine start;
   std::thread reader([&] {
+    start.Arrive();
     Payload p;
     for (;;) {
       const bool finished = done.load(std::memory_order_acquire);
@@ -148,7 +184,11 @@ TEST(LatestMailboxStress, LatestValueWinsWithoutTornReads) {
       }
     }
   });
-  for (std::uint64_t i = 1; i <= items; ++i) box.Write(Payload::Make(i));
+  start.Wait();
+  for (std::uint64_t i = 1; i <= items; ++i) {
+    box.Write(Payload::Make(i));
+    if ((i % kPace) == 0) std::this_thread::yield();
+  }
   done.store(true, std::memory_order_release);
   reader.join();
 

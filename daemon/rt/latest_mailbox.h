@@ -47,8 +47,7 @@ namespace wbcd::rt {
 template <typename T>
 class LatestMailbox {
   static_assert(std::is_copy_assignable_v<T>,
-                "LatestMailbox<T> copies values: T must be "
-                "copy-assignable");
+                "LatestMailbox<T> copies values: T must be copy-assignable");
   static_assert(std::is_copy_constructible_v<T>, "the slots are copies of a prototype");
   static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
   static_assert(std::atomic<std::uint64_t>::is_always_lock_free);

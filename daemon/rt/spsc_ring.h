@@ -66,7 +66,6 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <type_traits>
 #include <vector>
 
@@ -79,8 +78,7 @@ class SpscRing {
   static_assert(N >= 2 && (N & (N - 1)) == 0, "SpscRing capacity N must be a power of two >= 2");
   static_assert(N + 2 <= (std::size_t{1} << 16), "buffer indices are 16 bits in a cell");
   static_assert(std::is_copy_assignable_v<T>,
-                "SpscRing<T, N> copies values: T must be "
-                "copy-assignable");
+                "SpscRing<T, N> copies values: T must be copy-assignable");
   static_assert(std::is_copy_constructible_v<T>, "the buffers are copies of a prototype");
   static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
 

@@ -1,7 +1,7 @@
 # Daemon tests (issue 7): lock-free primitives, LCM types, systemd units. Paths relative to
 # test/. scripts/test-sanitizers builds the target wbcd_daemon_tests under tsan and asan and runs
-# `ctest -R daemon`: every test registered here starts with daemon_ except systemd_units_test
-# and lcmtypes_jar_test, which have nothing to sanitize.
+# `ctest -R daemon`: every test registered here starts with daemon_ except systemd_units_test,
+# lcmtypes_jar_test and lcmtypes_interop_test, which have nothing to sanitize.
 
 find_package(Threads REQUIRED)
 
@@ -24,6 +24,7 @@ wbcd_add_gtest(daemon_rt_stress_test
 wbcd_add_gtest(daemon_lcmtypes_test
   SOURCES daemon/lcmtypes_test.cc
   LIBS wbcd::lcmtypes)
+target_include_directories(daemon_lcmtypes_test PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_custom_target(wbcd_daemon_tests DEPENDS
   daemon_latest_mailbox_test daemon_spsc_ring_test daemon_rt_stress_test daemon_lcmtypes_test)
@@ -56,7 +57,18 @@ if(WBCD_LCMTYPES_JAR)
 lcm.util.ClassDiscoverer | grep -cE ' class wbcd\\.(robot_state_t|reference_t|command_t|\
 wbc_status_t|hal_status_t)$'); echo \"wbcd types found: $n\"; test \"$n\" -eq 5")
   set_tests_properties(lcmtypes_jar_test PROPERTIES TIMEOUT 60)
+
+  # C++ encodes, Java (the classes lcm-spy loads) decodes and re-encodes the same bytes.
+  add_executable(lcmtypes_sample_writer daemon/lcmtypes_sample_writer.cc)
+  wbcd_target_settings(lcmtypes_sample_writer)
+  target_include_directories(lcmtypes_sample_writer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lcmtypes_sample_writer PRIVATE wbcd::lcmtypes)
+  set(interop_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes_interop)
+  add_test(NAME lcmtypes_interop_test
+    COMMAND sh -c "mkdir -p ${interop_dir} && $<TARGET_FILE:lcmtypes_sample_writer> ${interop_dir} && ${Java_JAVA_EXECUTABLE} -cp ${WBCD_LCM_JAR}:${WBCD_LCMTYPES_JAR} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/LcmInterop.java ${interop_dir}")
+  set_tests_properties(lcmtypes_interop_test PROPERTIES TIMEOUT 120)
+
   # Built with the daemon tests too, so that building only wbcd_daemon_tests leaves no test
   # without what it checks.
-  add_dependencies(wbcd_daemon_tests wbcd_lcmtypes_jar)
+  add_dependencies(wbcd_daemon_tests wbcd_lcmtypes_jar lcmtypes_sample_writer)
 endif()

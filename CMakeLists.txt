@@ -23,11 +23,13 @@ include(WbcdDependencies)
 include(WbcdTesting)
 
 add_subdirectory(wbc)
+add_subdirectory(lcmtypes)
 add_subdirectory(hal)
 add_subdirectory(planner)
 add_subdirectory(sim_backend)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+add_subdirectory(systemd)
 
 if(WBCD_BUILD_TESTS)
   enable_testing()

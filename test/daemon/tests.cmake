@@ -1,0 +1,74 @@
+# Daemon tests (issue 7): lock-free primitives, LCM types, systemd units. Paths relative to
+# test/. scripts/test-sanitizers builds the target wbcd_daemon_tests under tsan and asan and runs
+# `ctest -R daemon`: every test registered here starts with daemon_ except systemd_units_test,
+# lcmtypes_jar_test and lcmtypes_interop_test, which have nothing to sanitize.
+
+find_package(Threads REQUIRED)
+
+# The malloc-counting guard without wbc: the daemon tests then build in seconds under the
+# sanitizers (no Eigen-heavy library to instrument). Only a path to Eigen's headers is needed.
+add_library(wbcd_daemon_test_support STATIC support/no_alloc_guard.cc)
+wbcd_target_settings(wbcd_daemon_test_support)
+target_include_directories(wbcd_daemon_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wbcd_daemon_test_support PUBLIC Eigen3::Eigen)
+
+wbcd_add_gtest(daemon_latest_mailbox_test
+  SOURCES daemon/latest_mailbox_test.cc
+  LIBS wbcd::rt wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_spsc_ring_test
+  SOURCES daemon/spsc_ring_test.cc
+  LIBS wbcd::rt wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_rt_stress_test
+  SOURCES daemon/rt_stress_test.cc
+  LIBS wbcd::rt Threads::Threads)
+wbcd_add_gtest(daemon_lcmtypes_test
+  SOURCES daemon/lcmtypes_test.cc
+  LIBS wbcd::lcmtypes)
+target_include_directories(daemon_lcmtypes_test PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_custom_target(wbcd_daemon_tests DEPENDS
+  daemon_latest_mailbox_test daemon_spsc_ring_test daemon_rt_stress_test daemon_lcmtypes_test)
+
+# systemd-analyze verify on every unit (not under the sanitizers: no "daemon" in its name). The
+# daemon binaries are passed as NAME=PATH once they are targets; until then the script verifies
+# against stubs and says so (TODO(issue 7): add wbcd and wbcd-planner here).
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  set(built_daemon_binaries)
+  foreach(binary IN ITEMS wbcd wbcd-planner)
+    if(TARGET ${binary})
+      list(APPEND built_daemon_binaries "${binary}=$<TARGET_FILE:${binary}>")
+    endif()
+  endforeach()
+  add_test(NAME systemd_units_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/daemon/systemd_units_test.sh
+            ${PROJECT_SOURCE_DIR}/systemd ${CMAKE_CURRENT_BINARY_DIR}/systemd_units_test
+            ${built_daemon_binaries})
+  set_tests_properties(systemd_units_test PROPERTIES TIMEOUT 60)
+else()
+  message(STATUS "wbcd: systemd-analyze not found: systemd_units_test is not registered")
+endif()
+
+# The types jar as lcm-spy sees it: lcm.util.ClassDiscoverer (the class scan lcm-spy runs)
+# lists all five wbcd types.
+if(WBCD_LCMTYPES_JAR)
+  add_test(NAME lcmtypes_jar_test
+    COMMAND sh -c "n=$(${Java_JAVA_EXECUTABLE} -cp ${WBCD_LCM_JAR}:${WBCD_LCMTYPES_JAR} \
+lcm.util.ClassDiscoverer | grep -cE ' class wbcd\\.(robot_state_t|reference_t|command_t|\
+wbc_status_t|hal_status_t)$'); echo \"wbcd types found: $n\"; test \"$n\" -eq 5")
+  set_tests_properties(lcmtypes_jar_test PROPERTIES TIMEOUT 60)
+
+  # C++ encodes, Java (the classes lcm-spy loads) decodes and re-encodes the same bytes.
+  add_executable(lcmtypes_sample_writer daemon/lcmtypes_sample_writer.cc)
+  wbcd_target_settings(lcmtypes_sample_writer)
+  target_include_directories(lcmtypes_sample_writer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lcmtypes_sample_writer PRIVATE wbcd::lcmtypes)
+  set(interop_dir ${CMAKE_CURRENT_BINARY_DIR}/lcmtypes_interop)
+  add_test(NAME lcmtypes_interop_test
+    COMMAND sh -c "mkdir -p ${interop_dir} && $<TARGET_FILE:lcmtypes_sample_writer> ${interop_dir} && ${Java_JAVA_EXECUTABLE} -cp ${WBCD_LCM_JAR}:${WBCD_LCMTYPES_JAR} ${CMAKE_CURRENT_SOURCE_DIR}/daemon/LcmInterop.java ${interop_dir}")
+  set_tests_properties(lcmtypes_interop_test PROPERTIES TIMEOUT 120)
+
+  # Built with the daemon tests too, so that building only wbcd_daemon_tests leaves no test
+  # without what it checks.
+  add_dependencies(wbcd_daemon_tests wbcd_lcmtypes_jar lcmtypes_sample_writer)
+endif()

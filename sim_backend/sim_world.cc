@@ -1,5 +1,6 @@
 #include "sim_backend/sim_world.h"
 
+#include <BulletCollision/CollisionShapes/btMultiSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
@@ -7,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim_backend/door.h"
 #include "wbc/errors.h"
 
 namespace wbcd::sim {
@@ -32,6 +34,27 @@ void CheckPositive(double value, const char* name) {
   }
 }
 
+// Collision groups beyond Bullet's Default (the robot) and Static (ground, bumps, wall) filters.
+// The door collides with everything but the static objects; the end-effector sphere with
+// everything but the robot's own colliders.
+constexpr int kDoorGroup = 64;
+constexpr int kEndEffectorGroup = 128;
+constexpr int kDoorMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
+constexpr int kEndEffectorMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::DefaultFilter;
+constexpr int kStaticMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
+
+void ValidateObjects(const SimWorldParams& p) {
+  for (std::size_t i = 0; i < p.bumps.size(); ++i) {
+    Validate(p.bumps[i], "bumps[" + std::to_string(i) + "]");
+  }
+  if (p.door) Validate(*p.door, "door");
+  if (p.wall) Validate(*p.wall, "wall");
+  if (!p.ee_frame.empty()) CheckPositive(p.ee_radius_m, "ee_radius_m");
+  if (!(p.ee_friction >= 0.0) || !std::isfinite(p.ee_friction)) {
+    throw wbc::ConfigError("sim world: ee_friction must be >= 0 and finite");
+  }
+}
+
 }  // namespace
 
 SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
@@ -43,6 +66,7 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
       params.solver_iterations < 1) {
     throw wbc::ConfigError("sim world: negative friction or fewer than one solver iteration");
   }
+  ValidateObjects(params);
   collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
@@ -58,8 +82,17 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
   ground_->setCollisionShape(ground_shape_.get());
   ground_->setFriction(1.0);
   ground_->setRollingFriction(0.0);
-  world_->addCollisionObject(ground_.get(), btBroadphaseProxy::StaticFilter,
-                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  ground_->setUserIndex(static_cast<int>(ContactObject::kGround));
+  world_->addCollisionObject(ground_.get(), btBroadphaseProxy::StaticFilter, kStaticMask);
+  statics_ = std::make_unique<StaticObjects>(params.bumps, params.wall ? &*params.wall : nullptr);
+  for (const auto& bump : statics_->bumps()) {
+    world_->addCollisionObject(bump.get(), btBroadphaseProxy::StaticFilter, kStaticMask);
+  }
+  if (statics_->wall() != nullptr) {
+    world_->addCollisionObject(statics_->wall(), btBroadphaseProxy::StaticFilter, kStaticMask);
+  }
+  if (params.door)
+    door_ = std::make_unique<Door>(*params.door, world_.get(), kDoorGroup, kDoorMask);
 
   mb_ = builder_.Build();
   world_->addMultiBody(mb_.get());
@@ -67,7 +100,8 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
   // A compound shape only where the collider is offset from the link frame: Bullet's compound
   // algorithm fills a local btManifoldArray (a heap allocation) on every step it collides.
   auto add_collider = [&](int body, std::unique_ptr<btCollisionShape> child,
-                          const btTransform& X_LS) {
+                          const btTransform& X_LS, int group = btBroadphaseProxy::DefaultFilter,
+                          int mask = btBroadphaseProxy::AllFilter) {
     btCollisionShape* shape = child.get();
     shapes_.push_back(std::move(child));
     const bool offset = !(X_LS.getOrigin().fuzzyZero() &&
@@ -80,8 +114,7 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
     }
     auto col = std::make_unique<btMultiBodyLinkCollider>(mb_.get(), body - 1);
     col->setCollisionShape(shape);
-    world_->addCollisionObject(col.get(), btBroadphaseProxy::DefaultFilter,
-                               btBroadphaseProxy::AllFilter);
+    world_->addCollisionObject(col.get(), group, mask);
     if (body == 0) {
       mb_->setBaseCollider(col.get());
     } else {
@@ -106,16 +139,53 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
     // btCylinderShape's axis is y; turn it onto the wheel's joint axis.
     const Eigen::Matrix3d R_BS =
         Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), b.axis_B).toRotationMatrix();
+    std::unique_ptr<btCollisionShape> shape;
+    if (params.wheel_collider == WheelCollider::kSphere) {
+      shape = std::make_unique<btSphereShape>(params.wheel_radius_m);
+    } else {
+      shape = std::make_unique<btCylinderShape>(
+          btVector3(params.wheel_radius_m, 0.5 * params.wheel_width_m, params.wheel_radius_m));
+    }
     btMultiBodyLinkCollider* col =
-        add_collider(body,
-                     std::make_unique<btCylinderShape>(btVector3(
-                         params.wheel_radius_m, 0.5 * params.wheel_width_m, params.wheel_radius_m)),
-                     ChildInLinkFrame(builder_.link_frame(body), R_BS, Eigen::Vector3d::Zero()));
+        add_collider(body, std::move(shape),
+                     ChildInLinkFrame(builder_.link_frame(body),
+                                      params.wheel_collider == WheelCollider::kSphere
+                                          ? Eigen::Matrix3d::Identity()
+                                          : Eigen::Matrix3d(R_BS),
+                                      Eigen::Vector3d::Zero()));
     col->setFriction(params.wheel_friction);
     col->setRollingFriction(params.wheel_rolling_friction);
     col->setSpinningFriction(0.0);
     wheel_colliders_[static_cast<std::size_t>(k)] = col;
     wheel_links_[static_cast<std::size_t>(k)] = body - 1;
+  }
+  if (!params.ee_frame.empty()) {
+    const int frame = model.FindFrame(params.ee_frame);
+    if (frame < 0) {
+      throw wbc::ConfigError("sim world: ee_frame: no frame '" + params.ee_frame + "' in " +
+                             model.source());
+    }
+    const wbc::Frame& f = model.frames()[static_cast<std::size_t>(frame)];
+    if (f.body == 0 || mb_->getLink(f.body - 1).m_collider != nullptr) {
+      throw wbc::ConfigError("sim world: ee_frame '" + params.ee_frame +
+                             "' is on a body that already has a collider");
+    }
+    // A sphere offset from the link frame as a one-sphere btMultiSphereShape rather than a
+    // compound (whose algorithm allocates on every colliding step). Its margin is the whole
+    // radius, so GJK works on the centre point and the contact is exact.
+    const BulletLinkFrame& lf = builder_.link_frame(f.body);
+    const Eigen::Vector3d p_LE =
+        lf.X_BL.rotation().transpose() * (f.X_BF.translation() - lf.X_BL.translation());
+    const btVector3 centre = ToBt(p_LE);
+    const btScalar radius = params.ee_radius_m;
+    auto sphere = std::make_unique<btMultiSphereShape>(&centre, &radius, 1);
+    sphere->setMargin(params.ee_radius_m);
+    btMultiBodyLinkCollider* col = add_collider(
+        f.body, std::move(sphere), btTransform::getIdentity(), kEndEffectorGroup, kEndEffectorMask);
+    col->setFriction(params.ee_friction);
+    col->setRollingFriction(0.0);
+    col->setSpinningFriction(0.0);
+    ee_collider_ = col;
   }
   tau_ = Eigen::VectorXd::Zero(model.num_joints());
   SetState(model.NeutralConfiguration(), Eigen::VectorXd::Zero(model.nv()));
@@ -125,6 +195,9 @@ SimWorld::~SimWorld() {
   // The world touches its objects' broadphase proxies when it is destroyed: detach them first.
   for (auto& col : colliders_) world_->removeCollisionObject(col.get());
   world_->removeCollisionObject(ground_.get());
+  for (const auto& bump : statics_->bumps()) world_->removeCollisionObject(bump.get());
+  if (statics_->wall() != nullptr) world_->removeCollisionObject(statics_->wall());
+  door_.reset();
   world_->removeMultiBody(mb_.get());
 }
 
@@ -137,8 +210,12 @@ void SimWorld::SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   btAlignedObjectArray<btVector3> local_origin;
   mb_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
   mb_->clearForcesAndTorques();
-  world_->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
-      ground_->getBroadphaseHandle(), dispatcher_.get());
+  if (door_) door_->Reset();
+  // Drop the cached manifolds of the teleported robot: their points belong to the old pose.
+  for (const auto& col : colliders_) {
+    world_->getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
+        col->getBroadphaseHandle(), dispatcher_.get());
+  }
   steps_ = 0;
   // Contacts at the new state, so that the first Read already knows them (no impulses yet:
   // touching is decided by distance alone).
@@ -160,33 +237,10 @@ void SimWorld::Step() noexcept {
     const int v_index = model_.bodies()[static_cast<std::size_t>(i)].v_index;
     mb_->addJointTorque(i - 1, tau_(v_index - 6));
   }
+  if (door_) door_->ApplyTorques();
   world_->stepSimulation(params_.time_step_s, 0, params_.time_step_s);
   ++steps_;
   UpdateContacts();
-}
-
-void SimWorld::UpdateContacts() noexcept {
-  contacts_ = {};
-  const int n = dispatcher_->getNumManifolds();
-  for (int m = 0; m < n; ++m) {
-    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
-    const btCollisionObject* a = manifold->getBody0();
-    const btCollisionObject* b = manifold->getBody1();
-    for (int k = 0; k < kNumWheels; ++k) {
-      const btCollisionObject* wheel = wheel_colliders_[static_cast<std::size_t>(k)];
-      if (a != wheel && b != wheel) continue;
-      WheelContact& c = contacts_[static_cast<std::size_t>(k)];
-      for (int p = 0; p < manifold->getNumContacts(); ++p) {
-        const btManifoldPoint& pt = manifold->getContactPoint(p);
-        // A manifold keeps points up to the breaking threshold (a few cm): only touching ones
-        // or ones that carried impulse count.
-        if (pt.getDistance() > 1e-4 && pt.getAppliedImpulse() <= 0.0) continue;
-        c.in_contact = true;
-        c.normal_force_n += pt.getAppliedImpulse() / params_.time_step_s;
-        c.min_distance_m = std::min(c.min_distance_m, static_cast<double>(pt.getDistance()));
-      }
-    }
-  }
 }
 
 }  // namespace wbcd::sim

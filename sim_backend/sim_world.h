@@ -1,9 +1,11 @@
 #pragma once
-// SimWorld: the Bullet world of TowrISIR on flat ground, stepped one control period at a time.
+// SimWorld: the Bullet world of TowrISIR, stepped one control period at a time.
 //
 // A double-precision btMultiBodyDynamicsWorld (Featherstone) with the robot built by
 // MultiBodyBuilder from the same wbc::Model as the controller, a static ground plane z = 0,
-// cylinder colliders on the four wheels and a box on the base. Settings, each against a Bullet
+// colliders on the four wheels (cylinders or spheres), a box on the base and a sphere on the end
+// effector; optionally terrain bumps, a hinged door and a wall (world_objects.h). Settings, each
+// against a Bullet
 // 3.24 default that would distort the closed loop (robot-and-rig.md "Debian 12 facts that bite",
 // ecosystem-notes.md section 4):
 //  - link damping 0 and coordinate velocity clamp 1e4 rad/s (defaults 0.04 and 100), set by
@@ -14,7 +16,9 @@
 //  - friction combines as the product of both objects' coefficients, so the ground gets 1.0 and
 //    the wheel carries the configured coefficient (likewise rolling friction, r0 f1 + r1 f0);
 //  - URDF joint damping is ignored by Bullet, and the builder adds no joint limits: the model
-//    here is the ideal rigid robot the controller assumes.
+//    here is the ideal rigid robot the controller assumes;
+//  - the end-effector sphere collides with the world (ground, bumps, door, wall) but never with
+//    the robot's own colliders (collision groups, and Bullet's no-self-collision default).
 
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
@@ -22,10 +26,12 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim_backend/multibody_builder.h"
+#include "sim_backend/world_objects.h"
 #include "wbc/model.h"
 
 class btMultiBodyConstraintSolver;
@@ -33,7 +39,21 @@ class btMultiBodyLinkCollider;
 
 namespace wbcd::sim {
 
+class Door;
+class StaticObjects;
+
 inline constexpr int kNumWheels = 4;
+
+/// Shape of the wheel colliders.
+enum class WheelCollider : std::uint8_t {
+  /// The URDF's collision geometry: a cylinder of wheel_radius_m and wheel_width_m about the
+  /// wheel axis (line contact on flat ground).
+  kCylinder,
+  /// A sphere of wheel_radius_m at the wheel centre. The wheel link can only spin about its axis,
+  /// so the sphere acts as a thin wheel whose contact is the true closest point on curved terrain
+  /// (Bullet's exact sphere-triangle and sphere-plane tests instead of GJK/EPA on a cylinder).
+  kSphere,
+};
 
 /// Parameters of the world (SI units). Defaults: the URDF's collision geometry, rubber on
 /// concrete.
@@ -42,12 +62,23 @@ struct SimWorldParams {
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< [m/s^2]
   std::array<std::string, kNumWheels> wheel_joints = {"lf_wheel", "rf_wheel", "lh_wheel",
                                                       "rh_wheel"};
-  double wheel_radius_m = 0.1;          ///< cylinder radius, axis = wheel joint axis (y) [m]
-  double wheel_width_m = 0.05;          ///< cylinder length [m]
+  double wheel_radius_m = 0.1;  ///< cylinder radius, axis = wheel joint axis (y) [m]
+  double wheel_width_m = 0.05;  ///< cylinder length [m] (kCylinder only)
+  WheelCollider wheel_collider = WheelCollider::kCylinder;
   double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground (ground has 1.0) [-]
   double wheel_rolling_friction = 0.0;  ///< rolling resistance coefficient [m]
   Eigen::Vector3d base_box_m = Eigen::Vector3d(0.8, 0.36, 0.18);  ///< base collider size [m]
   int solver_iterations = 10;  ///< multibody constraint solver iterations per step
+
+  std::vector<BumpParams> bumps;   ///< terrain bumps across the path (none: flat ground)
+  std::optional<DoorParams> door;  ///< a hinged door (none by default)
+  std::optional<WallParams> wall;  ///< a wall beside the path (none by default)
+
+  /// Model frame (wbc::Model::FindFrame) at whose origin the end-effector sphere is centred;
+  /// empty: no end-effector collider.
+  std::string ee_frame = "arm_ee";
+  double ee_radius_m = 0.04;  ///< end-effector sphere radius [m] (the URDF's arm_link_6 sphere)
+  double ee_friction = 0.5;   ///< its Coulomb coefficient [-] (x the other object's, see above)
 };
 
 /// Contact state of one wheel after the last step.
@@ -66,7 +97,8 @@ class SimWorld {
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
 
-  /// Places the robot at q (nq), v (nv) (wbc conventions, wbc/model.h) and resets time to 0.
+  /// Places the robot at q (nq), v (nv) (wbc conventions, wbc/model.h), closes the door at rest
+  /// and resets time to 0.
   void SetState(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
   /// The true state (wbc conventions). Allocation-free when q, v are already sized.
@@ -75,8 +107,21 @@ class SimWorld {
   /// Joint torques (na, model joint order) [N m] applied at every following Step().
   void SetJointTorques(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept;
 
-  /// One step of time_step_s: applies the stored torques, steps, updates the wheel contacts.
+  /// One step of time_step_s: applies the stored torques (and the door's spring), steps,
+  /// updates the wheel and end-effector contacts.
   void Step() noexcept;
+
+  /// Door angle (DoorParams: 0 closed, right-handed about +z) [rad]; 0 without a door.
+  double door_angle_rad() const noexcept;
+  /// Door angular rate [rad/s]; 0 without a door.
+  double door_rate_rad_s() const noexcept;
+  /// A torque about the door hinge's +z axis added on every following step [N m] (a push for
+  /// tests and scenarios; ignored without a door).
+  void SetDoorExternalTorque(double tau_nm) noexcept;
+  /// Height of the terrain's top surface at (x, y) [m] from a ray cast straight down on the
+  /// Bullet shapes (ground, bumps, wall): what the simulator's geometry really is. Allocates (a
+  /// planning and test helper, not for the tick).
+  double TerrainHeight(double x_m, double y_m) const;
 
   /// Simulated time since SetState: steps() * time_step_s [s].
   double time_s() const { return static_cast<double>(steps_) * params_.time_step_s; }
@@ -84,11 +129,15 @@ class SimWorld {
   std::int64_t steps() const { return steps_; }
   const SimWorldParams& params() const { return params_; }
   const std::array<WheelContact, kNumWheels>& wheel_contacts() const { return contacts_; }
+  /// The end-effector sphere's contact after the last step (never in contact without it).
+  const EndEffectorContact& ee_contact() const { return ee_contact_; }
   const btMultiBody& multibody() const { return *mb_; }
   const wbc::Model& model() const { return model_; }
 
  private:
   void UpdateContacts() noexcept;
+  ContactObject Classify(const btCollisionObject* object) const noexcept;
+  void AddEndEffectorCollider();
 
   const wbc::Model& model_;
   SimWorldParams params_;
@@ -101,11 +150,15 @@ class SimWorld {
   std::unique_ptr<btMultiBody> mb_;
   std::unique_ptr<btCollisionShape> ground_shape_;
   std::unique_ptr<btCollisionObject> ground_;
+  std::unique_ptr<StaticObjects> statics_;  // bumps and wall
+  std::unique_ptr<Door> door_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
   std::array<const btCollisionObject*, kNumWheels> wheel_colliders_{};
   std::array<int, kNumWheels> wheel_links_{};  // Bullet link index of each wheel
-  Eigen::VectorXd tau_;                        // na
+  const btCollisionObject* ee_collider_ = nullptr;
+  EndEffectorContact ee_contact_;
+  Eigen::VectorXd tau_;  // na
   std::array<WheelContact, kNumWheels> contacts_{};
   std::int64_t steps_ = 0;
 };

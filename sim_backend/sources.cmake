@@ -3,6 +3,9 @@
 list(APPEND SIM_BACKEND_SOURCES
   multibody_builder.cc
   sim_world.cc
+  sim_world_contacts.cc
+  world_objects.cc
+  door.cc
   sim_backend.cc
   closed_loop.cc
 )

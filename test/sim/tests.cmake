@@ -10,3 +10,6 @@ wbcd_add_gtest(sim_tool_test
   LIBS wbcd_test_support nlohmann_json::nlohmann_json)
 add_dependencies(sim_tool_test wbcd-sim)
 target_compile_definitions(sim_tool_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
+wbcd_add_gtest(sim_world_objects_test
+  SOURCES sim/world_objects_test.cc
+  LIBS wbcd::sim_backend wbcd::config wbcd_test_support)

@@ -28,6 +28,7 @@ void SimBackend::OnConfigure() {
     params_.initial_q(2) = kDefaultBaseHeight;
   }
   if (params_.initial_v.size() == 0) params_.initial_v = Eigen::VectorXd::Zero(model_.nv());
+  sensors_ = std::make_unique<SensorModel>(params_.sensors, model_.num_joints());
   world_ = std::make_unique<SimWorld>(model_, params_.world);
   world_->SetState(params_.initial_q, params_.initial_v);
   const int na = model_.num_joints();
@@ -44,29 +45,43 @@ void SimBackend::OnConfigure() {
                         ? 1.0 - std::exp(-2.0 * std::numbers::pi * params_.actuator_bandwidth_hz *
                                          params_.world.time_step_s)
                         : 1.0;
+  truth_ = MakeState();
+  MeasureTruth();
+  sensors_->Reset(truth_);
 }
 
-void SimBackend::OnActivate() { tau_applied_.setZero(); }
+void SimBackend::OnActivate() {
+  tau_applied_.setZero();
+  MeasureTruth();
+  sensors_->Retake(truth_);
+}
 
 void SimBackend::OnDeactivate() {
   tau_applied_.setZero();
   world_->SetJointTorques(tau_applied_);
+  MeasureTruth();
+  sensors_->Retake(truth_);
+}
+
+void SimBackend::MeasureTruth() noexcept {
+  world_->GetState(&q_, &v_);
+  const int na = model_.num_joints();
+  truth_.joint_position = q_.tail(na);
+  truth_.joint_velocity = v_.tail(na);
+  truth_.joint_torque = tau_applied_;
+  const Eigen::Quaterniond R_WB(q_(6), q_(3), q_(4), q_(5));
+  truth_.imu_orientation_WB = R_WB;
+  truth_.imu_angular_velocity_B = v_.head<3>();
+  truth_.base_position_W = q_.head<3>();
+  truth_.base_velocity_W = R_WB * Eigen::Vector3d(v_.segment<3>(3));
 }
 
 hal::IoStatus SimBackend::OnRead(hal::TimeUs /*time_us*/, hal::State* state) noexcept {
   world_->GetState(&q_, &v_);
   if (!q_.allFinite() || !v_.allFinite()) return hal::IoStatus::kError;
-  const int na = model_.num_joints();
   state->stamp_us =
       std::llround(static_cast<double>(world_->steps()) * params_.world.time_step_s * 1e6);
-  state->joint_position = q_.tail(na);
-  state->joint_velocity = v_.tail(na);
-  state->joint_torque = tau_applied_;
-  const Eigen::Quaterniond R_WB(q_(6), q_(3), q_(4), q_(5));
-  state->imu_orientation_WB = R_WB;
-  state->imu_angular_velocity_B = v_.head<3>();
-  state->base_position_W = q_.head<3>();
-  state->base_velocity_W = R_WB * Eigen::Vector3d(v_.segment<3>(3));
+  sensors_->Output(state);
   for (int k = 0; k < hal::kNumWheels; ++k) {
     state->wheel_contact[static_cast<std::size_t>(k)] =
         world_->wheel_contacts()[static_cast<std::size_t>(k)].in_contact;
@@ -86,6 +101,8 @@ hal::IoStatus SimBackend::OnWrite(hal::TimeUs /*time_us*/, const hal::Command& c
   if (clamped) ++torque_limit_clamps_;
   world_->SetJointTorques(tau_applied_);
   world_->Step();
+  MeasureTruth();
+  sensors_->Push(truth_);
   return hal::IoStatus::kOk;
 }
 

@@ -10,16 +10,18 @@
 // frozen (Write refused, time does not advance) and Read gives the frozen state; ACTIVE steps the
 // world on every Write. Deactivate zeroes the actuator torque.
 //
-// Sensors are the paper's ideal ones: encoders, joint torque sensors (the applied actuator
-// torque), IMU (R_WB, w_WB_B), GPS (p_WBo, v_WBo in W) and wheel contacts, all exact and without
-// latency. Actuators: torque limits from the URDF efforts (commands are clamped and the clamps
-// counted), optionally a first-order torque response per joint.
+// Sensors: encoders, joint torque sensors (the applied actuator torque), IMU (R_WB, w_WB_B), GPS
+// (p_WBo, v_WBo in W) and wheel contacts. By default they are the paper's ideal ones, exact and
+// without latency; SimBackendParams::sensors adds noise, bias and latency per group
+// (sensor_model.h). Actuators: torque limits from the URDF efforts (commands are clamped and the
+// clamps counted), optionally a first-order torque response per joint.
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 
 #include "hal/backend.h"
+#include "sim_backend/sensor_model.h"
 #include "sim_backend/sim_world.h"
 #include "wbc/model.h"
 
@@ -32,6 +34,8 @@ struct SimBackendParams {
   /// Bandwidth of the first-order actuator torque response [Hz]; 0 = ideal (tau = command).
   /// One value for all joints (the paper's ideal actuators are the default).
   double actuator_bandwidth_hz = 0.0;
+  /// Noise, bias and latency of the sensors (default: ideal).
+  SensorModelParams sensors;
 };
 
 class SimBackend final : public hal::Backend {
@@ -57,9 +61,14 @@ class SimBackend final : public hal::Backend {
   hal::IoStatus OnWrite(hal::TimeUs time_us, const hal::Command& command) noexcept override;
 
  private:
+  /// The exact sensor values of the world's current state into truth_.
+  void MeasureTruth() noexcept;
+
   const wbc::Model& model_;
   SimBackendParams params_;
   std::unique_ptr<SimWorld> world_;
+  std::unique_ptr<SensorModel> sensors_;
+  hal::State truth_;             // exact sensors at the current step
   Eigen::VectorXd tau_max_;      // na, effort limits [N m]
   Eigen::VectorXd tau_applied_;  // na
   Eigen::VectorXd q_;            // nq, scratch for the true state

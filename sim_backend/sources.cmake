@@ -6,6 +6,7 @@ list(APPEND SIM_BACKEND_SOURCES
   sim_world_contacts.cc
   world_objects.cc
   door.cc
+  sensor_model.cc
   sim_backend.cc
   closed_loop.cc
 )

@@ -13,3 +13,6 @@ target_compile_definitions(sim_tool_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wb
 wbcd_add_gtest(sim_world_objects_test
   SOURCES sim/world_objects_test.cc
   LIBS wbcd::sim_backend wbcd::config wbcd_test_support)
+wbcd_add_gtest(sim_sensor_model_test
+  SOURCES sim/sensor_model_test.cc
+  LIBS wbcd::sim_backend wbcd::config wbcd_test_support)

@@ -2,6 +2,8 @@
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 
+#include <algorithm>
+
 namespace wbcd::sim {
 
 Door::Door(const DoorParams& p, btMultiBodyDynamicsWorld* world, int group, int mask)
@@ -27,7 +29,11 @@ Door::Door(const DoorParams& p, btMultiBodyDynamicsWorld* world, int group, int 
   mb_->setCanSleep(false);
   world_->addMultiBody(mb_.get());
 
-  shape_ = std::make_unique<btBoxShape>(btVector3(0.5 * a, 0.5 * b, 0.5 * c));
+  auto box = std::make_unique<btBoxShape>(btVector3(0.5 * a, 0.5 * b, 0.5 * c));
+  // btBoxShape keeps its collision margin (default 0.04 m) inside the half extents: a thinner
+  // panel would get negative inner dimensions. A quarter of the thinnest extent at most.
+  box->setMargin(std::min(box->getMargin(), 0.25 * std::min({a, b, c})));
+  shape_ = std::move(box);
   collider_ = std::make_unique<btMultiBodyLinkCollider>(mb_.get(), 0);
   collider_->setCollisionShape(shape_.get());
   collider_->setFriction(p.friction);

@@ -2,6 +2,7 @@
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "wbc/errors.h"
@@ -143,6 +144,9 @@ StaticObjects::StaticObjects(const std::vector<BumpParams>& bumps, const WallPar
     const double side = w.face_y_m > 0.0 ? 1.0 : -1.0;
     auto shape = std::make_unique<btBoxShape>(
         btVector3(0.5 * (w.x_end_m - w.x_start_m), 0.5 * w.thickness_m, 0.5 * w.height_m));
+    // The margin sits inside the half extents (see door.cc): at most a quarter of the thinnest.
+    shape->setMargin(std::min(
+        shape->getMargin(), 0.25 * std::min({w.thickness_m, w.height_m, w.x_end_m - w.x_start_m})));
     wall_ = std::make_unique<btCollisionObject>();
     wall_->setCollisionShape(shape.get());
     wall_->setWorldTransform(

@@ -14,6 +14,7 @@
 #include "sim_backend/closed_loop.h"
 #include "sim_backend/sim_backend.h"
 #include "test/sim/sim_test_util.h"
+#include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
 #include "wbc/dynamics/rnea.h"
@@ -384,6 +385,7 @@ TEST(WorldObjectsTest, EndEffectorPressedOnTheWallFeelsTheArmsPush) {
   double normal_sum = 0.0;
   int n = 0;
   bool always_wall = true;
+  std::int64_t wall_allocs = 0;  // in Write while the sphere rests on the wall
   Eigen::VectorXd q(model.nq()), v(model.nv());
   Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, model.nv());
   for (int k = 0; k < 3000; ++k) {
@@ -400,7 +402,11 @@ TEST(WorldObjectsTest, EndEffectorPressedOnTheWallFeelsTheArmsPush) {
       cmd.joint_torque(i) = g_now(static_cast<Eigen::Index>(vi)) +
                             kp * (q_nom(i) - s.joint_position(i)) - 5.0 * s.joint_velocity(i);
     }
-    ASSERT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
+    {
+      wbcd::test::NoAllocGuard guard;
+      ASSERT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
+      if (k >= 2000) wall_allocs += guard.count();
+    }
     if (k < 2000) continue;
     const wbcd::sim::EndEffectorContact& c = backend.world().ee_contact();
     ASSERT_TRUE(c.in_contact) << "t = " << backend.world().time_s();
@@ -432,12 +438,64 @@ TEST(WorldObjectsTest, EndEffectorPressedOnTheWallFeelsTheArmsPush) {
       "%.2f %.2f %.2f N\n",
       f.x(), f.y(), f.z(), normal_sum / n, f_statics.x(), f_statics.y(), f_statics.z());
   EXPECT_TRUE(always_wall);
+  if (wbcd::test::NoAllocGuard::Available()) {
+    EXPECT_EQ(wall_allocs, 0);
+  }
   // A real push, against the face normal (the wall pushes the sphere back), and friction along
   // +x against the pull.
   EXPECT_GT(normal_sum / n, 8.0);
   EXPECT_GT(f.x(), 0.5);
   EXPECT_NEAR(normal_sum / n, f.dot(p.world.wall->FaceNormal()), 1e-6 + 1e-9 * normal_sum / n);
   EXPECT_LT((f - f_statics).norm(), 0.05 * f_statics.norm() + 0.5);
+}
+
+// Bullet allocates while its arrays grow to the largest contact set seen (sim_backend_test: the
+// first few hundred ticks of standing). With bumps, each chord box a wheel reaches is a new
+// broadphase pair and manifold: count Write's allocations over a first bump and over a second,
+// identical one. Read never allocates.
+TEST(WorldObjectsTest, AllocationsOverBumpsSettleAfterTheFirst) {
+  if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "allocations cannot be counted";
+  const wbc::Model& model = Robot().model;
+  wbcd::sim::SimBackendParams p;
+  p.initial_q = wbcd::test::NominalStandingQ(Robot(), 0.0);
+  p.world.bumps = {BumpParams{.x_center_m = 1.0, .height_m = 0.03, .length_m = 0.6},
+                   BumpParams{.x_center_m = 2.5, .height_m = 0.03, .length_m = 0.6}};
+  wbcd::sim::SimBackend backend(model, p);
+  backend.Configure();
+  backend.Activate();
+  hal::State s = backend.MakeState();
+  hal::Command cmd = backend.MakeCommand();
+  const Eigen::VectorXd q_nom = Robot().config.robot.nominal_posture;
+  Eigen::VectorXd q(model.nq()), v(model.nv());
+  std::int64_t read_allocs = 0, flat = 0, first = 0, second = 0;
+  int ticks = 0;
+  double x = 0.0;
+  // Joint PD on the legs and the arm, wheels at 1 m/s: x of the base from 0 to past 3.1 m
+  // (hind wheels off the second bump at 2.5 + 0.3 + 0.1 + 0.37 m).
+  while (x < 3.3 && ticks < 6000) {
+    {
+      wbcd::test::NoAllocGuard guard;
+      ASSERT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
+      read_allocs += guard.count();
+    }
+    cmd.joint_torque.noalias() = 2000.0 * (q_nom - s.joint_position);
+    cmd.joint_torque.noalias() -= 60.0 * s.joint_velocity;
+    for (int w = 12; w < 16; ++w) cmd.joint_torque(w) = 20.0 * (10.0 - s.joint_velocity(w));
+    wbcd::test::NoAllocGuard guard;
+    ASSERT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
+    x = s.base_position_W.x();
+    (x < 0.3 ? flat : x < 1.9 ? first : second) += guard.count();
+    ++ticks;
+  }
+  backend.world().GetState(&q, &v);
+  std::printf(
+      "allocations: Read %lld; Write on flat ground (to x = 0.3 m) %lld, over the first "
+      "bump (to 1.9 m) %lld, over the second (to %.2f m, %d ticks) %lld\n",
+      static_cast<long long>(read_allocs), static_cast<long long>(flat),
+      static_cast<long long>(first), q(0), ticks, static_cast<long long>(second));
+  EXPECT_GT(q(0), 3.1) << "the robot should have crossed both bumps";
+  EXPECT_EQ(read_allocs, 0);
+  EXPECT_EQ(second, 0);
 }
 
 }  // namespace

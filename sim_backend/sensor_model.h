@@ -5,6 +5,7 @@
 // independently per component and per control period, then delayed by a whole number of control
 // periods. The orientation's error is a rotation vector in the base frame B:
 //   R_WB measured = R_WB Exp(bias + n)    [rad]
+// (each of the three components has the std, so the angle's RMS is sqrt(3) std).
 // The noise of a sample is drawn when the sample is taken (once per control period), so reading
 // twice in the same period gives the same values. Before `latency_periods` periods have passed
 // the output is the first sample. The default of every group is the paper's ideal sensor (no

@@ -5,9 +5,8 @@
 // MultiBodyBuilder from the same wbc::Model as the controller, a static ground plane z = 0,
 // colliders on the four wheels (cylinders or spheres), a box on the base and a sphere on the end
 // effector; optionally terrain bumps, a hinged door and a wall (world_objects.h). Settings, each
-// against a Bullet
-// 3.24 default that would distort the closed loop (robot-and-rig.md "Debian 12 facts that bite",
-// ecosystem-notes.md section 4):
+// against a Bullet 3.24 default that would distort the closed loop (robot-and-rig.md "Debian 12
+// facts that bite", ecosystem-notes.md section 4):
 //  - link damping 0 and coordinate velocity clamp 1e4 rad/s (defaults 0.04 and 100), set by
 //    MultiBodyBuilder::Build;
 //  - exactly one internal step per Step(): stepSimulation(dt, 0) (the default 1/60 s fixed
@@ -51,7 +50,8 @@ enum class WheelCollider : std::uint8_t {
   kCylinder,
   /// A sphere of wheel_radius_m at the wheel centre. The wheel link can only spin about its axis,
   /// so the sphere acts as a thin wheel whose contact is the true closest point on curved terrain
-  /// (Bullet's exact sphere-triangle and sphere-plane tests instead of GJK/EPA on a cylinder).
+  /// (Bullet's exact sphere-box and sphere-plane tests instead of GJK/EPA on a cylinder). Both
+  /// cross the bumps equally well in the tests (docs/simulation.md).
   kSphere,
 };
 
@@ -62,9 +62,9 @@ struct SimWorldParams {
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< [m/s^2]
   std::array<std::string, kNumWheels> wheel_joints = {"lf_wheel", "rf_wheel", "lh_wheel",
                                                       "rh_wheel"};
-  double wheel_radius_m = 0.1;  ///< cylinder radius, axis = wheel joint axis (y) [m]
+  double wheel_radius_m = 0.1;  ///< cylinder (axis = wheel joint axis) or sphere radius [m]
   double wheel_width_m = 0.05;  ///< cylinder length [m] (kCylinder only)
-  WheelCollider wheel_collider = WheelCollider::kCylinder;
+  WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< the URDF's cylinder by default
   double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground (ground has 1.0) [-]
   double wheel_rolling_friction = 0.0;  ///< rolling resistance coefficient [m]
   Eigen::Vector3d base_box_m = Eigen::Vector3d(0.8, 0.36, 0.18);  ///< base collider size [m]

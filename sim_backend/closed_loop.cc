@@ -134,6 +134,11 @@ bool ClosedLoop::Step(TickRecord* rec) {
     rec->normal_force_n[w] = backend_.world().wheel_contacts()[w].normal_force_n;
     if (sensors_.wheel_contact[w]) ++rec->wheels_in_contact;
   }
+  const SimWorld& world = backend_.world();
+  rec->door_angle_rad = world.door_angle_rad();
+  rec->ee_in_contact = world.ee_contact().in_contact;
+  rec->ee_normal_force_n = world.ee_contact().normal_force_n;
+  rec->ee_contact_object = static_cast<int>(world.ee_contact().object);
   rec->qp_status = out_.qp_status;
   rec->qp_iterations = out_.qp_iterations;
   rec->qp_time_s = out_.times.qp;

@@ -17,3 +17,9 @@ wbcd_add_gtest(sim_scenario_test
   LABELS scenario)
 add_dependencies(sim_scenario_test wbcd-sim)
 target_compile_definitions(sim_scenario_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
+wbcd_add_gtest(sim_world_objects_test
+  SOURCES sim/world_objects_test.cc
+  LIBS wbcd::sim_backend wbcd::config wbcd_test_support)
+wbcd_add_gtest(sim_sensor_model_test
+  SOURCES sim/sensor_model_test.cc
+  LIBS wbcd::sim_backend wbcd::config wbcd_test_support)

@@ -99,7 +99,77 @@ planner::WallPlanParams ReadWallMission(YamlReader m, Scenario* s) {
   return p;
 }
 
+// One sensor group: {noise_std, bias (scalar or one per component), latency_periods}.
+void ReadSensorGroup(YamlReader& sensors, const std::string& key, int size, double max_error,
+                     SensorErrorParams* out) {
+  if (!sensors.Has(key)) return;
+  YamlReader g = sensors.RequiredMap(key);
+  out->noise_std = g.OptionalDouble("noise_std", 0.0, 0.0, max_error);
+  if (g.Has("bias")) out->bias = g.RequiredVector("bias", size, -max_error, max_error);
+  out->latency_periods = g.OptionalInt("latency_periods", 0, 0, 1000);
+  g.Finish();
+}
+
+SensorModelParams ReadSensors(YamlReader s, int num_joints) {
+  SensorModelParams p;
+  ReadSensorGroup(s, "joint_position", num_joints, 1.0, &p.joint_position);
+  ReadSensorGroup(s, "joint_velocity", num_joints, 10.0, &p.joint_velocity);
+  ReadSensorGroup(s, "joint_torque", num_joints, 100.0, &p.joint_torque);
+  ReadSensorGroup(s, "imu_orientation", 3, 1.0, &p.imu_orientation);
+  ReadSensorGroup(s, "imu_angular_velocity", 3, 10.0, &p.imu_angular_velocity);
+  ReadSensorGroup(s, "gps_position", 3, 1.0, &p.gps_position);
+  ReadSensorGroup(s, "gps_velocity", 3, 10.0, &p.gps_velocity);
+  p.seed = static_cast<std::uint64_t>(s.OptionalInt("seed", 1, 0, 2147483647));
+  s.Finish();
+  return p;
+}
+
+// TowrISIR's actuated joints (config/wbcd.yaml robot.joints): the size of a per-joint bias.
+constexpr int kNumJoints = 22;
+
 }  // namespace
+
+void ApplyWorld(const Scenario& s, SimWorldParams* w) {
+  w->wheel_friction = s.wheel_friction;
+  w->wheel_rolling_friction = s.wheel_rolling_friction;
+  w->wheel_collider = s.wheel_collider;
+  w->ee_radius_m = s.ee_radius_m;
+  w->ee_friction = s.ee_friction;
+  w->bumps.clear();
+  for (const BumpSpec& b : s.bumps) {
+    BumpParams p;
+    p.x_center_m = b.x_center_m;
+    p.height_m = b.height_m;
+    p.length_m = b.length_m;
+    w->bumps.push_back(p);
+  }
+  w->door.reset();
+  if (s.door) {
+    DoorParams d;
+    d.hinge_xy = s.door->geometry.hinge_xy_m;
+    d.closed_yaw_rad = s.door->geometry.closed_yaw_rad;
+    d.panel_length_m = s.door->geometry.panel_length_m;
+    d.thickness_m = s.door->geometry.thickness_m;
+    d.panel_height_m = s.door->panel_height_m;
+    d.panel_bottom_z_m = s.door->panel_bottom_z_m;
+    d.mass_kg = s.door->mass_kg;
+    d.stiffness_nm_per_rad = s.door->stiffness_nm_per_rad;
+    d.damping_nms_per_rad = s.door->damping_nms_per_rad;
+    d.friction = s.door->friction;
+    w->door = d;
+  }
+  w->wall.reset();
+  if (s.wall) {
+    WallParams p;
+    p.x_start_m = s.wall->x_start_m;
+    p.x_end_m = s.wall->x_end_m;
+    p.face_y_m = s.wall->face_y_m;
+    p.thickness_m = s.wall->thickness_m;
+    p.height_m = s.wall->height_m;
+    p.friction = s.wall->friction;
+    w->wall = p;
+  }
+}
 
 const char* ToString(MissionKind kind) {
   switch (kind) {
@@ -153,7 +223,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   s.ee_radius_m = ee.RequiredDouble("radius_m", 0.005, 0.2);
   s.ee_friction = ee.RequiredDouble("friction", 0.0, 2.0);
   ee.Finish();
+  s.wheel_collider =
+      world.OptionalChoice("wheel_collider", "cylinder", {"cylinder", "sphere"}) == "sphere"
+          ? WheelCollider::kSphere
+          : WheelCollider::kCylinder;
   world.Finish();
+  if (r.Has("sensors")) s.sensors = ReadSensors(r.RequiredMap("sensors"), kNumJoints);
 
   // A mission's section is read (and checked) whenever present, so that `--set mission=drive`
   // works on door.yaml; it is required for its own mission.

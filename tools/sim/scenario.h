@@ -15,6 +15,8 @@
 #include "planner/door_plan.h"
 #include "planner/drive_profile.h"
 #include "planner/wall_plan.h"
+#include "sim_backend/sensor_model.h"
+#include "sim_backend/sim_world.h"
 
 namespace wbcd::sim {
 
@@ -62,6 +64,9 @@ struct Scenario {
   std::optional<WallSpec> wall;
   double ee_radius_m = 0.04;  ///< the end effector's sphere collider [m]
   double ee_friction = 0.3;   ///< its Coulomb coefficient [-]
+  WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< world.wheel_collider
+  /// `sensors` (optional): noise, bias and latency per group; absent = the paper's ideal sensors.
+  SensorModelParams sensors;
   // missions
   planner::DoorPlanParams door_plan;  ///< mission: door
   planner::WallPlanParams wall_plan;  ///< mission: wall
@@ -71,5 +76,9 @@ struct Scenario {
 
 /// Loads `path` with the `overrides` ("a.b=value") applied. Throws wbc::ConfigError.
 Scenario LoadScenario(const std::string& path, const std::vector<std::string>& overrides);
+
+/// The scenario's world in the simulator's terms (the robot-specific fields, such as the time
+/// step and the wheel radius, are left to the caller).
+void ApplyWorld(const Scenario& scenario, SimWorldParams* world);
 
 }  // namespace wbcd::sim

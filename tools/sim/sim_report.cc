@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sim_backend/world_objects.h"
 #include "wbc/errors.h"
 
 namespace wbcd::sim {
@@ -107,7 +108,7 @@ void SimReport::Add(const TickRecord& r) {
     contact_.Add(r);
     ++window_ticks_;
     if (r.ee_in_contact) ++ee_contact_ticks_;
-    if (r.ee_contact_object == kWallContactObject &&
+    if (r.ee_contact_object == static_cast<int>(ContactObject::kWall) &&
         r.ee_normal_force_n >= setup_.wall_force_min_n &&
         r.ee_normal_force_n <= setup_.wall_force_max_n) {
       ++wall_ok_ticks_;

@@ -16,8 +16,6 @@ namespace wbcd::sim {
 /// Base tilt [rad] or base height [m] beyond which the robot counts as fallen.
 inline constexpr double kFallTiltRad = 0.5;
 inline constexpr double kFallBaseHeightM = 0.25;
-/// TickRecord::ee_contact_object of a wall (sim_world.h ContactObject::kWall).
-inline constexpr int kWallContactObject = 4;
 
 /// What the report needs to know about the mission.
 struct ReportSetup {

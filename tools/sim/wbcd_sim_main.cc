@@ -100,8 +100,8 @@ int Run(int argc, char** argv) {
   wbcd::sim::SimWorldParams& world = setup.backend.world;
   world.time_step_s = robot.config.control_period_s;
   world.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  world.wheel_friction = scenario.wheel_friction;
-  world.wheel_rolling_friction = scenario.wheel_rolling_friction;
+  wbcd::sim::ApplyWorld(scenario, &world);
+  setup.backend.sensors = scenario.sensors;
   setup.drive = scenario.drive;
   setup.arm_plan = ArmPlan(scenario);
   setup.reach_check_s = scenario.duration_s;

@@ -25,7 +25,7 @@ world:
     panel_bottom_z_m: 0.3
     thickness_m: 0.04
     mass_kg: 5.0
-    stiffness_nm_per_rad: 5.0    # virtual spring at the axis [N m/rad]
+    stiffness_nm_per_rad: 10.0   # virtual spring at the axis [N m/rad]
     damping_nms_per_rad: 2.0     # [N m s/rad]
     friction: 0.3                # panel-end effector Coulomb coefficient
 door_mission:

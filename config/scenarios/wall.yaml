@@ -32,7 +32,7 @@ wall_mission:
   retreat_duration_s: 1.0        # [s]
   x_rel_m: 0.45                  # end effector ahead of the planned base [m]
   height_m: 0.8                  # centre of the strokes, world z [m]
-  push_depth_m: 0.02             # reference beyond the face [m]
+  push_depth_m: 0.01             # reference beyond the face [m]
   stroke_amplitude_m: 0.08       # [m]
   stroke_period_s: 1.25          # [s]
   normal_force_min_n: 2.0        # contact counts with the normal force in this band [N]

@@ -63,7 +63,7 @@ TEST(Scenario, WallMissionMeetsItsTargets) {
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);
 }
 
-// A door 400 times stiffer than the mission's barely moves although the plan still turns the end
+// A door 200 times stiffer than the mission's barely moves although the plan still turns the end
 // effector through 0.75 rad: door_max_angle_rad is the simulated door's angle, not the plan's.
 TEST(Scenario, DoorAngleComesFromTheSimulatedDoor) {
   const nlohmann::json j =

@@ -68,8 +68,8 @@ void ExpectSmooth(const wbcd::planner::EndEffectorPlan& plan, double t_end) {
   for (double t = dt; t < t_end; t += dt) {
     const Pose a = plan.At(t - dt), b = plan.At(t);
     const Eigen::Vector3d v = (b.p - a.p) / dt;
-    EXPECT_LT(v.norm(), 3.0) << "t = " << t;                                   // [m/s]
-    EXPECT_LT(a.R.angularDistance(b.R) / dt, 5.0) << "t = " << t;              // [rad/s]
+    EXPECT_LT(v.norm(), 3.0) << "t = " << t;                       // [m/s]
+    EXPECT_LT(a.R.angularDistance(b.R) / dt, 5.0) << "t = " << t;  // [rad/s]
     if (t > 2 * dt) {
       EXPECT_LT((v - v_prev).norm() / dt, 40.0) << "t = " << t;  // [m/s^2]
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "wbc/errors.h"
 
@@ -23,6 +24,14 @@ void SimBackend::OnConfigure() {
   if (!(params_.actuator_bandwidth_hz >= 0.0) || !std::isfinite(params_.actuator_bandwidth_hz)) {
     throw wbc::ConfigError("sim backend: actuator_bandwidth_hz must be >= 0 and finite");
   }
+  const Eigen::VectorXd& per_joint = params_.actuator_bandwidth_per_joint_hz;
+  if (per_joint.size() != 0 &&
+      (per_joint.size() != model_.num_joints() || !per_joint.allFinite() ||
+       (per_joint.array() < 0.0).any())) {
+    throw wbc::ConfigError(
+        "sim backend: actuator_bandwidth_per_joint_hz needs one finite value >= 0 per joint (" +
+        std::to_string(model_.num_joints()) + ")");
+  }
   if (params_.initial_q.size() == 0) {
     params_.initial_q = model_.NeutralConfiguration();
     params_.initial_q(2) = kDefaultBaseHeight;
@@ -41,10 +50,12 @@ void SimBackend::OnConfigure() {
   q_ = Eigen::VectorXd::Zero(model_.nq());
   v_ = Eigen::VectorXd::Zero(model_.nv());
   // Exact discretization of tau' = 2 pi f (u - tau) over one period with u held.
-  actuator_alpha_ = params_.actuator_bandwidth_hz > 0.0
-                        ? 1.0 - std::exp(-2.0 * std::numbers::pi * params_.actuator_bandwidth_hz *
-                                         params_.world.time_step_s)
-                        : 1.0;
+  actuator_alpha_.resize(na);
+  for (int i = 0; i < na; ++i) {
+    const double f = per_joint.size() != 0 ? per_joint(i) : params_.actuator_bandwidth_hz;
+    actuator_alpha_(i) =
+        f > 0.0 ? 1.0 - std::exp(-2.0 * std::numbers::pi * f * params_.world.time_step_s) : 1.0;
+  }
   truth_ = MakeState();
   MeasureTruth();
   sensors_->Reset(truth_);
@@ -96,7 +107,7 @@ hal::IoStatus SimBackend::OnWrite(hal::TimeUs /*time_us*/, const hal::Command& c
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double limited = std::clamp(u(i), -tau_max_(i), tau_max_(i));
     clamped = clamped || limited != u(i);
-    tau_applied_(i) += actuator_alpha_ * (limited - tau_applied_(i));
+    tau_applied_(i) += actuator_alpha_(i) * (limited - tau_applied_(i));
   }
   if (clamped) ++torque_limit_clamps_;
   world_->SetJointTorques(tau_applied_);

@@ -32,8 +32,11 @@ struct SimBackendParams {
   Eigen::VectorXd initial_q;  ///< initial configuration (nq); empty: neutral, base z = 0.5785 m
   Eigen::VectorXd initial_v;  ///< initial velocity (nv); empty: zero
   /// Bandwidth of the first-order actuator torque response [Hz]; 0 = ideal (tau = command).
-  /// One value for all joints (the paper's ideal actuators are the default).
+  /// One value for all joints (the paper's ideal actuators are the default) ...
   double actuator_bandwidth_hz = 0.0;
+  /// ... unless this has one entry per joint (na, model joint order) [Hz], 0 = ideal: the
+  /// hydraulic legs, the wheel motors and the arm differ on the robot.
+  Eigen::VectorXd actuator_bandwidth_per_joint_hz;
   /// Noise, bias and latency of the sensors (default: ideal).
   SensorModelParams sensors;
 };
@@ -73,7 +76,7 @@ class SimBackend final : public hal::Backend {
   Eigen::VectorXd tau_applied_;  // na
   Eigen::VectorXd q_;            // nq, scratch for the true state
   Eigen::VectorXd v_;            // nv
-  double actuator_alpha_ = 1.0;  // first-order filter gain per step, 1 = ideal
+  Eigen::VectorXd actuator_alpha_;  // na, first-order filter gain per step, 1 = ideal
   std::int64_t torque_limit_clamps_ = 0;
 };
 

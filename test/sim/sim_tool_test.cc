@@ -149,6 +149,39 @@ TEST(WbcdSimTool, ConfigOverridesReachTheControllerConfiguration) {
   std::filesystem::remove_all(out);
 }
 
+// Sensor noise, bias and latency and first-order actuators from the scenario file reach the
+// backend: the run differs from the ideal one and still drives without falling.
+TEST(WbcdSimTool, NoisySensorsAndSlowActuatorsFromTheScenario) {
+  const std::string noisy = std::string(WBCD_TEST_DATA_DIR) + "/sim/noisy_drive.yaml";
+  const std::string out = TempDir("noisy"), ideal_out = TempDir("ideal");
+  ToolRun run = RunSim("run " + noisy + " --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/summary.json"));
+  run = RunSim("run " + kDrive + " --out " + ideal_out +
+               " --set duration_s=2.0 --set drive.speed_m_s=0.5");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json ideal = nlohmann::json::parse(ReadFile(ideal_out + "/summary.json"));
+  EXPECT_FALSE(j["fell"].get<bool>());
+  EXPECT_EQ(j["qp_failures"].get<int>(), 0);
+  EXPECT_LT(j["com_x_rms_m"].get<double>(), 0.01);
+  // The noise shows: the errors are larger than with the ideal sensors.
+  EXPECT_GT(j["com_x_rms_m"].get<double>(), ideal["com_x_rms_m"].get<double>());
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(ideal_out);
+}
+
+// `realtime: true` paces one tick per control period: the run cannot be faster than real time.
+TEST(WbcdSimTool, RealtimePacingIsNeverFasterThanRealTime) {
+  const std::string out = TempDir("paced");
+  const ToolRun run =
+      RunSim("run " + kDrive + " --out " + out + " --set duration_s=0.3 --set realtime=true");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json j = nlohmann::json::parse(ReadFile(out + "/summary.json"));
+  EXPECT_LE(j["realtime_factor_with_logging"].get<double>(), 1.001);
+  EXPECT_GT(j["realtime_factor_with_logging"].get<double>(), 0.0);
+  std::filesystem::remove_all(out);
+}
+
 // A mission whose arm cannot reach its targets is refused before the robot moves.
 TEST(WbcdSimTool, UnreachableMissionIsRefusedNamingTheTime) {
   const std::string wall = std::string(WBCD_SOURCE_DIR) + "/config/scenarios/wall.yaml";

@@ -171,6 +171,18 @@ void ApplyWorld(const Scenario& s, SimWorldParams* w) {
   }
 }
 
+Eigen::VectorXd ActuatorBandwidths(const Scenario& s, const wbc::Model& model,
+                                   const std::array<std::string, kNumWheels>& wheel_joints) {
+  Eigen::VectorXd f = Eigen::VectorXd::Constant(model.num_joints(), s.leg_bandwidth_hz);
+  for (int b : model.arm_bodies()) f(model.body(b).v_index - 6) = s.arm_bandwidth_hz;
+  for (const std::string& name : wheel_joints) {
+    const int b = model.FindJoint(name);
+    if (b < 0) throw wbc::ConfigError("actuators: the model has no wheel joint " + name);
+    f(model.body(b).v_index - 6) = s.wheel_bandwidth_hz;
+  }
+  return f;
+}
+
 const char* ToString(MissionKind kind) {
   switch (kind) {
     case MissionKind::kDrive:
@@ -229,6 +241,13 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
           : WheelCollider::kCylinder;
   world.Finish();
   if (r.Has("sensors")) s.sensors = ReadSensors(r.RequiredMap("sensors"), kNumJoints);
+  if (r.Has("actuators")) {
+    YamlReader a = r.RequiredMap("actuators");
+    s.leg_bandwidth_hz = a.OptionalDouble("leg_bandwidth_hz", 0.0, 0.0, 1e4);
+    s.wheel_bandwidth_hz = a.OptionalDouble("wheel_bandwidth_hz", 0.0, 0.0, 1e4);
+    s.arm_bandwidth_hz = a.OptionalDouble("arm_bandwidth_hz", 0.0, 0.0, 1e4);
+    a.Finish();
+  }
 
   // A mission's section is read (and checked) whenever present, so that `--set mission=drive`
   // works on door.yaml; it is required for its own mission.

@@ -8,6 +8,7 @@
 // names (e.g. `--set config.controller.formulation=weighted`); any other key the scenario file.
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "planner/wall_plan.h"
 #include "sim_backend/sensor_model.h"
 #include "sim_backend/sim_world.h"
+#include "wbc/model.h"
 
 namespace wbcd::sim {
 
@@ -67,6 +69,11 @@ struct Scenario {
   WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< world.wheel_collider
   /// `sensors` (optional): noise, bias and latency per group; absent = the paper's ideal sensors.
   SensorModelParams sensors;
+  /// `actuators` (optional): first-order torque bandwidths [Hz] of the hydraulic legs, the wheel
+  /// motors and the arm; 0 (the default) = the paper's ideal actuators.
+  double leg_bandwidth_hz = 0.0;
+  double wheel_bandwidth_hz = 0.0;
+  double arm_bandwidth_hz = 0.0;
   // missions
   planner::DoorPlanParams door_plan;  ///< mission: door
   planner::WallPlanParams wall_plan;  ///< mission: wall
@@ -80,5 +87,10 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 /// The scenario's world in the simulator's terms (the robot-specific fields, such as the time
 /// step and the wheel radius, are left to the caller).
 void ApplyWorld(const Scenario& scenario, SimWorldParams* world);
+
+/// The actuator bandwidth of every joint (na, model order) [Hz]: wheels (`wheel_joints`), arm
+/// (model.arm_bodies()), legs (the rest).
+Eigen::VectorXd ActuatorBandwidths(const Scenario& scenario, const wbc::Model& model,
+                                   const std::array<std::string, kNumWheels>& wheel_joints);
 
 }  // namespace wbcd::sim

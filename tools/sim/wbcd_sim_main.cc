@@ -102,6 +102,8 @@ int Run(int argc, char** argv) {
   world.wheel_radius_m = robot.config.robot.wheel_radius_m;
   wbcd::sim::ApplyWorld(scenario, &world);
   setup.backend.sensors = scenario.sensors;
+  setup.backend.actuator_bandwidth_per_joint_hz =
+      wbcd::sim::ActuatorBandwidths(scenario, model, world.wheel_joints);
   setup.drive = scenario.drive;
   setup.arm_plan = ArmPlan(scenario);
   setup.reach_check_s = scenario.duration_s;

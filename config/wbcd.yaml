@@ -47,6 +47,24 @@ safety:
   damping_duration_s: 1.0
   joint_damping_nms: 20.0
   sensor_timeout_s: 0.005
+  # A reference_t outside these is rejected and counted (docs/daemon.md, reference validation).
+  reference_limits:
+    com_z_min_m: 0.2              # CoM height band [m]
+    com_z_max_m: 1.0
+    max_abs_xy_m: 1000.0          # |x|, |y| of the CoM and end-effector references [m]
+    max_speed_m_s: 3.0            # CoM and end-effector speeds [m/s]
+    max_accel_m_s2: 30.0          # [m/s^2]
+    max_angular_rate_rad_s: 5.0   # [rad/s]
+    max_angular_accel_rad_s2: 100.0
+    max_wheel_rate_rad_s: 40.0    # 4 m/s at r = 0.1 m [rad/s]
+    max_wheel_accel_rad_s2: 400.0
+    max_ee_distance_m: 2.0        # |p_WE - p_WG| [m]
+    max_suspension_x_m: 1.0       # [m]
+    max_validity_s: 10.0          # largest validity horizon accepted [s]
+    # Jumps between consecutive references: |dp| <= rate * dt + tolerance (dt from utime).
+    max_com_rate_m_s: 3.0
+    max_ee_rate_m_s: 3.0
+    jump_tolerance_m: 0.01
 
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/config/reference_limits.h"
 #include "wbc/controller/controller_params.h"
 #include "wbc/model.h"
 
@@ -37,6 +38,7 @@ struct SafetyConfig {
   double damping_duration_s = 1.0;   ///< DAMPING phase before torque off [s]
   double joint_damping_nms = 20.0;   ///< DAMPING torque gain [N m s/rad]
   double sensor_timeout_s = 0.005;   ///< a device silent for longer is a fault [s]
+  ReferenceLimits reference_limits;
 };
 
 struct LcmConfig {

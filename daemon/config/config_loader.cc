@@ -119,6 +119,32 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   return c;
 }
 
+ReferenceLimits ReadReferenceLimits(YamlReader r) {
+  ReferenceLimits l;
+  l.com_z_min_m = r.OptionalDouble("com_z_min_m", l.com_z_min_m, 0.0, 10.0);
+  l.com_z_max_m = r.OptionalDouble("com_z_max_m", l.com_z_max_m, 0.0, 10.0);
+  if (l.com_z_min_m >= l.com_z_max_m) r.Fail("com_z_min_m", "is not below com_z_max_m");
+  l.max_abs_xy_m = r.OptionalDouble("max_abs_xy_m", l.max_abs_xy_m, 1.0, 1e6);
+  l.max_speed_m_s = r.OptionalDouble("max_speed_m_s", l.max_speed_m_s, 0.0, 100.0);
+  l.max_accel_m_s2 = r.OptionalDouble("max_accel_m_s2", l.max_accel_m_s2, 0.0, 1e4);
+  l.max_angular_rate_rad_s =
+      r.OptionalDouble("max_angular_rate_rad_s", l.max_angular_rate_rad_s, 0.0, 100.0);
+  l.max_angular_accel_rad_s2 =
+      r.OptionalDouble("max_angular_accel_rad_s2", l.max_angular_accel_rad_s2, 0.0, 1e5);
+  l.max_wheel_rate_rad_s =
+      r.OptionalDouble("max_wheel_rate_rad_s", l.max_wheel_rate_rad_s, 0.0, 1000.0);
+  l.max_wheel_accel_rad_s2 =
+      r.OptionalDouble("max_wheel_accel_rad_s2", l.max_wheel_accel_rad_s2, 0.0, 1e5);
+  l.max_ee_distance_m = r.OptionalDouble("max_ee_distance_m", l.max_ee_distance_m, 0.1, 100.0);
+  l.max_suspension_x_m = r.OptionalDouble("max_suspension_x_m", l.max_suspension_x_m, 0.0, 10.0);
+  l.max_validity_s = r.OptionalDouble("max_validity_s", l.max_validity_s, 1e-3, 3600.0);
+  l.max_com_rate_m_s = r.OptionalDouble("max_com_rate_m_s", l.max_com_rate_m_s, 0.0, 100.0);
+  l.max_ee_rate_m_s = r.OptionalDouble("max_ee_rate_m_s", l.max_ee_rate_m_s, 0.0, 100.0);
+  l.jump_tolerance_m = r.OptionalDouble("jump_tolerance_m", l.jump_tolerance_m, 0.0, 10.0);
+  r.Finish();
+  return l;
+}
+
 SafetyConfig ReadSafety(YamlReader r) {
   SafetyConfig s;
   s.qp_failure_ticks = r.OptionalInt("qp_failure_ticks", 10, 1, 10000);
@@ -127,6 +153,9 @@ SafetyConfig ReadSafety(YamlReader r) {
   s.damping_duration_s = r.OptionalDouble("damping_duration_s", 1.0, 0.0, 60.0);
   s.joint_damping_nms = r.OptionalDouble("joint_damping_nms", 20.0, 0.0, 1e4);
   s.sensor_timeout_s = r.OptionalDouble("sensor_timeout_s", 0.005, 1e-4, 10.0);
+  // Optional as a whole: without the section every limit has its default.
+  if (r.Has("reference_limits"))
+    s.reference_limits = ReadReferenceLimits(r.RequiredMap("reference_limits"));
   r.Finish();
   return s;
 }

@@ -1,0 +1,166 @@
+// ReferenceValidator: each rejection reason, its counter, and what an accepted reference does to
+// the next sequence and rate checks.
+
+#include "daemon/reference_validator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <wbcd/command_t.hpp>
+
+namespace wbcd {
+namespace {
+
+constexpr std::int64_t kGapUs = 100'000;  // safety.reference_timeout_s = 0.1 s
+
+// A plausible reference: standing at the nominal CoM height, arm in front, 10 ms horizon.
+reference_t Valid(std::int64_t seq, std::int64_t utime_us) {
+  reference_t r{};
+  r.utime = utime_us;
+  r.seq = seq;
+  r.validity_us = 10'000;
+  r.p_WG[2] = 0.4735;
+  r.quat_WB_xyzw[3] = 1.0;
+  r.quat_WE_xyzw[3] = 1.0;
+  r.p_WE[0] = 0.5;
+  r.p_WE[2] = 0.8;
+  for (int i = 0; i < 4; ++i) r.wheel_mode[i] = reference_t::WHEEL_DRIVE;
+  return r;
+}
+
+std::vector<std::uint8_t> Encode(const reference_t& r) {
+  std::vector<std::uint8_t> buf(static_cast<std::size_t>(r.getEncodedSize()));
+  r.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  return buf;
+}
+
+class ReferenceValidatorTest : public ::testing::Test {
+ protected:
+  ReferenceValidator v_{ReferenceLimits{}, kGapUs};
+};
+
+TEST_F(ReferenceValidatorTest, AcceptsAValidReferenceEncoded) {
+  const std::vector<std::uint8_t> buf = Encode(Valid(1, 0));
+  reference_t out;
+  EXPECT_EQ(v_.CheckEncoded(buf.data(), static_cast<int>(buf.size()), 0, &out),
+            ReferenceVerdict::kAccepted);
+  EXPECT_EQ(out.seq, 1);
+  EXPECT_EQ(v_.counters().accepted, 1);
+}
+
+TEST_F(ReferenceValidatorTest, RejectsWrongFingerprintTruncatedAndGarbage) {
+  command_t cmd{};
+  cmd.source = "test";
+  std::vector<std::uint8_t> other(static_cast<std::size_t>(cmd.getEncodedSize()));
+  cmd.encode(other.data(), 0, static_cast<int>(other.size()));
+  reference_t out;
+  EXPECT_EQ(v_.CheckEncoded(other.data(), static_cast<int>(other.size()), 0, &out),
+            ReferenceVerdict::kDecode);
+  std::vector<std::uint8_t> buf = Encode(Valid(1, 0));
+  EXPECT_EQ(v_.CheckEncoded(buf.data(), static_cast<int>(buf.size()) - 1, 0, &out),
+            ReferenceVerdict::kDecode);
+  buf[0] ^= 0xff;  // the fingerprint's first byte
+  EXPECT_EQ(v_.CheckEncoded(buf.data(), static_cast<int>(buf.size()), 0, &out),
+            ReferenceVerdict::kDecode);
+  EXPECT_EQ(v_.CheckEncoded(nullptr, 0, 0, &out), ReferenceVerdict::kDecode);
+  EXPECT_EQ(v_.counters().rejected_decode, 4);
+  EXPECT_EQ(v_.counters().accepted, 0);
+}
+
+TEST_F(ReferenceValidatorTest, RejectsNanAndInfinityInAnyField) {
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity()};
+  int n = 0;
+  for (const double x : bad) {
+    std::vector<reference_t> cases(6, Valid(1, 0));
+    cases[0].p_WG[1] = x;
+    cases[1].v_WE[2] = x;
+    cases[2].quat_WB_xyzw[0] = x;
+    cases[3].qd_wheel[3] = x;
+    cases[4].q_arm_posture[5] = x;
+    cases[5].dw_WE[0] = x;
+    for (const reference_t& r : cases) {
+      EXPECT_EQ(v_.Check(r, 0), ReferenceVerdict::kNan) << n;
+      ++n;
+    }
+  }
+  EXPECT_EQ(v_.counters().rejected_nan, n);
+  EXPECT_EQ(v_.counters().accepted, 0);
+}
+
+TEST_F(ReferenceValidatorTest, RejectsOutOfRangeValues) {
+  std::vector<reference_t> cases(14, Valid(1, 0));
+  cases[0].p_WG[2] = 0.05;             // CoM on the floor
+  cases[1].p_WG[2] = 1.5;              // CoM too high
+  cases[2].v_WG[0] = 5.0;              // 5 m/s
+  cases[3].a_WE[1] = 100.0;            // 100 m/s^2
+  cases[4].w_WB_W[2] = 10.0;           // 10 rad/s
+  cases[5].quat_WB_xyzw[3] = 0.5;      // not unit
+  cases[6].p_WE[0] = 3.0;              // 3 m from the CoM
+  cases[7].qd_wheel[0] = 100.0;        // 100 rad/s
+  cases[8].wheel_mode[2] = 7;          // no such mode
+  cases[9].validity_us = 0;            // no horizon
+  cases[10].validity_us = 60'000'000;  // a minute
+  cases[11].suspension_x_B[1] = 2.0;
+  cases[12].use_arm_posture = true;
+  cases[12].q_arm_posture[0] = 90.0;  // degrees, not rad
+  cases[13].p_WG[0] = 5000.0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_EQ(v_.Check(cases[i], 0), ReferenceVerdict::kRange) << i;
+  }
+  EXPECT_EQ(v_.counters().rejected_range, static_cast<std::int64_t>(cases.size()));
+}
+
+TEST_F(ReferenceValidatorTest, RejectsASequenceThatDoesNotIncrease) {
+  EXPECT_EQ(v_.Check(Valid(10, 0), 0), ReferenceVerdict::kAccepted);
+  EXPECT_EQ(v_.Check(Valid(10, 1000), 1000), ReferenceVerdict::kSequence);  // duplicate
+  EXPECT_EQ(v_.Check(Valid(9, 2000), 2000), ReferenceVerdict::kSequence);   // backwards
+  EXPECT_EQ(v_.Check(Valid(11, 3000), 3000), ReferenceVerdict::kAccepted);
+  // A replay of an old reference long after: still a replay.
+  EXPECT_EQ(v_.Check(Valid(5, 0), 10'000'000), ReferenceVerdict::kSequence);
+  EXPECT_EQ(v_.counters().rejected_seq, 3);
+  EXPECT_EQ(v_.counters().accepted, 2);
+}
+
+TEST_F(ReferenceValidatorTest, RejectsAJumpBeyondTheRateLimits) {
+  EXPECT_EQ(v_.Check(Valid(1, 0), 0), ReferenceVerdict::kAccepted);
+  // 10 ms later: 3 m/s * 10 ms + 10 mm = 40 mm allowed.
+  reference_t near = Valid(2, 10'000);
+  near.p_WG[0] = 0.035;
+  EXPECT_EQ(v_.Check(near, 10'000), ReferenceVerdict::kAccepted);
+  reference_t far = Valid(3, 20'000);
+  far.p_WG[0] = 0.035 + 0.05;
+  EXPECT_EQ(v_.Check(far, 20'000), ReferenceVerdict::kRate);
+  reference_t ee = Valid(4, 30'000);
+  ee.p_WG[0] = 0.035;
+  ee.p_WE[1] = 0.2;  // end effector 200 mm sideways in 20 ms
+  EXPECT_EQ(v_.Check(ee, 30'000), ReferenceVerdict::kRate);
+  EXPECT_EQ(v_.counters().rejected_rate, 2);
+}
+
+TEST_F(ReferenceValidatorTest, AfterAGapTheRateCheckStartsOver) {
+  EXPECT_EQ(v_.Check(Valid(1, 0), 0), ReferenceVerdict::kAccepted);
+  reference_t moved = Valid(2, 10'000);
+  moved.p_WG[0] = 0.5;  // 0.5 m away
+  EXPECT_EQ(v_.Check(moved, 10'000), ReferenceVerdict::kRate);
+  // No accepted reference for longer than the gap timeout: judged on its own.
+  EXPECT_EQ(v_.Check(moved, kGapUs + 1), ReferenceVerdict::kAccepted);
+}
+
+TEST_F(ReferenceValidatorTest, CountsAddUp) {
+  reference_t nan = Valid(1, 0);
+  nan.a_WG[0] = std::nan("");
+  v_.Check(nan, 0);
+  v_.Check(Valid(1, 0), 0);
+  v_.Check(Valid(1, 0), 0);
+  const ReferenceCounters& c = v_.counters();
+  EXPECT_EQ(c.accepted + c.rejected_decode + c.rejected_nan + c.rejected_range + c.rejected_rate +
+                c.rejected_seq,
+            3);
+}
+
+}  // namespace
+}  // namespace wbcd

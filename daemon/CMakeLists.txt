@@ -1,4 +1,5 @@
-# daemon: the configuration loader now; the RT loop, state machine and LCM bridge later.
+# daemon: the configuration loader, the lock-free primitives, and wbcd itself.
+find_package(Threads REQUIRED)
 add_library(wbcd_config
   config/yaml_reader.cc
   config/config_loader.cc
@@ -15,6 +16,37 @@ add_library(wbcd::rt ALIAS wbcd_rt)
 target_include_directories(wbcd_rt INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_features(wbcd_rt INTERFACE cxx_std_20)
 
-# TODO(issue 7): the daemon and planner binaries, once they exist, go where the units expect
-# them (systemd/wbcd.service, wbcd-planner.service: /usr/lib/wbcd/NAME):
-#   install(TARGETS wbcd wbcd-planner RUNTIME DESTINATION lib/wbcd)
+# The daemon (issue 7): everything but main in a library, so that the tests drive the RT loop,
+# the state machine and the validator directly.
+# The state machine and the reference validator need no wbc library (headers only: Eigen, the
+# LCM types): the sanitizer builds of their tests stay small.
+add_library(wbcd_daemon_core
+  safety_state_machine.cc
+  reference_validator.cc
+)
+wbcd_target_settings(wbcd_daemon_core)
+target_include_directories(wbcd_daemon_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(wbcd_daemon_core PUBLIC wbcd::lcmtypes)
+
+add_library(wbcd_daemon
+  backend_factory.cc
+  reference_convert.cc
+  estimator.cc
+  rt_loop.cc
+  rt_setup.cc
+  sd_notify.cc
+  lcm_bridge.cc
+)
+add_library(wbcd::daemon ALIAS wbcd_daemon)
+wbcd_target_settings(wbcd_daemon)
+target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
+  wbcd::sim_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads)
+
+add_executable(wbcd wbcd_main.cc)
+wbcd_target_settings(wbcd)
+target_link_libraries(wbcd PRIVATE wbcd::daemon)
+
+# Where the units expect them (systemd/wbcd.service, wbcd-planner.service: /usr/lib/wbcd/NAME).
+include(GNUInstallDirs)
+install(TARGETS wbcd RUNTIME DESTINATION lib/wbcd)

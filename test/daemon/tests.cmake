@@ -72,3 +72,17 @@ wbc_status_t|hal_status_t)$'); echo \"wbcd types found: $n\"; test \"$n\" -eq 5"
   # without what it checks.
   add_dependencies(wbcd_daemon_tests wbcd_lcmtypes_jar lcmtypes_sample_writer)
 endif()
+
+# The daemon itself (issue 7): the state machine and the reference validator (small: no wbc
+# library), the RT loop on the sim backend.
+wbcd_add_gtest(daemon_safety_state_machine_test
+  SOURCES daemon/safety_state_machine_test.cc
+  LIBS wbcd_daemon_core)
+wbcd_add_gtest(daemon_reference_validator_test
+  SOURCES daemon/reference_validator_test.cc
+  LIBS wbcd_daemon_core)
+wbcd_add_gtest(daemon_rt_loop_test
+  SOURCES daemon/rt_loop_test.cc
+  LIBS wbcd::daemon wbcd_daemon_test_support)
+add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
+  daemon_reference_validator_test daemon_rt_loop_test)

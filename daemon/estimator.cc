@@ -1,0 +1,39 @@
+#include "daemon/estimator.h"
+
+#include <cmath>
+
+#include "sim_backend/closed_loop.h"
+
+namespace wbcd {
+
+Estimator::Estimator(const wbc::Model& model, const EstimatorLimits& limits)
+    : limits_(limits),
+      q_lower_(model.JointLowerLimits()),
+      q_upper_(model.JointUpperLimits()),
+      qd_max_(model.JointVelocityLimits()) {}
+
+Reason Estimator::Update(const hal::State& sensors, wbc::ControllerState* state) const noexcept {
+  sim::StateFromSensors(sensors, &state->q, &state->v);
+  if (sensors.wheel_contact_known) state->wheel_in_contact = sensors.wheel_contact;
+  if (!state->q.allFinite() || !state->v.allFinite()) return Reason::kInvalidState;
+  if (std::abs(sensors.imu_orientation_WB.norm() - 1.0) > 1e-3) return Reason::kInvalidState;
+  if (state->v.cwiseAbs().maxCoeff() > limits_.max_speed) return Reason::kInvalidState;
+  const Eigen::Index na = sensors.joint_position.size();
+  for (Eigen::Index i = 0; i < na; ++i) {
+    const double q = sensors.joint_position(i);
+    // Continuous joints (the wheels) have no position limit: lower >= upper or infinite.
+    const bool limited =
+        std::isfinite(q_lower_(i)) && std::isfinite(q_upper_(i)) && q_lower_(i) < q_upper_(i);
+    if (limited && (q < q_lower_(i) - limits_.joint_limit_margin ||
+                    q > q_upper_(i) + limits_.joint_limit_margin)) {
+      return Reason::kJointLimit;
+    }
+    if (std::isfinite(qd_max_(i)) && qd_max_(i) > 0.0 &&
+        std::abs(sensors.joint_velocity(i)) > limits_.velocity_limit_factor * qd_max_(i)) {
+      return Reason::kJointLimit;
+    }
+  }
+  return Reason::kNone;
+}
+
+}  // namespace wbcd

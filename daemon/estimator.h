@@ -1,0 +1,41 @@
+#pragma once
+// Estimator: the controller's state from one sensor reading, and the checks that decide whether
+// that state can be used at all (architecture.md: "NaN or out-of-range state", "joint limit
+// breach" are faults).
+//
+// The estimate is the trivial one of sim_backend/closed_loop.h (StateFromSensors): base pose
+// from the GPS-like position and the IMU, twist in base axes, joints from the encoders. The
+// sim backend's sensors are ideal; a real one needs a filter here (issue 8).
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "daemon/safety_state_machine.h"
+#include "hal/backend.h"
+#include "wbc/controller/controller_io.h"
+#include "wbc/model.h"
+
+namespace wbcd {
+
+struct EstimatorLimits {
+  double max_speed = 100.0;            ///< largest |v| entry [rad/s, m/s]
+  double joint_limit_margin = 0.1;     ///< allowed excursion beyond a position limit [rad]
+  double velocity_limit_factor = 1.5;  ///< allowed |qd| as a multiple of the URDF limit [-]
+};
+
+class Estimator {
+ public:
+  Estimator(const wbc::Model& model, const EstimatorLimits& limits);
+
+  /// Fills `state` (sized by Controller::MakeState) from `sensors`. Returns Reason::kNone for a
+  /// usable state, kInvalidState for NaN, infinity, a non-unit IMU quaternion or an absurd
+  /// speed, kJointLimit for a joint beyond its position or velocity limit (with the margins).
+  Reason Update(const hal::State& sensors, wbc::ControllerState* state) const noexcept;
+
+ private:
+  EstimatorLimits limits_;
+  Eigen::VectorXd q_lower_, q_upper_, qd_max_;  // na; infinite where unlimited
+};
+
+}  // namespace wbcd

@@ -1,0 +1,230 @@
+#include "daemon/lcm_bridge.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <wbcd/command_t.hpp>
+
+#include "daemon/rt_loop.h"
+
+namespace wbcd {
+namespace {
+
+// Poll timeout of the LCM socket: the thread also drains the ring, so it must come round at
+// least once per few ticks even without incoming traffic [ms].
+constexpr int kPollMs = 1;
+
+AcceptedReference Prototype(const Config& config) {
+  AcceptedReference a;
+  a.ref.posture = config.robot.nominal_posture;
+  return a;
+}
+
+}  // namespace
+
+LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
+    : config_(config),
+      ch_(channels),
+      lcm_(config.lcm.url),
+      validator_(config.safety.reference_limits,
+                 std::llround(config.safety.reference_timeout_s * 1e6)),
+      status_period_us_(std::llround(1e6 / config.lcm.status_rate_hz)),
+      accepted_(Prototype(config)) {
+  if (!lcm_.good()) {
+    throw std::runtime_error("LCM at " + config.lcm.url +
+                             " is not usable (udpm needs a multicast route on lo: run inside "
+                             "scripts/lcm-netns, or see docs/deploy.md)");
+  }
+  lcm_.subscribe(config.lcm.reference_channel, &LcmBridge::OnReference, this);
+  lcm_.subscribe(config.lcm.command_channel, &LcmBridge::OnCommand, this);
+  status_.num_tasks = static_cast<std::int32_t>(config.controller.tasks.size());
+  for (const TaskConfig& t : config.controller.tasks) status_.task_name.push_back(t.name);
+  status_.task_error.assign(config.controller.tasks.size(), 0.0);
+  hal_status_.backend =
+      config.backend == BackendType::kSim ? hal_status_t::BACKEND_SIM : hal_status_t::BACKEND_CAN;
+  hal_status_.num_devices = 1;
+  hal_status_.device_name = {config.backend == BackendType::kSim ? "sim" : "can"};
+  hal_status_.device_state = {hal_status_t::DEVICE_UNKNOWN};
+  hal_status_.device_error_code = {0};
+  hal_status_.device_age_us = {0};
+  hal_status_.device_timeouts = {0};
+  hal_status_.device_emcy_count = {0};
+  hal_status_.device_rx_frames = {0};
+  hal_status_.num_buses = 0;
+}
+
+LcmBridge::~LcmBridge() = default;
+
+void LcmBridge::OnReference(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  const std::int64_t now = MonotonicUs();
+  if (validator_.CheckEncoded(rbuf->data, static_cast<int>(rbuf->data_size), now,
+                              &reference_msg_) != ReferenceVerdict::kAccepted) {
+    return;
+  }
+  FromLcm(reference_msg_, config_.robot.nominal_posture, &accepted_.ref, &accepted_.wheel_modes);
+  accepted_.seq = reference_msg_.seq;
+  accepted_.accepted_us = now;
+  accepted_.valid_us = std::min<std::int64_t>(
+      reference_msg_.validity_us, std::llround(config_.safety.reference_timeout_s * 1e6));
+  ch_->references.Write(accepted_);
+}
+
+void LcmBridge::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  command_t cmd;
+  if (cmd.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0 ||
+      cmd.request < command_t::REQUEST_NONE || cmd.request > command_t::REQUEST_CLEAR_FAULT) {
+    ++commands_rejected_;
+    return;
+  }
+  const auto it = command_seq_.find(cmd.source);
+  if (it != command_seq_.end() && cmd.seq <= it->second) {
+    ++commands_rejected_;  // replay
+    return;
+  }
+  command_seq_[cmd.source] = cmd.seq;
+  ++commands_accepted_;
+  if (cmd.request == command_t::REQUEST_NONE) return;  // a heartbeat: nothing to hand over
+  ++command_counts_.count[static_cast<std::size_t>(cmd.request)];
+  ch_->commands.Write(command_counts_);
+}
+
+std::string LcmBridge::TransitionText(const Transition& t) const {
+  std::string text =
+      std::string(ToString(t.from)) + " -> " + ToString(t.to) + ": " + ToString(t.reason);
+  if (t.cause != t.reason && t.cause != Reason::kNone) {
+    text += std::string(" after ") + ToString(t.cause);
+  }
+  if (t.reason == Reason::kStaleReference) {
+    char buf[160];
+    std::snprintf(buf, sizeof(buf),
+                  " (no valid reference within %.0f ms: holding the CoM, wheels braked)",
+                  config_.safety.reference_timeout_s * 1e3);
+    text += buf;
+  }
+  return text;
+}
+
+void LcmBridge::LogTransition(const Transition& t) {
+  std::fprintf(stderr, "wbcd: tick %lld: %s\n", static_cast<long long>(t.tick),
+               TransitionText(t).c_str());
+}
+
+void LcmBridge::PublishStatus(const TickSnapshot& s) {
+  PublishStatus(s, s.last_transition(), s.transitions);
+}
+
+void LcmBridge::PublishStatus(const TickSnapshot& s, const Transition& t,
+                              std::int32_t transitions) {
+  const ReferenceCounters& rc = validator_.counters();
+  wbc_status_t& m = status_;
+  m.utime = s.monotonic_us;
+  m.tick = s.state.tick;
+  m.mode = s.state.mode;
+  m.previous_mode = static_cast<std::int8_t>(t.from);
+  m.reason = static_cast<std::int16_t>(t.reason);
+  m.transition_utime = t.time_us;
+  m.transition_tick = t.tick;
+  m.transitions = transitions;
+  m.reason_text = transitions > 0 ? TransitionText(t) : "";
+  m.controller_status = s.controller_status;
+  m.qp_status = s.qp_status;
+  m.qp_iterations = s.qp_iterations;
+  m.qp_active_constraints = s.qp_active_constraints;
+  m.qp_consecutive_failures = s.qp_consecutive_failures;
+  m.qp_time_us = s.qp_time_us;
+  m.qp_time_max_us = qp_time_max_us_;
+  for (std::int32_t i = 0; i < m.num_tasks && i < s.num_tasks; ++i) {
+    m.task_error[static_cast<std::size_t>(i)] = s.task_error[static_cast<std::size_t>(i)];
+  }
+  m.tick_time_us = s.tick_time_us;
+  m.tick_time_max_us = tick_time_max_us_;
+  m.period_min_us = period_min_us_;
+  m.period_max_us = period_max_us_;
+  m.wakeup_latency_max_us = wakeup_latency_max_us_;
+  m.overruns = s.overruns;
+  m.overrun_streak = s.overrun_streak;
+  m.references_accepted = rc.accepted;
+  m.references_rejected_decode = rc.rejected_decode;
+  m.references_rejected_nan = rc.rejected_nan;
+  m.references_rejected_range = rc.rejected_range;
+  m.references_rejected_rate = rc.rejected_rate;
+  m.references_rejected_seq = rc.rejected_seq;
+  m.reference_age_us = s.reference_age_us;
+  m.commands_accepted = commands_accepted_;
+  m.commands_rejected = commands_rejected_;
+  m.state_ring_dropped = static_cast<std::int64_t>(ch_->snapshots.dropped());
+  m.reference_mailbox_overwritten = static_cast<std::int64_t>(ch_->references.overwritten());
+  lcm_.publish(config_.lcm.status_channel, &m);
+  window_empty_ = true;
+}
+
+void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
+  hal_status_t& m = hal_status_;
+  m.utime = s.monotonic_us;
+  m.tick = s.state.tick;
+  m.read_failures = s.read_failures;
+  m.write_failures = s.write_failures;
+  const bool torque =
+      s.state.mode == wbc_status_t::MODE_ACTIVE || s.state.mode == wbc_status_t::MODE_DAMPING;
+  m.device_state[0] = s.read_failures > 0 && s.state.mode == wbc_status_t::MODE_FAULT
+                          ? hal_status_t::DEVICE_FAULT
+                      : torque ? hal_status_t::DEVICE_ENABLED
+                               : hal_status_t::DEVICE_DISABLED;
+  lcm_.publish(config_.lcm.hal_status_channel, &m);
+}
+
+void LcmBridge::Drain(std::int64_t now_us) {
+  while (ch_->snapshots.TryPop(&snapshot_)) {
+    have_snapshot_ = true;
+    lcm_.publish(config_.lcm.state_channel, &snapshot_.state);
+    ++states_published_;
+    if (window_empty_) {
+      tick_time_max_us_ = period_min_us_ = period_max_us_ = 0.0;
+      wakeup_latency_max_us_ = qp_time_max_us_ = 0.0;
+      period_min_us_ = snapshot_.period_us;
+      window_empty_ = false;
+    }
+    tick_time_max_us_ = std::max(tick_time_max_us_, snapshot_.tick_time_us);
+    period_min_us_ = std::min(period_min_us_, snapshot_.period_us);
+    period_max_us_ = std::max(period_max_us_, snapshot_.period_us);
+    wakeup_latency_max_us_ = std::max(wakeup_latency_max_us_, snapshot_.wakeup_latency_us);
+    qp_time_max_us_ = std::max(qp_time_max_us_, snapshot_.qp_time_us);
+    // One wbc_status_t per transition, in order, even when a tick made several. A reader
+    // that fell more than kRecent transitions behind (ring drops) starts at the oldest kept.
+    const std::int32_t first =
+        std::max(published_transitions_, snapshot_.transitions - SafetyStateMachine::kRecent);
+    for (std::int32_t n = first; n < snapshot_.transitions; ++n) {
+      const Transition& t =
+          snapshot_.recent[static_cast<std::size_t>(n % SafetyStateMachine::kRecent)];
+      LogTransition(t);
+      PublishStatus(snapshot_, t, n + 1);
+    }
+    published_transitions_ = snapshot_.transitions;
+  }
+  if (have_snapshot_ && now_us >= next_status_us_) {
+    next_status_us_ = now_us + status_period_us_;
+    PublishStatus(snapshot_);
+    PublishHalStatus(snapshot_);
+  }
+}
+
+void LcmBridge::Run() {
+  pollfd fd{lcm_.getFileno(), POLLIN, 0};
+  while (!stop_.load(std::memory_order_relaxed)) {
+    const bool done = ch_->loop_done.load(std::memory_order_acquire);
+    fd.revents = 0;
+    if (poll(&fd, 1, kPollMs) > 0 && (fd.revents & POLLIN) != 0) lcm_.handle();
+    Drain(MonotonicUs());
+    if (done) break;  // the loop had ended before this last drain: nothing more will come
+  }
+  if (have_snapshot_) {
+    PublishStatus(snapshot_);
+    PublishHalStatus(snapshot_);
+  }
+}
+
+}  // namespace wbcd

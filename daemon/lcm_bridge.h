@@ -1,0 +1,94 @@
+#pragma once
+// LcmBridge: the daemon's LCM thread (not real-time). It
+//   - receives reference_t on lcm.channels.reference, validates it (ReferenceValidator) and
+//     writes the accepted ones, converted, into the reference mailbox;
+//   - receives command_t on lcm.channels.command, rejects undecodable ones, unknown requests
+//     and replays (seq not above the last accepted one of the same source), and counts the
+//     accepted requests into the command mailbox (tick_io.h says why counts);
+//   - drains the snapshot ring: one robot_state_t per tick on lcm.channels.state, wbc_status_t
+//     at lcm.status_rate_hz and at once whenever the transition counter moved, hal_status_t at
+//     lcm.status_rate_hz; every transition is also printed on stderr (the journal).
+// A malformed message is counted and dropped; nothing on this thread can reach the RT thread
+// except through the mailboxes.
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <wbcd/hal_status_t.hpp>
+#include <wbcd/wbc_status_t.hpp>
+
+#include "daemon/config/config.h"
+#include "daemon/reference_validator.h"
+#include "daemon/tick_io.h"
+
+namespace wbcd {
+
+class LcmBridge {
+ public:
+  /// Opens LCM at config.lcm.url and subscribes. Throws std::runtime_error if LCM is not good
+  /// (for udpm: no multicast route; see scripts/lcm-netns).
+  LcmBridge(const Config& config, DaemonChannels* channels);
+  ~LcmBridge();
+  LcmBridge(const LcmBridge&) = delete;
+  LcmBridge& operator=(const LcmBridge&) = delete;
+
+  /// Runs until channels.loop_done is set and the ring is drained (then publishes a last
+  /// status), or until Stop().
+  void Run();
+  /// Any thread: ends Run() at its next iteration.
+  void Stop() { stop_.store(true, std::memory_order_relaxed); }
+
+  /// For tests and the final log line.
+  const ReferenceCounters& reference_counters() const { return validator_.counters(); }
+  std::int64_t commands_accepted() const { return commands_accepted_; }
+  std::int64_t commands_rejected() const { return commands_rejected_; }
+  std::int64_t states_published() const { return states_published_; }
+
+ private:
+  void OnReference(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  void Drain(std::int64_t now_us);
+  /// wbc_status_t for snapshot `s`, reporting its latest transition.
+  void PublishStatus(const TickSnapshot& s);
+  /// ... reporting transition `t`, the `transitions`-th.
+  void PublishStatus(const TickSnapshot& s, const Transition& t, std::int32_t transitions);
+  void PublishHalStatus(const TickSnapshot& s);
+  void LogTransition(const Transition& t);
+  std::string TransitionText(const Transition& t) const;
+
+  const Config& config_;
+  DaemonChannels* ch_;
+  lcm::LCM lcm_;
+  ReferenceValidator validator_;
+  std::atomic<bool> stop_{false};
+  std::int64_t status_period_us_;
+  std::int64_t next_status_us_ = 0;
+
+  reference_t reference_msg_;
+  AcceptedReference accepted_;
+  CommandCounters command_counts_;
+  std::map<std::string, std::int64_t> command_seq_;  // last accepted seq per source
+  std::int64_t commands_accepted_ = 0;
+  std::int64_t commands_rejected_ = 0;
+
+  TickSnapshot snapshot_;
+  bool have_snapshot_ = false;
+  std::int32_t published_transitions_ = 0;
+  std::int64_t states_published_ = 0;
+  wbc_status_t status_;
+  hal_status_t hal_status_;
+  // Window (since the last wbc_status_t) figures [us].
+  double tick_time_max_us_ = 0.0;
+  double period_min_us_ = 0.0;
+  double period_max_us_ = 0.0;
+  double wakeup_latency_max_us_ = 0.0;
+  double qp_time_max_us_ = 0.0;
+  bool window_empty_ = true;
+};
+
+}  // namespace wbcd

@@ -1,0 +1,32 @@
+#pragma once
+// reference_t (LCM, lcmtypes/reference_t.lcm) <-> wbc::ControllerReference. Shared by the
+// daemon (LCM thread: message -> controller) and wbcd-planner (mission -> message). Same frames
+// and units on both sides; quaternions x y z w. Allocation-free for sized references.
+
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <wbcd/reference_t.hpp>
+
+#include "wbc/controller/controller_io.h"
+
+namespace wbcd {
+
+/// Wheel modes per wheel, LF RF LH RH: reference_t::WHEEL_HOLD or WHEEL_DRIVE.
+using WheelModes = std::array<std::int8_t, 4>;
+
+/// Index of arm_1 in the joint (posture) vector: robot_state_t.ARM_OFFSET.
+inline constexpr int kArmOffset = 16;
+
+/// Fills `ref` (posture sized na) from `msg`. The posture is `nominal_posture` with the arm's
+/// entries from the message if it says use_arm_posture.
+void FromLcm(const reference_t& msg, const Eigen::VectorXd& nominal_posture,
+             wbc::ControllerReference* ref, WheelModes* wheel_modes) noexcept;
+
+/// Fills every field of `msg` except utime, seq and validity_us from `ref`; use_arm_posture is
+/// true and the arm's posture entries are copied.
+void ToLcm(const wbc::ControllerReference& ref, const WheelModes& wheel_modes,
+           reference_t* msg) noexcept;
+
+}  // namespace wbcd

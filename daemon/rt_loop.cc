@@ -1,0 +1,327 @@
+#include "daemon/rt_loop.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <string>
+
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/jacobians.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/errors.h"
+
+namespace wbcd {
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+double MonotonicSeconds() noexcept { return static_cast<double>(MonotonicUs()) * 1e-6; }
+
+wbc::ControllerSetup MakeControllerSetup(const Config& c) {
+  wbc::ControllerSetup s;
+  s.config = c.controller;
+  s.wheel_radius_m = c.robot.wheel_radius_m;
+  s.end_effector_frame = c.robot.end_effector_frame;
+  s.control_period_s = c.control_period_s;
+  s.damping_nms = c.safety.joint_damping_nms;
+  // The QP's time budget needs a clock; CLOCK_MONOTONIC through the vDSO costs no system call.
+  s.clock = &MonotonicSeconds;
+  return s;
+}
+
+timespec AddNs(timespec t, std::int64_t ns) noexcept {
+  const std::int64_t total = static_cast<std::int64_t>(t.tv_nsec) + ns;
+  t.tv_sec += static_cast<time_t>(total / kNsPerS);
+  t.tv_nsec = static_cast<long>(total % kNsPerS);
+  return t;
+}
+
+std::int64_t ToUs(const timespec& t) noexcept {
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
+}
+
+// Yaw of R (ZYX convention) [rad].
+double Yaw(const Eigen::Matrix3d& R) noexcept { return std::atan2(R(1, 0), R(0, 0)); }
+
+}  // namespace
+
+std::int64_t MonotonicUs() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return ToUs(t);
+}
+
+RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* backend,
+               DaemonChannels* channels, const RtLoopOptions& options)
+    : model_(model),
+      backend_(backend),
+      ch_(channels),
+      options_(options),
+      safety_config_(config.safety),
+      period_ns_(std::llround(config.control_period_s * 1e9)),
+      nominal_posture_(config.robot.nominal_posture),
+      controller_(model, MakeControllerSetup(config)),
+      estimator_(model, EstimatorLimits{}),
+      safety_(std::llround(config.safety.damping_duration_s * 1e6)),
+      ws_(model) {
+  if (model.num_joints() != robot_state_t::NUM_JOINTS) {
+    throw wbc::ConfigError("wbcd: the model has " + std::to_string(model.num_joints()) +
+                           " actuated joints; robot_state_t carries " +
+                           std::to_string(robot_state_t::NUM_JOINTS));
+  }
+  if (controller_.num_tasks() > kMaxSnapshotTasks) {
+    throw wbc::ConfigError("wbcd: more than " + std::to_string(kMaxSnapshotTasks) + " tasks");
+  }
+  ee_frame_ = model.FindFrame(config.robot.end_effector_frame);
+  if (ee_frame_ < 0) {
+    throw wbc::ConfigError("wbcd: no frame " + config.robot.end_effector_frame + " in the model");
+  }
+  const std::array<std::string, 4> wheels = wbc::ControllerSetup{}.wheel_joints;
+  for (std::size_t i = 0; i < wheels.size(); ++i) {
+    const int body = model.FindJoint(wheels[i]);
+    if (body < 0) throw wbc::ConfigError("wbcd: no wheel joint " + wheels[i]);
+    wheel_joint_[i] = model.bodies()[static_cast<std::size_t>(body)].v_index - 6;
+  }
+  sensors_ = backend->MakeState();
+  cmd_ = backend->MakeCommand();
+  state_ = controller_.MakeState();
+  hold_ = controller_.MakeReference();
+  hold_.posture = nominal_posture_;
+  in_use_ = hold_;
+  out_ = controller_.MakeOutput();
+  incoming_.ref = hold_;
+  ref_.ref = hold_;
+}
+
+RtLoop::~RtLoop() = default;
+
+void RtLoop::ApplyCommands(bool healthy, std::int64_t now_us) noexcept {
+  if (!ch_->commands.ReadLatest(&commands_now_)) return;
+  // E-STOP first: of several requests in one tick the safest wins the first word.
+  constexpr Request kOrder[] = {Request::kEstop, Request::kDamp, Request::kClearFault,
+                                Request::kEnable};
+  for (const Request r : kOrder) {
+    const std::size_t k = static_cast<std::size_t>(r);
+    if (commands_now_.count[k] != commands_seen_.count[k]) {
+      commands_seen_.count[k] = commands_now_.count[k];
+      safety_.Apply(r, healthy, tick_, now_us);
+    }
+  }
+}
+
+void RtLoop::MakeHoldReference() noexcept {
+  const Eigen::VectorXd& q = state_.q;
+  hold_.p_WG = wbc::ComputeCenterOfMass(model_, q, wbc::BodySubset::kQuadruped, &ws_);
+  hold_.v_WG.setZero();
+  hold_.a_WG.setZero();
+  hold_.w_G.setZero();
+  const Eigen::Quaterniond R_WB(q(6), q(3), q(4), q(5));
+  hold_.R_WB = Eigen::Quaterniond(
+      Eigen::AngleAxisd(Yaw(R_WB.normalized().toRotationMatrix()), Eigen::Vector3d::UnitZ()));
+  hold_.w_WB_W.setZero();
+  for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
+    hold_.q_wheel(static_cast<Eigen::Index>(i)) = q(7 + wheel_joint_[i]);
+  }
+  hold_.qd_wheel.setZero();
+  hold_.qdd_wheel.setZero();
+  wbc::ForwardKinematics(model_, q, &ws_);
+  const wbc::RigidTransform X_WE = wbc::FramePose(model_, ws_, ee_frame_);
+  hold_.p_WE = X_WE.translation();
+  hold_.R_WE = Eigen::Quaterniond(X_WE.rotation());
+  hold_.v_WE.setZero();
+  hold_.a_WE.setZero();
+  hold_.w_WE.setZero();
+  hold_.dw_WE.setZero();
+  hold_.suspension_x_B = ref_.ref.suspension_x_B;
+  // Legs and wheels to the nominal posture, the arm where it is.
+  hold_.posture = nominal_posture_;
+  hold_.posture.segment<6>(kArmOffset) = q.segment<6>(7 + kArmOffset);
+}
+
+void RtLoop::RunController() noexcept {
+  const wbc::ControllerReference* reference = &hold_;
+  if (fresh_) {
+    holding_ = false;
+    in_use_ = ref_.ref;
+    // A driven wheel tracks its rate only: its angle reference is where it is.
+    for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
+      if (ref_.wheel_modes[i] == reference_t::WHEEL_DRIVE) {
+        in_use_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(7 + wheel_joint_[i]);
+      }
+    }
+    reference = &in_use_;
+  } else {
+    if (!holding_) {
+      MakeHoldReference();
+      holding_ = true;
+      safety_.Report(Reason::kStaleReference, tick_, snap_.monotonic_us);
+    }
+    for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
+      // Braking: rate 0, and the angle held where the wheel is (kp of the wheels task).
+      hold_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(7 + wheel_joint_[i]);
+    }
+  }
+  controller_.Update(state_, *reference, &out_);
+  controller_ran_ = true;
+  if (out_.consecutive_failures >= safety_config_.qp_failure_ticks) {
+    safety_.Fault(Reason::kQpFailure, tick_, snap_.monotonic_us);
+  }
+  cmd_.joint_torque = out_.tau;
+}
+
+void RtLoop::Tick(const TickTiming& timing) noexcept {
+  const std::int64_t now = timing.wake_us;
+  snap_.monotonic_us = now;
+  controller_ran_ = false;
+
+  // Read and estimate.
+  const hal::IoStatus read = backend_->Read(now, &sensors_);
+  Reason state_fault = Reason::kNone;
+  if (read != hal::IoStatus::kOk) {
+    ++read_failures_;
+    state_fault = Reason::kBackendReadFailed;
+  } else {
+    state_fault = estimator_.Update(sensors_, &state_);
+    // A joint beyond its limit is a fault of the control (ACTIVE) only. While damping the robot
+    // sinks under gravity towards its limits by design, and with torque off nothing the daemon
+    // does moves it; the state stays usable either way (and a fault can be cleared).
+    if (state_fault == Reason::kJointLimit && !safety_.controller_active()) {
+      state_fault = Reason::kNone;
+    }
+  }
+  healthy_ = state_fault == Reason::kNone;
+  if (safety_.mode() == Mode::kInit && healthy_) {
+    safety_.StartupDone(tick_, now);
+    if (options_.autostart) safety_.Apply(Request::kEnable, true, tick_, now);
+  }
+  if (!healthy_) safety_.Fault(state_fault, tick_, now);
+
+  // Commands, shutdown, timing faults.
+  ApplyCommands(healthy_, now);
+  if (ch_->shutdown.load(std::memory_order_relaxed)) safety_.Shutdown(tick_, now);
+  if (timing.overrun_streak >= safety_config_.overrun_streak) {
+    safety_.Fault(Reason::kOverrunStreak, tick_, now);
+  }
+
+  // Reference: the newest valid one, if it is still within its horizon.
+  if (ch_->references.ReadLatest(&incoming_)) {
+    ref_ = incoming_;
+    have_ref_ = true;
+  }
+  fresh_ = have_ref_ && now - ref_.accepted_us <= ref_.valid_us;
+
+  // Controller (ACTIVE) or damping; then the end of damping phases.
+  if (safety_.controller_active() && healthy_) {
+    RunController();
+  } else {
+    holding_ = false;  // a new hold is made from the state of the next ACTIVE tick
+  }
+  safety_.Advance(tick_, now);
+  if (safety_.damping()) {
+    if (healthy_) {
+      controller_.DampingTorque(state_, cmd_.joint_torque);
+    } else {
+      cmd_.joint_torque.setZero();  // no valid qd to damp with
+    }
+  }
+
+  // Write (only with torque on: otherwise torque off, brakes on).
+  bool wrote = false;
+  if (safety_.torque_on()) {
+    if (backend_->Write(now, cmd_) == hal::IoStatus::kOk) {
+      wrote = true;
+    } else {
+      ++write_failures_;
+      safety_.Fault(Reason::kBackendWriteFailed, tick_, now);
+    }
+  }
+  if (!wrote) cmd_.joint_torque.setZero();
+  FillSnapshot(timing, MonotonicUs());
+  ch_->snapshots.TryPush(snap_);
+  ++tick_;
+  ch_->heartbeat.store(static_cast<std::uint64_t>(tick_), std::memory_order_release);
+}
+
+void RtLoop::FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) noexcept {
+  robot_state_t& s = snap_.state;
+  s.utime = sensors_.stamp_us;
+  s.tick = tick_;
+  s.mode = static_cast<std::int8_t>(safety_.mode());
+  const int na = robot_state_t::NUM_JOINTS;
+  for (int i = 0; i < na; ++i) {
+    s.q[i] = sensors_.joint_position(i);
+    s.qd[i] = sensors_.joint_velocity(i);
+    s.tau_measured[i] = sensors_.joint_torque(i);
+    s.tau_commanded[i] = cmd_.joint_torque(i);
+  }
+  for (int k = 0; k < 3; ++k) {
+    s.p_WB[k] = sensors_.base_position_W(k);
+    s.w_WB_B[k] = state_.v(k);
+    s.v_WBo_B[k] = state_.v(3 + k);
+  }
+  for (int k = 0; k < 4; ++k) s.quat_WB_xyzw[k] = sensors_.imu_orientation_WB.coeffs()(k);
+  for (int w = 0; w < 4; ++w) {
+    s.wheel_in_contact[w] = state_.wheel_in_contact[static_cast<std::size_t>(w)];
+    for (int k = 0; k < 3; ++k) {
+      s.f_contact_W[w][k] = controller_ran_ ? out_.contact_force(3 * w + k) : 0.0;
+    }
+  }
+  snap_.transitions = safety_.transitions();
+  for (std::int32_t n = std::max(0, snap_.transitions - SafetyStateMachine::kRecent);
+       n < snap_.transitions; ++n) {
+    snap_.recent[static_cast<std::size_t>(n % SafetyStateMachine::kRecent)] = safety_.recent(n);
+  }
+  snap_.holding = holding_ && safety_.controller_active();
+  snap_.controller_status = static_cast<std::int8_t>(out_.status);
+  snap_.qp_status = static_cast<std::int8_t>(out_.qp_status);
+  snap_.qp_iterations = out_.qp_iterations;
+  snap_.qp_active_constraints = out_.qp_active_constraints;
+  snap_.qp_consecutive_failures = out_.consecutive_failures;
+  snap_.qp_time_us = out_.times.qp * 1e6;
+  snap_.num_tasks = controller_.num_tasks();
+  for (int t = 0; t < snap_.num_tasks; ++t) {
+    const int row = controller_.task_row(t);
+    const int rows = controller_.task_row(t + 1) - row;
+    snap_.task_error[static_cast<std::size_t>(t)] = out_.task_error.segment(row, rows).norm();
+  }
+  snap_.tick_time_us = static_cast<double>(write_done_us - timing.wake_us);
+  snap_.period_us = timing.period_us;
+  snap_.wakeup_latency_us = timing.wakeup_latency_us;
+  snap_.overruns = timing.overruns;
+  snap_.overrun_streak = timing.overrun_streak;
+  snap_.reference_seq = have_ref_ ? ref_.seq : -1;
+  snap_.reference_age_us = have_ref_ ? timing.wake_us - ref_.accepted_us : -1;
+  snap_.read_failures = read_failures_;
+  snap_.write_failures = write_failures_;
+}
+
+void RtLoop::Run() noexcept {
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  TickTiming timing;
+  std::int64_t previous_wake_us = ToUs(next);
+  while (!safety_.shutdown_complete()) {
+    next = AddNs(next, period_ns_);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+    }
+    timing.wake_us = MonotonicUs();
+    timing.wakeup_latency_us = static_cast<double>(timing.wake_us - ToUs(next));
+    timing.period_us = static_cast<double>(timing.wake_us - previous_wake_us);
+    previous_wake_us = timing.wake_us;
+    Tick(timing);
+    // Overrun: the work ran past the next deadline. Skip it: the schedule restarts from now,
+    // one period later, instead of firing the missed ticks back to back.
+    timespec end{};
+    clock_gettime(CLOCK_MONOTONIC, &end);
+    if (ToUs(end) > ToUs(next) + period_ns_ / 1000) {
+      ++timing.overruns;
+      ++timing.overrun_streak;
+      next = end;
+    } else {
+      timing.overrun_streak = 0;
+    }
+  }
+  ch_->loop_done.store(true, std::memory_order_release);
+}
+
+}  // namespace wbcd

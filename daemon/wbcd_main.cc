@@ -1,0 +1,182 @@
+// wbcd --config FILE [--set key=value ...] [--duration S] [--autostart]
+//
+// The whole-body control daemon (docs/daemon.md). Threads: this main thread (start-up, signals,
+// sd_notify READY and WATCHDOG), the RT thread (RtLoop: read -> estimate -> controller ->
+// safety -> write at control_period_s) and the LCM thread (LcmBridge). Backend from config:
+// `sim` (Bullet, lockstep, paced by the RT loop); `can` is issue 8.
+//
+// Exit codes: 0 after SIGTERM, SIGINT or --duration (damping phase, then torque off);
+// 1 for a bad command line, configuration or real-time set-up (one line on stderr).
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <future>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon/backend_factory.h"
+#include "daemon/config/config.h"
+#include "daemon/lcm_bridge.h"
+#include "daemon/rt_loop.h"
+#include "daemon/rt_setup.h"
+#include "daemon/sd_notify.h"
+#include "wbc/errors.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: wbcd --config FILE [--set key=value ...] [--duration S] [--autostart]";
+// How often the main thread looks at signals, the heartbeat and the clock [ms].
+constexpr long kMainPollMs = 10;
+
+struct Args {
+  std::string config;
+  std::vector<std::string> overrides;
+  double duration_s = 0.0;  // 0: until a signal
+  bool autostart = false;
+};
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--config" && has_value) {
+      a.config = argv[++i];
+    } else if (arg == "--set" && has_value) {
+      a.overrides.emplace_back(argv[++i]);
+    } else if (arg == "--duration" && has_value) {
+      char* end = nullptr;
+      a.duration_s = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(a.duration_s > 0.0)) {
+        throw wbc::ConfigError(std::string("--duration needs seconds > 0, not ") + argv[i]);
+      }
+    } else if (arg == "--autostart") {
+      a.autostart = true;
+    } else {
+      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
+    }
+  }
+  if (a.config.empty()) throw wbc::ConfigError(kUsage);
+  return a;
+}
+
+int Run(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, nullptr, args.overrides);
+  const wbcd::Config& config = robot.config;
+
+  // Signals go to this thread only (sigtimedwait below): block them before any thread starts,
+  // so that every thread inherits the mask and none is interrupted by them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  if (config.realtime.enabled) {
+    const std::string error = wbcd::LockMemory();
+    if (!error.empty()) {
+      throw wbc::ConfigError(error + "; set realtime.enabled: false to run without real time");
+    }
+  }
+
+  std::unique_ptr<hal::Backend> backend = wbcd::MakeBackend(config, robot.model);
+  backend->Configure();
+  backend->Activate();
+
+  wbcd::AcceptedReference prototype;
+  prototype.ref.posture = config.robot.nominal_posture;
+  auto channels = std::make_unique<wbcd::DaemonChannels>(prototype);
+  wbcd::RtLoopOptions options;
+  options.autostart = args.autostart;
+  wbcd::RtLoop loop(robot.model, config, backend.get(), channels.get(), options);
+  wbcd::LcmBridge bridge(config, channels.get());
+
+  std::thread lcm_thread([&bridge] { bridge.Run(); });
+  std::promise<std::string> rt_setup;
+  std::future<std::string> rt_setup_result = rt_setup.get_future();
+  std::thread rt_thread([&] {
+    std::string error;
+    if (config.realtime.enabled) {
+      error = wbcd::MakeThreadRealtime(config.realtime.priority, config.realtime.cpu);
+    }
+    wbcd::PrefaultStack();
+    rt_setup.set_value(error);
+    if (error.empty()) loop.Run();
+  });
+  const std::string rt_error = rt_setup_result.get();
+  if (!rt_error.empty()) {
+    rt_thread.join();
+    bridge.Stop();
+    lcm_thread.join();
+    throw wbc::ConfigError(rt_error + "; set realtime.enabled: false to run without real time");
+  }
+
+  wbcd::WatchdogPinger pinger(wbcd::WatchdogPingIntervalUs());
+  const std::int64_t start_us = wbcd::MonotonicUs();
+  bool ready = false;
+  bool stopping = false;
+  const timespec poll{0, kMainPollMs * 1'000'000L};
+  while (!channels->loop_done.load(std::memory_order_acquire)) {
+    const int sig = sigtimedwait(&signals, nullptr, &poll);
+    const std::int64_t now = wbcd::MonotonicUs();
+    const std::uint64_t heartbeat = channels->heartbeat.load(std::memory_order_acquire);
+    if (!ready && heartbeat > 0) {
+      ready = true;
+      wbcd::NotifyReady("control loop running");
+      std::fprintf(stderr, "wbcd: running (%s backend, %.0f Hz, real time %s)\n",
+                   wbcd::ToString(config.backend), 1.0 / config.control_period_s,
+                   config.realtime.enabled ? "on" : "off");
+    }
+    pinger.Update(heartbeat, now);
+    const bool timed_out = args.duration_s > 0.0 && now - start_us >= args.duration_s * 1e6;
+    if (!stopping && (sig == SIGTERM || sig == SIGINT || timed_out)) {
+      stopping = true;
+      wbcd::NotifyStopping();
+      std::fprintf(stderr, "wbcd: %s: damping, then torque off\n",
+                   sig == SIGTERM  ? "SIGTERM"
+                   : sig == SIGINT ? "SIGINT"
+                                   : "--duration over");
+      channels->shutdown.store(true, std::memory_order_relaxed);
+    }
+  }
+  rt_thread.join();
+  lcm_thread.join();
+  backend->Deactivate();
+  const wbcd::robot_state_t& last = loop.last_snapshot().state;
+  std::fprintf(stderr, "wbcd: base at (%.3f, %.3f, %.3f) m\n", last.p_WB[0], last.p_WB[1],
+               last.p_WB[2]);
+  const wbcd::ReferenceCounters& rc = bridge.reference_counters();
+  std::fprintf(stderr,
+               "wbcd: stopped after %lld ticks, mode %s; references accepted %lld, rejected "
+               "decode %lld nan %lld range %lld seq %lld rate %lld; commands accepted %lld "
+               "rejected %lld; states published %lld, ring dropped %llu\n",
+               static_cast<long long>(loop.ticks()), wbcd::ToString(loop.safety().mode()),
+               static_cast<long long>(rc.accepted), static_cast<long long>(rc.rejected_decode),
+               static_cast<long long>(rc.rejected_nan), static_cast<long long>(rc.rejected_range),
+               static_cast<long long>(rc.rejected_seq), static_cast<long long>(rc.rejected_rate),
+               static_cast<long long>(bridge.commands_accepted()),
+               static_cast<long long>(bridge.commands_rejected()),
+               static_cast<long long>(bridge.states_published()),
+               static_cast<unsigned long long>(channels->snapshots.dropped()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wbcd: %s\n", e.what());
+    return 1;
+  }
+}

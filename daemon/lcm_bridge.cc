@@ -101,7 +101,8 @@ std::string LcmBridge::TransitionText(const Transition& t) const {
   if (t.reason == Reason::kStaleReference) {
     char buf[160];
     std::snprintf(buf, sizeof(buf),
-                  " (no valid reference within %.0f ms: holding the CoM, wheels braked)",
+                  " (no valid reference within its horizon, at most %.0f ms: holding the CoM, "
+                  "wheels braked)",
                   config_.safety.reference_timeout_s * 1e3);
     text += buf;
   }

@@ -189,8 +189,8 @@ void SafetyStateMachine::Advance(std::int64_t tick, std::int64_t now_us) noexcep
     if (fault_cause_ != Reason::kNone) {
       Enter(Mode::kFault, Reason::kDampingDone, fault_cause_, tick, now_us);
     } else {
-      Enter(Mode::kStandby, shutdown_ ? Reason::kShutdown : Reason::kDampingDone,
-            Reason::kDampingDone, tick, now_us);
+      const Reason reason = shutdown_ ? Reason::kShutdown : Reason::kDampingDone;
+      Enter(Mode::kStandby, reason, reason, tick, now_us);
     }
   } else if (mode_ == Mode::kEstop && estop_damping_ && now_us >= damping_end_us_) {
     estop_damping_ = false;  // torque off; still ESTOP (latched), no mode change

@@ -1,0 +1,267 @@
+// wbcd-planner --config config/wbcd.yaml --mission config/scenarios/door.yaml [--rate HZ]
+//              [--horizon S] [--duration S]
+//
+// The mission planner process (issue 7, deliverable 4; docs/daemon.md). It reads robot_state_t
+// from the daemon, builds the scenario's mission (drive, door or wall: planner::Mission) from
+// the robot's state in the first message, and publishes reference_t at --rate (default 100 Hz)
+// with strictly increasing sequence numbers and a validity horizon of --horizon (default 50 ms;
+// the daemon caps it at safety.reference_timeout_s).
+//
+// Mission time starts with the first robot_state_t in ACTIVE; before that the planner publishes
+// the mission's start (t = 0), so that an ENABLE finds a reference. The sequence numbers start
+// at this process's CLOCK_MONOTONIC in microseconds: a restarted planner continues above the
+// last run's numbers, which the daemon would otherwise reject as replays.
+//
+// Not real-time (the unit forbids it). LCM only inside a private network namespace in tests
+// (scripts/lcm-netns). Exit 0 on SIGTERM, SIGINT or --duration; 1 for a bad command line or
+// configuration (one line on stderr).
+
+#include <poll.h>
+#include <signal.h>
+#include <time.h>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <wbcd/reference_t.hpp>
+#include <wbcd/robot_state_t.hpp>
+#include <wbcd/wbc_status_t.hpp>
+
+#include "daemon/config/config.h"
+#include "daemon/reference_convert.h"
+#include "planner/door_plan.h"
+#include "planner/mission.h"
+#include "planner/wall_plan.h"
+#include "tools/sim/scenario.h"
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/jacobians.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/errors.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: wbcd-planner --config FILE --mission SCENARIO.yaml [--rate HZ] [--horizon S] "
+    "[--duration S]";
+
+std::atomic<bool> g_stop{false};
+
+void OnSignal(int) { g_stop.store(true); }
+
+std::int64_t MonotonicUs() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
+}
+
+struct Args {
+  std::string config;
+  std::string mission;
+  double rate_hz = 100.0;
+  double horizon_s = 0.05;
+  double duration_s = 0.0;  // 0: until a signal
+};
+
+double PositiveNumber(const std::string& flag, const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (*end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+    throw wbc::ConfigError(flag + " needs a number > 0, not '" + text + "'");
+  }
+  return v;
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (i + 1 >= argc) throw wbc::ConfigError(arg + " needs a value; " + kUsage);
+    if (arg == "--config") {
+      a.config = argv[++i];
+    } else if (arg == "--mission") {
+      a.mission = argv[++i];
+    } else if (arg == "--rate") {
+      a.rate_hz = PositiveNumber(arg, argv[++i]);
+    } else if (arg == "--horizon") {
+      a.horizon_s = PositiveNumber(arg, argv[++i]);
+    } else if (arg == "--duration") {
+      a.duration_s = PositiveNumber(arg, argv[++i]);
+    } else {
+      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
+    }
+  }
+  if (a.config.empty() || a.mission.empty()) throw wbc::ConfigError(kUsage);
+  if (a.rate_hz > 1000.0) throw wbc::ConfigError("--rate: at most 1000 Hz (the control rate)");
+  return a;
+}
+
+// The latest robot_state_t (the handler keeps only the newest: the planner wants "now").
+class StateListener {
+ public:
+  void OnState(const lcm::ReceiveBuffer*, const std::string&, const wbcd::robot_state_t* msg) {
+    state = *msg;
+    ++received;
+  }
+  wbcd::robot_state_t state;
+  std::int64_t received = 0;
+};
+
+std::unique_ptr<wbcd::planner::EndEffectorPlan> MakePlan(const wbcd::sim::Scenario& s,
+                                                         const wbcd::planner::Path& path,
+                                                         const wbcd::planner::Pose& ee0_rel) {
+  switch (s.mission) {
+    case wbcd::sim::MissionKind::kDoor:
+      if (!s.door) throw wbc::ConfigError(s.file + ": mission door needs world.door");
+      return std::make_unique<wbcd::planner::DoorPlan>(path, ee0_rel, s.door->geometry,
+                                                       s.door_plan);
+    case wbcd::sim::MissionKind::kWall:
+      return std::make_unique<wbcd::planner::WallPlan>(path, ee0_rel, s.wall_plan);
+    case wbcd::sim::MissionKind::kDrive:
+      break;
+  }
+  return std::make_unique<wbcd::planner::HoldPlan>(path, ee0_rel);
+}
+
+// The mission from the robot's configuration in `state` (the same start as wbcd-sim's closed
+// loop builds from its initial configuration).
+std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
+                                                    const wbc::Model& model,
+                                                    const wbcd::sim::Scenario& scenario,
+                                                    const wbcd::robot_state_t& state) {
+  Eigen::VectorXd q = model.NeutralConfiguration();
+  for (int k = 0; k < 3; ++k) q(k) = state.p_WB[k];
+  for (int k = 0; k < 4; ++k) q(3 + k) = state.quat_WB_xyzw[k];
+  for (int i = 0; i < model.num_joints(); ++i) q(7 + i) = state.q[i];
+  wbc::Workspace ws(model);
+  wbcd::planner::MissionStart start;
+  start.p_WG0 = wbc::ComputeCenterOfMass(model, q, wbc::BodySubset::kQuadruped, &ws);
+  wbc::ForwardKinematics(model, q, &ws);
+  const int ee = model.FindFrame(config.robot.end_effector_frame);
+  const wbc::RigidTransform X_WE0 = wbc::FramePose(model, ws, ee);
+  start.X_WE0 = wbcd::planner::Pose{X_WE0.translation(), Eigen::Quaterniond(X_WE0.rotation())};
+  for (int w = 0; w < 4; ++w) {
+    start.q_wheel0(w) = state.q[wbcd::robot_state_t::WHEEL_OFFSET + w];
+  }
+  start.posture = config.robot.nominal_posture;
+  start.wheel_radius_m = config.robot.wheel_radius_m;
+  start.end_effector_frame = config.robot.end_effector_frame;
+  wbcd::planner::Path path;
+  path.drive = scenario.drive;
+  path.p_WB0 = q.head<3>();
+  const wbcd::planner::Pose ee0_rel{start.X_WE0.p - path.p_WB0, start.X_WE0.R};
+  return std::make_unique<wbcd::planner::Mission>(model, path, start,
+                                                  MakePlan(scenario, path, ee0_rel));
+}
+
+timespec AddNs(timespec t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1'000'000'000L) {
+    t.tv_nsec -= 1'000'000'000L;
+    ++t.tv_sec;
+  }
+  return t;
+}
+
+int Run(int argc, char** argv) {
+  const Args args = Parse(argc, argv);
+  const wbcd::sim::Scenario scenario = wbcd::sim::LoadScenario(args.mission, {});
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config);
+  const wbcd::Config& config = robot.config;
+
+  struct sigaction sa {};
+  sa.sa_handler = &OnSignal;
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+
+  lcm::LCM lcm(config.lcm.url);
+  if (!lcm.good()) {
+    throw wbc::ConfigError(
+        "LCM at " + config.lcm.url +
+        " is not usable (udpm needs a multicast route on lo: scripts/lcm-netns)");
+  }
+  StateListener listener;
+  lcm.subscribe(config.lcm.state_channel, &StateListener::OnState, &listener);
+  pollfd fd{lcm.getFileno(), POLLIN, 0};
+  auto drain = [&] {
+    fd.revents = 0;
+    while (poll(&fd, 1, 0) > 0 && (fd.revents & POLLIN) != 0) {
+      lcm.handle();
+      fd.revents = 0;
+    }
+  };
+
+  const std::int64_t start_us = MonotonicUs();
+  auto over = [&] {
+    return g_stop.load() ||
+           (args.duration_s > 0.0 && MonotonicUs() - start_us >= args.duration_s * 1e6);
+  };
+  std::fprintf(stderr, "wbcd-planner: %s mission, waiting for %s\n",
+               wbcd::sim::ToString(scenario.mission), config.lcm.state_channel.c_str());
+  while (listener.received == 0 && !over()) {
+    poll(&fd, 1, 100);
+    drain();
+  }
+  if (listener.received == 0) return 0;  // stopped before the daemon spoke
+
+  std::unique_ptr<wbcd::planner::Mission> mission =
+      MakeMission(config, robot.model, scenario, listener.state);
+  wbc::ControllerReference ref;
+  ref.posture = config.robot.nominal_posture;
+  const wbcd::WheelModes drive_modes = {
+      wbcd::reference_t::WHEEL_DRIVE, wbcd::reference_t::WHEEL_DRIVE,
+      wbcd::reference_t::WHEEL_DRIVE, wbcd::reference_t::WHEEL_DRIVE};
+  wbcd::reference_t msg{};
+  msg.validity_us = static_cast<std::int32_t>(std::lround(args.horizon_s * 1e6));
+  std::int64_t seq = MonotonicUs();
+  std::int64_t mission_start_us = -1;  // first ACTIVE state
+  std::int64_t published = 0;
+  const long period_ns = std::lround(1e9 / args.rate_hz);
+  std::fprintf(stderr,
+               "wbcd-planner: mission built at base (%.3f, %.3f, %.3f) m; %.0f Hz, "
+               "horizon %.0f ms\n",
+               listener.state.p_WB[0], listener.state.p_WB[1], listener.state.p_WB[2], args.rate_hz,
+               args.horizon_s * 1e3);
+  timespec next{};
+  clock_gettime(CLOCK_MONOTONIC, &next);
+  while (!over()) {
+    next = AddNs(next, period_ns);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0 && !over()) {
+    }
+    drain();
+    const std::int64_t now = MonotonicUs();
+    if (mission_start_us < 0 && listener.state.mode == wbcd::wbc_status_t::MODE_ACTIVE) {
+      mission_start_us = now;
+      std::fprintf(stderr, "wbcd-planner: the daemon is ACTIVE: mission time starts\n");
+    }
+    const double t =
+        mission_start_us < 0 ? 0.0 : static_cast<double>(now - mission_start_us) * 1e-6;
+    mission->Reference(std::min(t, scenario.duration_s), &ref);
+    wbcd::ToLcm(ref, drive_modes, &msg);
+    msg.utime = now;
+    msg.seq = ++seq;
+    lcm.publish(config.lcm.reference_channel, &msg);
+    ++published;
+  }
+  std::fprintf(stderr, "wbcd-planner: stopped; %lld references published, %lld states read\n",
+               static_cast<long long>(published), static_cast<long long>(listener.received));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wbcd-planner: %s\n", e.what());
+    return 1;
+  }
+}

@@ -6,9 +6,8 @@
 # verify insists that each ExecStart= binary exists and is executable ("Command
 # /usr/lib/wbcd/wbcd is not executable"). The units name their installed paths, so the test
 # runs verify on copies in which /usr/lib/wbcd/NAME is rewritten to the build tree's NAME
-# (passed as NAME=PATH arguments by test/daemon/tests.cmake). A binary that is not built yet
-# (wbcd and wbcd-planner until issue 7 adds them) is replaced by a stub executable in the
-# scratch folder, and the test says so.
+# (passed as NAME=PATH arguments by test/daemon/tests.cmake: wbcd and wbcd-planner). A binary
+# that is not built is replaced by a stub executable in the scratch folder, and the test says so.
 #
 # Usage: systemd_units_test.sh UNIT_DIR SCRATCH_DIR [NAME=PATH ...]
 set -euo pipefail

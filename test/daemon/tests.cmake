@@ -30,8 +30,8 @@ add_custom_target(wbcd_daemon_tests DEPENDS
   daemon_latest_mailbox_test daemon_spsc_ring_test daemon_rt_stress_test daemon_lcmtypes_test)
 
 # systemd-analyze verify on every unit (not under the sanitizers: no "daemon" in its name). The
-# daemon binaries are passed as NAME=PATH once they are targets; until then the script verifies
-# against stubs and says so (TODO(issue 7): add wbcd and wbcd-planner here).
+# daemon binaries wbcd and wbcd-planner are passed as NAME=PATH (a unit naming a binary that is
+# not a target here is verified against a stub, and the script says so).
 find_program(SYSTEMD_ANALYZE systemd-analyze)
 if(SYSTEMD_ANALYZE)
   set(built_daemon_binaries)
@@ -86,3 +86,17 @@ wbcd_add_gtest(daemon_rt_loop_test
   LIBS wbcd::daemon wbcd_daemon_test_support)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
   daemon_reference_validator_test daemon_rt_loop_test)
+
+# End to end over LCM udpm inside a private network namespace (scripts/lcm-netns; exit 77, a
+# skip, where none can be made): wbcd + wbcd-planner on loopback.
+add_executable(daemon_e2e_test daemon/daemon_e2e_test.cc)
+wbcd_target_settings(daemon_e2e_test)
+target_include_directories(daemon_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(daemon_e2e_test PRIVATE wbcd::lcmtypes GTest::gtest GTest::gtest_main)
+target_compile_definitions(daemon_e2e_test PRIVATE WBCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WBCD_DAEMON_BIN_DIR="$<TARGET_FILE_DIR:wbcd>")
+add_dependencies(daemon_e2e_test wbcd wbcd-planner)
+add_test(NAME daemon_e2e_test
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/lcm-netns $<TARGET_FILE:daemon_e2e_test>)
+set_tests_properties(daemon_e2e_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+add_dependencies(wbcd_daemon_tests daemon_e2e_test)

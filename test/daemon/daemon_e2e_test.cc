@@ -1,0 +1,228 @@
+// End to end over LCM udpm, in a private network namespace (ctest runs this binary through
+// scripts/lcm-netns; outside one every test skips, so that no multicast ever reaches a real
+// interface): wbcd on the sim backend in real time (1 kHz, realtime.enabled false) and
+// wbcd-planner with the drive mission exchange robot_state_t and reference_t on loopback; then
+// bad references are injected, the planner is killed, and the daemon gets SIGTERM.
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <wbcd/command_t.hpp>
+#include <wbcd/reference_t.hpp>
+#include <wbcd/robot_state_t.hpp>
+#include <wbcd/wbc_status_t.hpp>
+
+extern char** environ;
+
+namespace {
+
+constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+std::int64_t NowUs() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
+}
+
+pid_t Spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+// Exit code of `pid`, waiting at most `timeout_s`; -1 if it did not exit normally, -2 on timeout
+// (then it is killed).
+int WaitExit(pid_t pid, double timeout_s) {
+  const std::int64_t end = NowUs() + static_cast<std::int64_t>(timeout_s * 1e6);
+  while (NowUs() < end) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -2;
+}
+
+// What the test hears on LCM.
+struct Listener {
+  void OnState(const lcm::ReceiveBuffer*, const std::string&, const wbcd::robot_state_t* m) {
+    if (states > 0 && m->tick != state.tick + 1) gaps += m->tick - state.tick - 1;
+    state = *m;
+    ++states;
+  }
+  void OnStatus(const lcm::ReceiveBuffer*, const std::string&, const wbcd::wbc_status_t* m) {
+    status = *m;
+    ++statuses;
+    if (m->reason == wbcd::wbc_status_t::REASON_STALE_REFERENCE && stale_us < 0 &&
+        m->transitions > stale_transitions_before) {
+      stale_us = NowUs();
+    }
+  }
+  wbcd::robot_state_t state;
+  wbcd::wbc_status_t status;
+  std::int64_t states = 0;
+  std::int64_t gaps = 0;
+  std::int64_t statuses = 0;
+  std::int64_t stale_us = -1;
+  std::int32_t stale_transitions_before = std::numeric_limits<std::int32_t>::max();
+};
+
+class DaemonE2eTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* in_netns = std::getenv("WBCD_IN_NETNS");
+    if (in_netns == nullptr || std::string(in_netns) != "1") {
+      GTEST_SKIP() << "not inside a private network namespace (run it through scripts/lcm-netns, "
+                      "as ctest does): LCM udpm must not reach a real interface";
+    }
+    lcm_ = std::make_unique<lcm::LCM>(kUrl);
+    ASSERT_TRUE(lcm_->good()) << "no multicast route in this namespace";
+    lcm_->subscribe("WBCD_STATE", &Listener::OnState, &heard_);
+    lcm_->subscribe("WBCD_STATUS", &Listener::OnStatus, &heard_);
+  }
+  void TearDown() override {
+    if (planner_ > 0) WaitExit(planner_, 0.0);
+    if (daemon_ > 0) WaitExit(daemon_, 0.0);
+  }
+  // Handles LCM for `seconds`.
+  void Listen(double seconds) {
+    const std::int64_t end = NowUs() + static_cast<std::int64_t>(seconds * 1e6);
+    while (NowUs() < end) lcm_->handleTimeout(10);
+  }
+  void PublishReference(const wbcd::reference_t& r) { lcm_->publish("WBCD_REFERENCE", &r); }
+
+  std::unique_ptr<lcm::LCM> lcm_;
+  Listener heard_;
+  pid_t daemon_ = -1;
+  pid_t planner_ = -1;
+};
+
+TEST_F(DaemonE2eTest, DriveMissionBadReferencesKilledPlannerAndSigterm) {
+  const std::string bin = WBCD_DAEMON_BIN_DIR;
+  const std::string config = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
+  daemon_ = Spawn({bin + "/wbcd", "--config", config, "--set", "realtime.enabled=false", "--set",
+                   "safety.damping_duration_s=0.5", "--autostart"});
+  ASSERT_GT(daemon_, 0);
+  planner_ = Spawn({bin + "/wbcd-planner", "--config", config, "--mission",
+                    std::string(WBCD_SOURCE_DIR) + "/config/scenarios/drive.yaml", "--rate", "100",
+                    "--horizon", "0.05"});
+  ASSERT_GT(planner_, 0);
+
+  // 1. The drive mission for 4 s: references flow, the robot drives and stays up.
+  Listen(4.0);
+  ASSERT_GT(heard_.states, 3000) << "robot_state_t at 1 kHz";
+  EXPECT_EQ(heard_.state.mode, wbcd::wbc_status_t::MODE_ACTIVE);
+  EXPECT_GT(heard_.status.references_accepted, 300);
+  EXPECT_EQ(heard_.status.references_rejected_seq + heard_.status.references_rejected_rate +
+                heard_.status.references_rejected_range + heard_.status.references_rejected_nan,
+            0);
+  EXPECT_GT(heard_.state.p_WB[0], 0.8) << "drove forward";
+  EXPECT_GT(heard_.state.p_WB[2], 0.5) << "still standing";
+  std::printf(
+      "drive: %lld states heard (%lld missing in the sequence: %.3f %%), x = %.2f m, "
+      "%lld references accepted, overruns %lld, wake-up latency max %.0f us\n",
+      static_cast<long long>(heard_.states), static_cast<long long>(heard_.gaps),
+      100.0 * static_cast<double>(heard_.gaps) / static_cast<double>(heard_.states + heard_.gaps),
+      heard_.state.p_WB[0], static_cast<long long>(heard_.status.references_accepted),
+      static_cast<long long>(heard_.status.overruns), heard_.status.wakeup_latency_max_us);
+
+  // 2. Bad references while the planner runs: NaN, replayed, out of range, wrong type.
+  wbcd::reference_t bad{};
+  bad.seq = std::numeric_limits<std::int64_t>::max() / 2;  // above the planner's: only NaN fails
+  bad.validity_us = 50'000;
+  bad.p_WG[0] = std::numeric_limits<double>::quiet_NaN();
+  PublishReference(bad);
+  wbcd::reference_t replay{};
+  replay.seq = 1;  // far below the planner's CLOCK_MONOTONIC-seeded numbers
+  replay.validity_us = 50'000;
+  replay.p_WG[2] = 0.4735;
+  replay.quat_WB_xyzw[3] = replay.quat_WE_xyzw[3] = 1.0;
+  replay.p_WE[2] = 0.8;
+  PublishReference(replay);
+  wbcd::reference_t far = replay;
+  far.seq = std::numeric_limits<std::int64_t>::max() / 2;
+  far.p_WG[2] = 3.0;  // CoM 3 m up
+  PublishReference(far);
+  wbcd::command_t wrong_type{};
+  wrong_type.source = "e2e";
+  lcm_->publish("WBCD_REFERENCE", &wrong_type);
+  Listen(0.5);
+  EXPECT_GE(heard_.status.references_rejected_nan, 1);
+  EXPECT_GE(heard_.status.references_rejected_seq, 1);
+  EXPECT_GE(heard_.status.references_rejected_range, 1);
+  EXPECT_GE(heard_.status.references_rejected_decode, 1);
+  EXPECT_EQ(heard_.state.mode, wbcd::wbc_status_t::MODE_ACTIVE) << "the robot is unaffected";
+  EXPECT_GT(heard_.state.p_WB[2], 0.5);
+  EXPECT_GT(heard_.state.qd[wbcd::robot_state_t::WHEEL_OFFSET], 3.0) << "still driving";
+
+  // 3. Kill the planner: hold and brake within the validity horizon (50 ms) plus the time the
+  // status takes to come out (one tick, the LCM thread's poll, the network stack).
+  heard_.stale_transitions_before = heard_.status.transitions;
+  const std::int64_t killed_us = NowUs();
+  kill(planner_, SIGKILL);
+  waitpid(planner_, nullptr, 0);
+  planner_ = -1;
+  Listen(2.0);
+  ASSERT_GT(heard_.stale_us, 0) << "no stale_reference report";
+  const double hold_after_ms = static_cast<double>(heard_.stale_us - killed_us) * 1e-3;
+  std::printf("planner killed: hold reported after %.1f ms\n", hold_after_ms);
+  EXPECT_LT(hold_after_ms, 50.0 + 30.0);
+  EXPECT_EQ(heard_.state.mode, wbcd::wbc_status_t::MODE_ACTIVE);
+  for (int w = 0; w < 4; ++w) {
+    EXPECT_LT(std::abs(heard_.state.qd[wbcd::robot_state_t::WHEEL_OFFSET + w]), 0.5)
+        << "wheel " << w << " braked";
+  }
+  EXPECT_GT(heard_.state.p_WB[2], 0.5);
+
+  // 4. SIGTERM: damping for damping_duration_s (0.5 s), torque off, exit 0.
+  const std::int64_t term_us = NowUs();
+  kill(daemon_, SIGTERM);
+  bool saw_damping = false;
+  int code = -2;
+  while (NowUs() - term_us < 5'000'000) {
+    lcm_->handleTimeout(5);
+    saw_damping = saw_damping || heard_.state.mode == wbcd::wbc_status_t::MODE_DAMPING;
+    int status = 0;
+    if (waitpid(daemon_, &status, WNOHANG) == daemon_) {
+      code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      break;
+    }
+  }
+  daemon_ = -1;
+  const double exit_after_s = static_cast<double>(NowUs() - term_us) * 1e-6;
+  std::printf("SIGTERM: exit %d after %.2f s\n", code, exit_after_s);
+  EXPECT_EQ(code, 0);
+  EXPECT_TRUE(saw_damping);
+  EXPECT_GE(exit_after_s, 0.5);
+  EXPECT_EQ(heard_.status.reason, wbcd::wbc_status_t::REASON_SHUTDOWN);
+  EXPECT_EQ(heard_.status.mode, wbcd::wbc_status_t::MODE_STANDBY) << "torque off";
+}
+
+TEST_F(DaemonE2eTest, CanBackendIsAClearError) {
+  const std::string bin = WBCD_DAEMON_BIN_DIR;
+  const pid_t pid =
+      Spawn({bin + "/wbcd", "--config", std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml", "--set",
+             "backend=can", "--set", "realtime.enabled=false"});
+  ASSERT_GT(pid, 0);
+  EXPECT_EQ(WaitExit(pid, 30.0), 1);
+}
+
+}  // namespace

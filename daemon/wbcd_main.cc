@@ -172,6 +172,12 @@ int Run(int argc, char** argv) {
 
 }  // namespace
 
+#if defined(__SANITIZE_THREAD__)
+// glib (LCM's udpm provider) is not instrumented: its lazily allocated static mutexes look like
+// races to ThreadSanitizer. Our own code is not suppressed.
+extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.so\n"; }
+#endif
+
 int main(int argc, char** argv) {
   try {
     return Run(argc, argv);

@@ -1,5 +1,5 @@
 // wbcd-planner --config config/wbcd.yaml --mission config/scenarios/door.yaml [--rate HZ]
-//              [--horizon S] [--duration S]
+//              [--horizon S] [--duration S] [--set key=value ...]
 //
 // The mission planner process (issue 7, deliverable 4; docs/daemon.md). It reads robot_state_t
 // from the daemon, builds the scenario's mission (drive, door or wall: planner::Mission) from
@@ -7,14 +7,16 @@
 // with strictly increasing sequence numbers and a validity horizon of --horizon (default 50 ms;
 // the daemon caps it at safety.reference_timeout_s).
 //
-// Mission time starts with the first robot_state_t in ACTIVE; before that the planner publishes
+// Mission time is the robot's clock (robot_state_t.utime: simulated time on the sim backend),
+// from the first robot_state_t in ACTIVE; before that the planner publishes
 // the mission's start (t = 0), so that an ENABLE finds a reference. The sequence numbers start
 // at this process's CLOCK_MONOTONIC in microseconds: a restarted planner continues above the
 // last run's numbers, which the daemon would otherwise reject as replays.
 //
 // Not real-time (the unit forbids it). LCM only inside a private network namespace in tests
 // (scripts/lcm-netns). Exit 0 on SIGTERM, SIGINT or --duration; 1 for a bad command line or
-// configuration (one line on stderr).
+// configuration (one line on stderr). `--set` overrides keys of the mission (scenario) file, with
+// the same validation (e.g. --set drive.speed_m_s=0.5).
 
 #include <poll.h>
 #include <signal.h>
@@ -50,7 +52,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: wbcd-planner --config FILE --mission SCENARIO.yaml [--rate HZ] [--horizon S] "
-    "[--duration S]";
+    "[--duration S] [--set key=value ...]";
 
 std::atomic<bool> g_stop{false};
 
@@ -68,6 +70,7 @@ struct Args {
   double rate_hz = 100.0;
   double horizon_s = 0.05;
   double duration_s = 0.0;  // 0: until a signal
+  std::vector<std::string> mission_overrides;
 };
 
 double PositiveNumber(const std::string& flag, const char* text) {
@@ -94,6 +97,8 @@ Args Parse(int argc, char** argv) {
       a.horizon_s = PositiveNumber(arg, argv[++i]);
     } else if (arg == "--duration") {
       a.duration_s = PositiveNumber(arg, argv[++i]);
+    } else if (arg == "--set") {
+      a.mission_overrides.emplace_back(argv[++i]);
     } else {
       throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
     }
@@ -172,7 +177,8 @@ timespec AddNs(timespec t, long ns) {
 
 int Run(int argc, char** argv) {
   const Args args = Parse(argc, argv);
-  const wbcd::sim::Scenario scenario = wbcd::sim::LoadScenario(args.mission, {});
+  const wbcd::sim::Scenario scenario =
+      wbcd::sim::LoadScenario(args.mission, args.mission_overrides);
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config);
   const wbcd::Config& config = robot.config;
 
@@ -221,7 +227,7 @@ int Run(int argc, char** argv) {
   wbcd::reference_t msg{};
   msg.validity_us = static_cast<std::int32_t>(std::lround(args.horizon_s * 1e6));
   std::int64_t seq = MonotonicUs();
-  std::int64_t mission_start_us = -1;  // first ACTIVE state
+  std::int64_t mission_start_us = -1;  // robot_state_t.utime of the first ACTIVE state [us]
   std::int64_t published = 0;
   const long period_ns = std::lround(1e9 / args.rate_hz);
   std::fprintf(stderr,
@@ -237,12 +243,17 @@ int Run(int argc, char** argv) {
     }
     drain();
     const std::int64_t now = MonotonicUs();
+    // Mission time is the robot's clock (robot_state_t.utime): CLOCK_MONOTONIC on the robot,
+    // simulated time on the sim backend, which falls behind the wall clock when the daemon's
+    // ticks overrun. A wall-clock mission would then run ahead of the robot.
     if (mission_start_us < 0 && listener.state.mode == wbcd::wbc_status_t::MODE_ACTIVE) {
-      mission_start_us = now;
+      mission_start_us = listener.state.utime;
       std::fprintf(stderr, "wbcd-planner: the daemon is ACTIVE: mission time starts\n");
     }
     const double t =
-        mission_start_us < 0 ? 0.0 : static_cast<double>(now - mission_start_us) * 1e-6;
+        mission_start_us < 0
+            ? 0.0
+            : std::max(0.0, static_cast<double>(listener.state.utime - mission_start_us) * 1e-6);
     mission->Reference(std::min(t, scenario.duration_s), &ref);
     wbcd::ToLcm(ref, drive_modes, &msg);
     msg.utime = now;
@@ -256,6 +267,12 @@ int Run(int argc, char** argv) {
 }
 
 }  // namespace
+
+#if defined(__SANITIZE_THREAD__)
+// glib (LCM's udpm provider) is not instrumented: its lazily allocated static mutexes look like
+// races to ThreadSanitizer. Our own code is not suppressed.
+extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.so\n"; }
+#endif
 
 int main(int argc, char** argv) {
   try {

@@ -4,8 +4,11 @@
 // wbcd-planner with the drive mission exchange robot_state_t and reference_t on loopback; then
 // bad references are injected, the planner is killed, and the daemon gets SIGTERM.
 
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -13,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -32,18 +36,47 @@ namespace {
 
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
 
+// Under the sanitizers the daemon's tick is several times slower than the 1 ms period: it runs
+// at 500 Hz there with a QP budget it can meet, and its overruns are not faults; the lockstep
+// simulation then runs slower than the wall clock (the planner follows the robot's clock, so the
+// mission slows down with it). Everything checked below is about the exchange and the safety
+// reactions, not the rate; the thresholds that depend on the progress are scaled.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr double kPeriodS = 0.002;
+constexpr double kMinStatesPerS = 100.0;  // [1/s]
+constexpr double kMinDistanceM = 0.2;     // [m] in 4 s
+const std::vector<std::string> kSlowSets = {"--set", "control_period_s=0.002",
+                                            "--set", "controller.qp_time_budget_s=0.05",
+                                            "--set", "safety.overrun_streak=10000"};
+#else
+constexpr double kPeriodS = 0.001;
+constexpr double kMinStatesPerS = 750.0;
+constexpr double kMinDistanceM = 1.8;  // 2.9 m nominal: 2 s ramp at 0.5 m/s^2, then 1 m/s
+const std::vector<std::string> kSlowSets = {};
+#endif
+
+std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 std::int64_t NowUs() {
   timespec t{};
   clock_gettime(CLOCK_MONOTONIC, &t);
   return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
 }
 
-pid_t Spawn(const std::vector<std::string>& args) {
+// Starts args[0] with `extra_env` ("NAME=value") added to this process's environment.
+pid_t Spawn(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {}) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+  for (const std::string& e : extra_env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), envp.data()) != 0) return -1;
   return pid;
 }
 
@@ -118,8 +151,9 @@ class DaemonE2eTest : public ::testing::Test {
 TEST_F(DaemonE2eTest, DriveMissionBadReferencesKilledPlannerAndSigterm) {
   const std::string bin = WBCD_DAEMON_BIN_DIR;
   const std::string config = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-  daemon_ = Spawn({bin + "/wbcd", "--config", config, "--set", "realtime.enabled=false", "--set",
-                   "safety.damping_duration_s=0.5", "--autostart"});
+  daemon_ = Spawn(Concat({bin + "/wbcd", "--config", config, "--set", "realtime.enabled=false",
+                          "--set", "safety.damping_duration_s=0.5", "--autostart"},
+                         kSlowSets));
   ASSERT_GT(daemon_, 0);
   planner_ = Spawn({bin + "/wbcd-planner", "--config", config, "--mission",
                     std::string(WBCD_SOURCE_DIR) + "/config/scenarios/drive.yaml", "--rate", "100",
@@ -128,13 +162,13 @@ TEST_F(DaemonE2eTest, DriveMissionBadReferencesKilledPlannerAndSigterm) {
 
   // 1. The drive mission for 4 s: references flow, the robot drives and stays up.
   Listen(4.0);
-  ASSERT_GT(heard_.states, 3000) << "robot_state_t at 1 kHz";
+  ASSERT_GT(heard_.states, kMinStatesPerS * 4.0) << "robot_state_t every tick";
   EXPECT_EQ(heard_.state.mode, wbcd::wbc_status_t::MODE_ACTIVE);
   EXPECT_GT(heard_.status.references_accepted, 300);
   EXPECT_EQ(heard_.status.references_rejected_seq + heard_.status.references_rejected_rate +
                 heard_.status.references_rejected_range + heard_.status.references_rejected_nan,
             0);
-  EXPECT_GT(heard_.state.p_WB[0], 0.8) << "drove forward";
+  EXPECT_GT(heard_.state.p_WB[0], kMinDistanceM) << "drove forward";
   EXPECT_GT(heard_.state.p_WB[2], 0.5) << "still standing";
   std::printf(
       "drive: %lld states heard (%lld missing in the sequence: %.3f %%), x = %.2f m, "
@@ -171,7 +205,7 @@ TEST_F(DaemonE2eTest, DriveMissionBadReferencesKilledPlannerAndSigterm) {
   EXPECT_GE(heard_.status.references_rejected_decode, 1);
   EXPECT_EQ(heard_.state.mode, wbcd::wbc_status_t::MODE_ACTIVE) << "the robot is unaffected";
   EXPECT_GT(heard_.state.p_WB[2], 0.5);
-  EXPECT_GT(heard_.state.qd[wbcd::robot_state_t::WHEEL_OFFSET], 3.0) << "still driving";
+  EXPECT_GT(heard_.state.qd[wbcd::robot_state_t::WHEEL_OFFSET], 1.0) << "still driving";
 
   // 3. Kill the planner: hold and brake within the validity horizon (50 ms) plus the time the
   // status takes to come out (one tick, the LCM thread's poll, the network stack).
@@ -216,6 +250,58 @@ TEST_F(DaemonE2eTest, DriveMissionBadReferencesKilledPlannerAndSigterm) {
   EXPECT_EQ(heard_.status.mode, wbcd::wbc_status_t::MODE_STANDBY) << "torque off";
 }
 
+// sd_notify as systemd would see it: a datagram socket at NOTIFY_SOCKET, a 100 ms watchdog.
+TEST_F(DaemonE2eTest, NotifiesReadyWatchdogAndStopping) {
+  const std::string path = ::testing::TempDir() + "/wbcd_notify_" + std::to_string(getpid());
+  unlink(path.c_str());
+  const int fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  ASSERT_LT(path.size(), sizeof(addr.sun_path));
+  std::copy(path.begin(), path.end(), addr.sun_path);
+  ASSERT_EQ(bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)), 0);
+  daemon_ =
+      Spawn({std::string(WBCD_DAEMON_BIN_DIR) + "/wbcd", "--config",
+             std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml", "--set", "realtime.enabled=false",
+             "--duration", "1.5", "--set", "control_period_s=" + std::to_string(kPeriodS)},
+            {"NOTIFY_SOCKET=" + path, "WATCHDOG_USEC=100000"});
+  ASSERT_GT(daemon_, 0);
+  std::vector<std::string> messages;
+  const std::int64_t end = NowUs() + 10'000'000;
+  int code = -2;
+  while (NowUs() < end) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 10) > 0) {
+      char buf[512];
+      const ssize_t n = recv(fd, buf, sizeof(buf), 0);
+      if (n > 0) messages.emplace_back(buf, static_cast<std::size_t>(n));
+    }
+    int status = 0;
+    if (waitpid(daemon_, &status, WNOHANG) == daemon_) {
+      code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      break;
+    }
+  }
+  daemon_ = -1;
+  close(fd);
+  unlink(path.c_str());
+  EXPECT_EQ(code, 0);
+  int ready = -1, stopping = -1, watchdogs = 0;
+  for (std::size_t i = 0; i < messages.size(); ++i) {
+    if (messages[i].rfind("READY=1", 0) == 0 && ready < 0) ready = static_cast<int>(i);
+    if (messages[i] == "STOPPING=1") stopping = static_cast<int>(i);
+    if (messages[i] == "WATCHDOG=1") ++watchdogs;
+  }
+  std::printf("sd_notify: %zu messages, READY at %d, %d WATCHDOG, STOPPING at %d\n",
+              messages.size(), ready, watchdogs, stopping);
+  EXPECT_EQ(ready, 0) << "READY=1 first";
+  EXPECT_GT(stopping, ready);
+  // Every 50 ms over about 1.5 s (the loop ticks all along, damping included): about 30-40.
+  EXPECT_GE(watchdogs, 20);
+  EXPECT_LE(watchdogs, 60);
+}
+
 TEST_F(DaemonE2eTest, CanBackendIsAClearError) {
   const std::string bin = WBCD_DAEMON_BIN_DIR;
   const pid_t pid =
@@ -226,3 +312,9 @@ TEST_F(DaemonE2eTest, CanBackendIsAClearError) {
 }
 
 }  // namespace
+
+#if defined(__SANITIZE_THREAD__)
+// glib (LCM's udpm provider) is not instrumented: its lazily allocated static mutexes look like
+// races to ThreadSanitizer.
+extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.so\n"; }
+#endif

@@ -9,8 +9,11 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "daemon/backend_factory.h"
+#include "daemon/sd_notify.h"
 #include "sim_backend/sim_backend.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/centroidal.h"
@@ -21,6 +24,15 @@ namespace wbcd {
 namespace {
 
 constexpr std::int64_t kPeriodUs = 1000;
+
+// Under the sanitizers a tick is many times slower: the QP's wall-time budget (0.4 ms) would cut
+// solves short and fail them. The loop logic under test does not depend on the budget.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+const std::vector<std::string> kOverrides = {"realtime.enabled=false",
+                                             "controller.qp_time_budget_s=0.05"};
+#else
+const std::vector<std::string> kOverrides = {"realtime.enabled=false"};
+#endif
 
 // Delegates to a real backend; fails reads or writes on demand (a bus gone, a diverged world).
 class FlakyBackend final : public hal::Backend {
@@ -290,6 +302,26 @@ TEST_F(RtLoopTest, TickAllocatesNothingAfterTheWarmUp) {
   EXPECT_EQ(mode(), Mode::kActive)
       << ToString(loop_->last_snapshot().last_transition().reason) << " "
       << ToString(loop_->last_snapshot().last_transition().cause);
+}
+
+}  // namespace
+}  // namespace wbcd
+
+namespace wbcd {
+namespace {
+
+TEST(WatchdogPingerTest, PingsOnlyWhileTheHeartbeatMoves) {
+  WatchdogPinger pinger(50'000);              // every 50 ms at most
+  EXPECT_FALSE(pinger.Update(0, 1'000'000));  // no tick yet
+  EXPECT_TRUE(pinger.Update(1, 1'000'000));
+  EXPECT_FALSE(pinger.Update(40, 1'020'000));  // too soon
+  EXPECT_TRUE(pinger.Update(60, 1'060'000));
+  // The RT loop is stuck: the heartbeat stays, no more pings however long we wait.
+  for (std::int64_t t = 1'100'000; t < 3'000'000; t += 10'000) EXPECT_FALSE(pinger.Update(60, t));
+  EXPECT_TRUE(pinger.Update(61, 3'000'000));
+  EXPECT_EQ(pinger.pings(), 3);
+  WatchdogPinger disabled(0);  // no WATCHDOG_USEC
+  EXPECT_FALSE(disabled.Update(5, 10'000'000));
 }
 
 }  // namespace

@@ -39,8 +39,10 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
                              " is not usable (udpm needs a multicast route on lo: run inside "
                              "scripts/lcm-netns, or see docs/deploy.md)");
   }
-  lcm_.subscribe(config.lcm.reference_channel, &LcmBridge::OnReference, this);
-  lcm_.subscribe(config.lcm.command_channel, &LcmBridge::OnCommand, this);
+  lcm_subscribe(lcm_.getUnderlyingLCM(), config.lcm.reference_channel.c_str(),
+                &LcmBridge::OnReferenceC, this);
+  lcm_subscribe(lcm_.getUnderlyingLCM(), config.lcm.command_channel.c_str(), &LcmBridge::OnCommandC,
+                this);
   status_.num_tasks = static_cast<std::int32_t>(config.controller.tasks.size());
   for (const TaskConfig& t : config.controller.tasks) status_.task_name.push_back(t.name);
   status_.task_error.assign(config.controller.tasks.size(), 0.0);
@@ -59,10 +61,18 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
 
 LcmBridge::~LcmBridge() = default;
 
-void LcmBridge::OnReference(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+void LcmBridge::OnReferenceC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+  static_cast<LcmBridge*>(self)->OnReference(rbuf->data, rbuf->data_size);
+}
+
+void LcmBridge::OnCommandC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+  static_cast<LcmBridge*>(self)->OnCommand(rbuf->data, rbuf->data_size);
+}
+
+void LcmBridge::OnReference(const void* data, std::uint32_t size) {
   const std::int64_t now = MonotonicUs();
-  if (validator_.CheckEncoded(rbuf->data, static_cast<int>(rbuf->data_size), now,
-                              &reference_msg_) != ReferenceVerdict::kAccepted) {
+  if (validator_.CheckEncoded(data, static_cast<int>(size), now, &reference_msg_) !=
+      ReferenceVerdict::kAccepted) {
     return;
   }
   FromLcm(reference_msg_, config_.robot.nominal_posture, &accepted_.ref, &accepted_.wheel_modes);
@@ -73,10 +83,10 @@ void LcmBridge::OnReference(const lcm::ReceiveBuffer* rbuf, const std::string& /
   ch_->references.Write(accepted_);
 }
 
-void LcmBridge::OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+void LcmBridge::OnCommand(const void* data, std::uint32_t size) {
   command_t cmd;
-  if (cmd.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0 ||
-      cmd.request < command_t::REQUEST_NONE || cmd.request > command_t::REQUEST_CLEAR_FAULT) {
+  if (cmd.decode(data, 0, static_cast<int>(size)) < 0 || cmd.request < command_t::REQUEST_NONE ||
+      cmd.request > command_t::REQUEST_CLEAR_FAULT) {
     ++commands_rejected_;
     return;
   }

@@ -50,8 +50,12 @@ class LcmBridge {
   std::int64_t states_published() const { return states_published_; }
 
  private:
-  void OnReference(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
-  void OnCommand(const lcm::ReceiveBuffer* rbuf, const std::string& channel);
+  // LCM's C callbacks (lcm_subscribe on the underlying lcm_t): LCM 1.3.1's C++ subscription
+  // templates cast user data to polymorphic types, which UBSan reports inside LCM's header.
+  static void OnReferenceC(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
+  static void OnCommandC(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
+  void OnReference(const void* data, std::uint32_t size);
+  void OnCommand(const void* data, std::uint32_t size);
   void Drain(std::int64_t now_us);
   /// wbc_status_t for snapshot `s`, reporting its latest transition.
   void PublishStatus(const TickSnapshot& s);

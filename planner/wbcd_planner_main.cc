@@ -108,15 +108,29 @@ Args Parse(int argc, char** argv) {
   return a;
 }
 
-// The latest robot_state_t (the handler keeps only the newest: the planner wants "now").
+// The latest robot_state_t (the handler keeps only the newest: the planner wants "now"),
+// decoded here: a malformed message is counted and dropped. A C callback on the underlying
+// lcm_t: LCM 1.3.1's C++ subscription templates cast user data to polymorphic types, which UBSan
+// reports inside LCM's header.
 class StateListener {
  public:
-  void OnState(const lcm::ReceiveBuffer*, const std::string&, const wbcd::robot_state_t* msg) {
-    state = *msg;
+  static void OnStateC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+    static_cast<StateListener*>(self)->OnState(rbuf->data, rbuf->data_size);
+  }
+  void OnState(const void* data, std::uint32_t size) {
+    if (decoded_.decode(data, 0, static_cast<int>(size)) < 0) {
+      ++malformed;
+      return;
+    }
+    state = decoded_;
     ++received;
   }
   wbcd::robot_state_t state;
   std::int64_t received = 0;
+  std::int64_t malformed = 0;
+
+ private:
+  wbcd::robot_state_t decoded_;
 };
 
 std::unique_ptr<wbcd::planner::EndEffectorPlan> MakePlan(const wbcd::sim::Scenario& s,
@@ -194,7 +208,8 @@ int Run(int argc, char** argv) {
         " is not usable (udpm needs a multicast route on lo: scripts/lcm-netns)");
   }
   StateListener listener;
-  lcm.subscribe(config.lcm.state_channel, &StateListener::OnState, &listener);
+  lcm_subscribe(lcm.getUnderlyingLCM(), config.lcm.state_channel.c_str(), &StateListener::OnStateC,
+                &listener);
   pollfd fd{lcm.getFileno(), POLLIN, 0};
   auto drain = [&] {
     fd.revents = 0;

@@ -52,7 +52,9 @@ const std::vector<std::string> kSlowSets = {"--set", "control_period_s=0.002",
 constexpr double kPeriodS = 0.001;
 constexpr double kMinStatesPerS = 750.0;
 constexpr double kMinDistanceM = 1.8;  // 2.9 m nominal: 2 s ramp at 0.5 m/s^2, then 1 m/s
-const std::vector<std::string> kSlowSets = {};
+// Without real-time scheduling, on a 2-core machine shared with compilers, five overruns in a
+// row happen (the RT loop test covers that fault): not what this test is about.
+const std::vector<std::string> kSlowSets = {"--set", "safety.overrun_streak=100"};
 #endif
 
 std::vector<std::string> Concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -96,12 +98,26 @@ int WaitExit(pid_t pid, double timeout_s) {
 
 // What the test hears on LCM.
 struct Listener {
-  void OnState(const lcm::ReceiveBuffer*, const std::string&, const wbcd::robot_state_t* m) {
+  // C callbacks on the underlying lcm_t (LCM 1.3.1's C++ subscription templates trip UBSan
+  // inside LCM's header).
+  static void OnStateC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+    static_cast<Listener*>(self)->OnState(rbuf);
+  }
+  static void OnStatusC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+    static_cast<Listener*>(self)->OnStatus(rbuf);
+  }
+  void OnState(const lcm_recv_buf_t* rbuf) {
+    wbcd::robot_state_t decoded;
+    if (decoded.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
+    const wbcd::robot_state_t* m = &decoded;
     if (states > 0 && m->tick != state.tick + 1) gaps += m->tick - state.tick - 1;
     state = *m;
     ++states;
   }
-  void OnStatus(const lcm::ReceiveBuffer*, const std::string&, const wbcd::wbc_status_t* m) {
+  void OnStatus(const lcm_recv_buf_t* rbuf) {
+    wbcd::wbc_status_t decoded;
+    if (decoded.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) return;
+    const wbcd::wbc_status_t* m = &decoded;
     status = *m;
     ++statuses;
     if (m->reason == wbcd::wbc_status_t::REASON_STALE_REFERENCE && stale_us < 0 &&
@@ -128,8 +144,8 @@ class DaemonE2eTest : public ::testing::Test {
     }
     lcm_ = std::make_unique<lcm::LCM>(kUrl);
     ASSERT_TRUE(lcm_->good()) << "no multicast route in this namespace";
-    lcm_->subscribe("WBCD_STATE", &Listener::OnState, &heard_);
-    lcm_->subscribe("WBCD_STATUS", &Listener::OnStatus, &heard_);
+    lcm_subscribe(lcm_->getUnderlyingLCM(), "WBCD_STATE", &Listener::OnStateC, &heard_);
+    lcm_subscribe(lcm_->getUnderlyingLCM(), "WBCD_STATUS", &Listener::OnStatusC, &heard_);
   }
   void TearDown() override {
     if (planner_ > 0) WaitExit(planner_, 0.0);

@@ -5,7 +5,7 @@
 //   commands (mailbox) -> hal read -> estimate -> reference (mailbox) -> controller -> safety
 //   -> hal write -> snapshot (SPSC ring) -> heartbeat
 //
-// Tick() is the unit under test: noexcept, allocation-free (test/daemon/rt_loop_alloc_test.cc),
+// Tick() is the unit under test: noexcept, allocation-free (test/daemon/rt_loop_test.cc counts),
 // no lock, and no system call but the backend's own I/O (clock_gettime is the vDSO's). Run()
 // paces it: clock_nanosleep(TIMER_ABSTIME) to the next deadline; a tick that ends after the
 // following deadline is an overrun: counted, the schedule re-phased to "now" (no burst of

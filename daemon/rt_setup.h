@@ -11,7 +11,7 @@ namespace wbcd {
 /// Needs RLIMIT_MEMLOCK (LimitMEMLOCK=infinity in the unit) or CAP_IPC_LOCK.
 std::string LockMemory();
 
-/// Touches `bytes` of the calling thread's stack, so that its pages are mapped (and, after
+/// Touches 256 KiB of the calling thread's stack, so that its pages are mapped (and, after
 /// LockMemory, locked) before the loop: no page fault on the first deep call of a tick.
 void PrefaultStack();
 

@@ -70,8 +70,11 @@ Args Parse(int argc, char** argv) {
 
 int Run(int argc, char** argv) {
   const Args args = Parse(argc, argv);
-  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, nullptr, args.overrides);
+  std::vector<std::string> defaults;
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, &defaults, args.overrides);
   const wbcd::Config& config = robot.config;
+  // docs/configuration.md: every default the loader applied is reported (the journal keeps it).
+  for (const std::string& d : defaults) std::fprintf(stderr, "wbcd: %s\n", d.c_str());
 
   // Signals go to this thread only (sigtimedwait below): block them before any thread starts,
   // so that every thread inherits the mask and none is interrupted by them.

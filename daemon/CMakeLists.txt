@@ -53,12 +53,9 @@ install(TARGETS wbcd RUNTIME DESTINATION lib/wbcd)
 
 # wbcd-planner (issue 7): a separate process running a mission of planner/ over LCM. Built here
 # and not in planner/ because it needs the daemon's LCM conversions; it reads the scenario files
-# with tools/sim's loader (compiled in, not copied).
-add_executable(wbcd-planner
-  ${PROJECT_SOURCE_DIR}/planner/wbcd_planner_main.cc
-  ${PROJECT_SOURCE_DIR}/tools/sim/scenario.cc
-)
+# with sim_backend's loader.
+add_executable(wbcd-planner ${PROJECT_SOURCE_DIR}/planner/wbcd_planner_main.cc)
 wbcd_target_settings(wbcd-planner)
 target_include_directories(wbcd-planner PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner yaml-cpp)
+target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::sim_backend)
 install(TARGETS wbcd-planner RUNTIME DESTINATION lib/wbcd)

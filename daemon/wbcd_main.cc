@@ -1,9 +1,10 @@
-// wbcd --config FILE [--set key=value ...] [--duration S] [--autostart]
+// wbcd --config FILE [--set key=value ...] [--duration S] [--autostart] [--sim-world SCENARIO]
 //
 // The whole-body control daemon (docs/daemon.md). Threads: this main thread (start-up, signals,
 // sd_notify READY and WATCHDOG), the RT thread (RtLoop: read -> estimate -> controller ->
 // safety -> write at control_period_s) and the LCM thread (LcmBridge). Backend from config:
-// `sim` (Bullet, lockstep, paced by the RT loop); `can` is issue 8.
+// `sim` (Bullet, lockstep, paced by the RT loop; flat ground, or the world, sensors and
+// actuators of a wbcd-sim scenario file with --sim-world); `can` is issue 8.
 //
 // Exit codes: 0 after SIGTERM, SIGINT or --duration (damping phase, then torque off);
 // 1 for a bad command line, configuration or real-time set-up (one line on stderr).
@@ -32,7 +33,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: wbcd --config FILE [--set key=value ...] [--duration S] [--autostart]";
+    "usage: wbcd --config FILE [--set key=value ...] [--duration S] [--autostart] "
+    "[--sim-world SCENARIO.yaml]";
 // How often the main thread looks at signals, the heartbeat and the clock [ms].
 constexpr long kMainPollMs = 10;
 
@@ -41,6 +43,7 @@ struct Args {
   std::vector<std::string> overrides;
   double duration_s = 0.0;  // 0: until a signal
   bool autostart = false;
+  std::string sim_world;  // a scenario file whose world the sim backend builds ("" = flat)
 };
 
 Args Parse(int argc, char** argv) {
@@ -58,6 +61,8 @@ Args Parse(int argc, char** argv) {
       if (*end != '\0' || !(a.duration_s > 0.0)) {
         throw wbc::ConfigError(std::string("--duration needs seconds > 0, not ") + argv[i]);
       }
+    } else if (arg == "--sim-world" && has_value) {
+      a.sim_world = argv[++i];
     } else if (arg == "--autostart") {
       a.autostart = true;
     } else {
@@ -91,7 +96,7 @@ int Run(int argc, char** argv) {
     }
   }
 
-  std::unique_ptr<hal::Backend> backend = wbcd::MakeBackend(config, robot.model);
+  std::unique_ptr<hal::Backend> backend = wbcd::MakeBackend(config, robot.model, args.sim_world);
   backend->Configure();
   backend->Activate();
 

@@ -42,7 +42,7 @@
 #include "planner/door_plan.h"
 #include "planner/mission.h"
 #include "planner/wall_plan.h"
-#include "tools/sim/scenario.h"
+#include "sim_backend/scenario.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"

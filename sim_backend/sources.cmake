@@ -9,4 +9,5 @@ list(APPEND SIM_BACKEND_SOURCES
   sensor_model.cc
   sim_backend.cc
   closed_loop.cc
+  scenario.cc
 )

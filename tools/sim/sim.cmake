@@ -2,7 +2,6 @@
 # CMAKE_CURRENT_SOURCE_DIR is tools/.
 add_executable(wbcd-sim
   sim/wbcd_sim_main.cc
-  sim/scenario.cc
   sim/sim_report.cc
 )
 wbcd_target_settings(wbcd-sim)

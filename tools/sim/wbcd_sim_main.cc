@@ -20,7 +20,7 @@
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
 #include "sim_backend/closed_loop.h"
-#include "tools/sim/scenario.h"
+#include "sim_backend/scenario.h"
 #include "tools/sim/sim_report.h"
 #include "wbc/errors.h"
 

@@ -1,4 +1,4 @@
-#include "tools/sim/scenario.h"
+#include "sim_backend/scenario.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -306,6 +306,7 @@ void RtLoop::Run() noexcept {
     }
     timing.wake_us = MonotonicUs();
     timing.wakeup_latency_us = static_cast<double>(timing.wake_us - ToUs(next));
+    wakeup_latency_.Add(timing.wakeup_latency_us);
     timing.period_us = static_cast<double>(timing.wake_us - previous_wake_us);
     previous_wake_us = timing.wake_us;
     Tick(timing);

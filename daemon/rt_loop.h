@@ -29,6 +29,7 @@
 
 #include "daemon/config/config.h"
 #include "daemon/estimator.h"
+#include "daemon/latency_histogram.h"
 #include "daemon/safety_state_machine.h"
 #include "daemon/tick_io.h"
 #include "hal/backend.h"
@@ -75,6 +76,8 @@ class RtLoop {
   const SafetyStateMachine& safety() const noexcept { return safety_; }
   std::int64_t ticks() const noexcept { return tick_; }
   const TickSnapshot& last_snapshot() const noexcept { return snap_; }
+  /// Wake-up latencies of Run()'s ticks (read after Run returned).
+  const LatencyHistogram& wakeup_latency() const noexcept { return wakeup_latency_; }
 
  private:
   void ApplyCommands(bool healthy, std::int64_t now_us) noexcept;
@@ -116,6 +119,7 @@ class RtLoop {
   std::int64_t read_failures_ = 0;
   std::int64_t write_failures_ = 0;
   TickSnapshot snap_;
+  LatencyHistogram wakeup_latency_;
 };
 
 }  // namespace wbcd

@@ -162,6 +162,11 @@ int Run(int argc, char** argv) {
   const wbcd::robot_state_t& last = loop.last_snapshot().state;
   std::fprintf(stderr, "wbcd: base at (%.3f, %.3f, %.3f) m\n", last.p_WB[0], last.p_WB[1],
                last.p_WB[2]);
+  // The RT thread's wake-up latency, the figure cyclictest prints (Min/Avg/Max Latencies).
+  const wbcd::LatencyHistogram& lat = loop.wakeup_latency();
+  std::fprintf(
+      stderr, "wbcd: wake-up latency over %lld ticks: p50 %.0f us, p99 %.0f us, max %.0f us\n",
+      static_cast<long long>(lat.count()), lat.Percentile(0.5), lat.Percentile(0.99), lat.max_us());
   const wbcd::ReferenceCounters& rc = bridge.reference_counters();
   std::fprintf(stderr,
                "wbcd: stopped after %lld ticks, mode %s; references accepted %lld, rejected "

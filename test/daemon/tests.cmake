@@ -84,8 +84,11 @@ wbcd_add_gtest(daemon_reference_validator_test
 wbcd_add_gtest(daemon_rt_loop_test
   SOURCES daemon/rt_loop_test.cc
   LIBS wbcd::daemon wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_latency_histogram_test
+  SOURCES daemon/latency_histogram_test.cc
+  LIBS wbcd_daemon_test_support)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
-  daemon_reference_validator_test daemon_rt_loop_test)
+  daemon_reference_validator_test daemon_rt_loop_test daemon_latency_histogram_test)
 
 # End to end over LCM udpm inside a private network namespace (scripts/lcm-netns; exit 77, a
 # skip, where none can be made): wbcd + wbcd-planner on loopback.

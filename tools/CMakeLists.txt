@@ -13,6 +13,7 @@ target_link_libraries(wbcd-model PRIVATE wbcd::wbc wbcd::config nlohmann_json::n
 include(${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/log/log.cmake)
 
 # The controller tick (issue 5).
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)

@@ -1,0 +1,21 @@
+# Logging and monitoring tools (issue 7, item 5): wbcd-log. Included from
+# tools/CMakeLists.txt, so CMAKE_CURRENT_SOURCE_DIR is tools/.
+#
+# wbcd_log_replay: an LCM log -> sim::TickRecord (a library: test/log drives it directly). It
+# reads the scenario files with tools/sim's loader, compiled in as wbcd-planner does.
+add_library(wbcd_log_replay STATIC
+  log/log_replay.cc
+  sim/scenario.cc
+)
+wbcd_target_settings(wbcd_log_replay)
+target_include_directories(wbcd_log_replay PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(wbcd_log_replay
+  PUBLIC wbcd_sim_report wbcd::sim_backend wbcd::planner wbcd::config wbcd::lcmtypes
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+add_executable(wbcd-log log/wbcd_log_main.cc)
+wbcd_target_settings(wbcd-log)
+target_link_libraries(wbcd-log PRIVATE wbcd_log_replay)
+
+include(GNUInstallDirs)
+install(TARGETS wbcd-log RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,373 @@
+#include "tools/log/log_replay.h"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <system_error>
+#include <utility>
+
+#include <wbcd/reference_t.hpp>
+#include <wbcd/robot_state_t.hpp>
+#include <wbcd/wbc_status_t.hpp>
+
+#include "planner/door_plan.h"
+#include "planner/wall_plan.h"
+#include "wbc/controller/controller.h"
+#include "wbc/controller/tasks.h"
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/jacobians.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/errors.h"
+
+namespace wbcd::log {
+namespace {
+
+// The arm's plan of the scenario's mission from the mission start (the same plans as wbcd-sim
+// and wbcd-planner build).
+std::unique_ptr<planner::EndEffectorPlan> MakePlan(const sim::Scenario& s,
+                                                   const planner::Path& path,
+                                                   const planner::Pose& ee0_rel) {
+  switch (s.mission) {
+    case sim::MissionKind::kDoor:
+      if (!s.door) throw wbc::ConfigError(s.file + ": mission door needs world.door");
+      return std::make_unique<planner::DoorPlan>(path, ee0_rel, s.door->geometry, s.door_plan);
+    case sim::MissionKind::kWall:
+      return std::make_unique<planner::WallPlan>(path, ee0_rel, s.wall_plan);
+    case sim::MissionKind::kDrive:
+      break;
+  }
+  return std::make_unique<planner::HoldPlan>(path, ee0_rel);
+}
+
+// Decodes `ev` as T; on failure counts and warns (fingerprint mismatch and truncation both make
+// the generated decode() return a negative length).
+template <typename T>
+bool Decode(const lcm::LogEvent& ev, T* msg, LogStats* stats, std::FILE* warnings) {
+  if (msg->decode(ev.data, 0, ev.datalen) >= 0) return true;
+  const std::string type = std::string("wbcd.") + T::getTypeName();
+  ++stats->undecodable;
+  if (stats->failures.size() < LogStats::kMaxListedFailures) {
+    stats->failures.push_back({ev.eventnum, ev.channel, type});
+  }
+  if (warnings != nullptr) {
+    std::fprintf(warnings,
+                 "wbcd-log: warning: event %lld on %s (%d bytes) does not decode as %s (wrong "
+                 "fingerprint or truncated): skipped\n",
+                 static_cast<long long>(ev.eventnum), ev.channel.c_str(), ev.datalen, type.c_str());
+  }
+  return false;
+}
+
+template <int N>
+Eigen::Map<const Eigen::Matrix<double, N, 1>> In(const double (&v)[N]) noexcept {
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v);
+}
+
+// The QP and timing fields of a record from a wbc_status_t.
+void ApplyStatus(const wbc_status_t& status, sim::TickRecord* rec) {
+  rec->status = static_cast<wbc::ControllerStatus>(status.controller_status);
+  rec->qp_status = static_cast<wbc::qp::QpStatus>(status.qp_status);
+  rec->qp_iterations = status.qp_iterations;
+  rec->qp_time_s = status.qp_time_us * 1e-6;
+  rec->tick_s = status.tick_time_us * 1e-6;
+}
+
+}  // namespace
+
+LogReplay::LogReplay(const wbc::Model& model, const Config& config, const sim::Scenario* scenario)
+    : model_(model), config_(config), scenario_(scenario), ws_(model) {
+  if (model.num_joints() != robot_state_t::NUM_JOINTS) {
+    throw wbc::ConfigError("wbcd-log: the model has " + std::to_string(model.num_joints()) +
+                           " joints; robot_state_t carries " +
+                           std::to_string(robot_state_t::NUM_JOINTS));
+  }
+  ee_frame_ = model.FindFrame(config.robot.end_effector_frame);
+  if (ee_frame_ < 0) {
+    throw wbc::ConfigError("wbcd-log: no frame " + config.robot.end_effector_frame);
+  }
+  const std::array<std::string, sim::kNumWheels> wheels = wbc::ControllerSetup{}.wheel_joints;
+  for (std::size_t w = 0; w < wheels.size(); ++w) {
+    const int body = model.FindJoint(wheels[w]);
+    if (body < 0) throw wbc::ConfigError("wbcd-log: no wheel joint " + wheels[w]);
+    // robot_state_t.q is in the model's joint (velocity) order, after the 7 base coordinates.
+    wheel_joint_[w] = model.bodies()[static_cast<std::size_t>(body)].q_index - 7;
+  }
+  effort_ = model.JointEffortLimits();
+}
+
+LogReplay::~LogReplay() = default;
+
+void LogReplay::StartMission(const Eigen::VectorXd& q, RecordSink* sink) {
+  sim::ReportSetup setup;
+  if (scenario_ == nullptr) {
+    setup.mission = "unknown";
+    setup.phase_names = {"run"};
+  } else {
+    // The mission's start as wbcd-planner takes it: the robot in the first ACTIVE state.
+    wbc::ForwardKinematics(model_, q, &ws_);
+    const wbc::RigidTransform X_WE0 = wbc::FramePose(model_, ws_, ee_frame_);
+    planner::Path path;
+    path.drive = scenario_->drive;
+    path.p_WB0 = q.head<3>();
+    const planner::Pose ee0_rel{X_WE0.translation() - path.p_WB0,
+                                Eigen::Quaterniond(X_WE0.rotation())};
+    plan_ = MakePlan(*scenario_, path, ee0_rel);
+    setup.mission = sim::ToString(scenario_->mission);
+    setup.phase_names = plan_->PhaseNames();
+    setup.contact_window = plan_->ContactWindow();
+    setup.wall_force_min_n = scenario_->wall_force_min_n;
+    setup.wall_force_max_n = scenario_->wall_force_max_n;
+  }
+  sink->Begin(setup);
+}
+
+void LogReplay::FillRecord(const Eigen::VectorXd& q, double t, const reference_t& ref,
+                           sim::TickRecord* rec) {
+  // The same quantities as sim::ClosedLoop::Step records, from the logged (estimated) state.
+  rec->t_s = t;
+  rec->phase = plan_ ? plan_->PhaseAt(t) : 0;
+  rec->p_WG = wbc::ComputeCenterOfMass(model_, q, wbc::BodySubset::kQuadruped, &ws_);
+  wbc::ForwardKinematics(model_, q, &ws_);
+  const wbc::RigidTransform X_WE = wbc::FramePose(model_, ws_, ee_frame_);
+  rec->p_WE = X_WE.translation();
+  const Eigen::Matrix3d R = Eigen::Quaterniond(q.segment<4>(3)).normalized().toRotationMatrix();
+  const Eigen::Vector3d p_WB = q.head<3>();
+  rec->rpy = sim::RollPitchYaw(R);
+  rec->base_z_m = p_WB.z();
+  rec->tilt_rad = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  rec->p_BE = R.transpose() * (rec->p_WE - p_WB);
+  rec->rpy_BE = sim::RollPitchYaw(R.transpose() * X_WE.rotation());
+
+  // The reference in use: the latest one in the log (the daemon may have rejected it; the log
+  // cannot tell which one it accepted).
+  rec->p_WG_ref = In(ref.p_WG);
+  rec->p_WE_ref = In(ref.p_WE);
+  rec->q_wheel_ref = In(ref.q_wheel);
+  const Eigen::Matrix3d R_WE_ref =
+      Eigen::Quaterniond(In(ref.quat_WE_xyzw)).normalized().toRotationMatrix();
+  rec->ee_rot_err_rad = wbc::RotationError(R_WE_ref, X_WE.rotation()).norm();
+  rec->p_BE_ref = R.transpose() * (rec->p_WE_ref - p_WB);
+  rec->rpy_BE_ref = sim::RollPitchYaw(R.transpose() * R_WE_ref);
+}
+
+LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* warnings) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw wbc::ConfigError(path + ": no such log file");
+  }
+  lcm::LogFile file(path, "r");
+  if (!file.good()) throw wbc::ConfigError(path + ": cannot open the LCM log");
+
+  const LcmConfig& ch = config_.lcm;
+  LogStats stats;
+  // Decoded into scratch messages first: a decode that fails half-way must not leave a half
+  // overwritten reference or status in use.
+  robot_state_t state{};
+  reference_t reference{}, reference_in{};
+  wbc_status_t status{}, status_in{};
+  bool have_reference = false, have_status = false, started = false;
+  Eigen::VectorXd q = model_.NeutralConfiguration();
+  // The daemon publishes a tick's wbc_status_t right after its robot_state_t: the record of the
+  // latest state waits (pending) until the next state, so that a status of the same tick that
+  // follows it still applies to it.
+  sim::TickRecord rec;
+  bool pending = false, pending_has_status = false;
+  std::int64_t pending_tick = 0;
+  const auto flush = [&] {
+    if (!pending) return;
+    if (pending_has_status) ++stats.states_with_own_status;
+    sink->Add(rec);
+    ++stats.records;
+    stats.mission_s = rec.t_s;
+    pending = false;
+  };
+  std::FILE* fp = file.getFilePtr();
+  long good_end = 0;  // file offset after the last complete event [bytes]
+  for (const lcm::LogEvent* ev = file.readNextEvent(); ev != nullptr; ev = file.readNextEvent()) {
+    if (fp != nullptr) good_end = std::ftell(fp);
+    if (stats.events == 0) stats.first_timestamp_us = ev->timestamp;
+    stats.last_timestamp_us = ev->timestamp;
+    ++stats.events;
+    if (ev->channel == ch.reference_channel) {
+      if (Decode(*ev, &reference_in, &stats, warnings)) {
+        std::swap(reference, reference_in);
+        have_reference = true;
+        ++stats.references;
+      }
+      continue;
+    }
+    if (ev->channel == ch.status_channel) {
+      if (Decode(*ev, &status_in, &stats, warnings)) {
+        std::swap(status, status_in);
+        have_status = true;
+        ++stats.statuses;
+        if (pending && status.tick == pending_tick) {
+          ApplyStatus(status, &rec);
+          pending_has_status = true;
+        }
+      }
+      continue;
+    }
+    if (ev->channel != ch.state_channel) {
+      ++stats.other_events;
+      continue;
+    }
+    if (!Decode(*ev, &state, &stats, warnings)) continue;
+    ++stats.states;
+    flush();
+
+    // Tick counter: every tick should be there (issue 7).
+    if (stats.tick_last >= 0) {
+      const std::int64_t step = state.tick - stats.tick_last;
+      if (step > 1) {
+        ++stats.tick_gaps;
+        stats.ticks_missing += step - 1;
+        if (step - 1 > stats.tick_gap_max) {
+          stats.tick_gap_max = step - 1;
+          stats.tick_gap_max_after = stats.tick_last;
+        }
+      } else if (step < 1) {
+        ++stats.tick_not_increasing;
+      }
+    } else {
+      stats.tick_first = state.tick;
+    }
+    stats.tick_last = state.tick;
+    const int mode = state.mode;
+    if (mode >= 0 && mode < 6) ++stats.mode_ticks[mode];
+
+    for (int k = 0; k < 3; ++k) q(k) = state.p_WB[k];
+    for (int k = 0; k < 4; ++k) q(3 + k) = state.quat_WB_xyzw[k];
+    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) q(7 + i) = state.q[i];
+
+    if (!started) {
+      if (state.mode != wbc_status_t::MODE_ACTIVE) {
+        ++stats.states_before_mission;
+        continue;
+      }
+      started = true;
+      stats.mission_start_utime = state.utime;
+      StartMission(q, sink);
+    }
+    if (!have_reference) {
+      ++stats.states_without_reference;
+      continue;
+    }
+    const double t = static_cast<double>(state.utime - stats.mission_start_utime) * 1e-6;
+    FillRecord(q, t, reference, &rec);
+
+    rec.wheels_in_contact = 0;
+    for (std::size_t w = 0; w < sim::kNumWheels; ++w) {
+      rec.q_wheel(static_cast<int>(w)) = state.q[wheel_joint_[w]];
+      // No force sensor on the wheels: the QP's predicted contact force, z in W [N].
+      rec.normal_force_n[w] = state.f_contact_W[w][2];
+      if (state.wheel_in_contact[w]) ++rec.wheels_in_contact;
+    }
+    // Simulator truth, not in the log (docs/logging.md).
+    rec.door_angle_rad = 0.0;
+    rec.ee_in_contact = false;
+    rec.ee_normal_force_n = 0.0;
+    rec.ee_contact_object = 0;
+
+    bool at_limit = false;
+    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) {
+      // tau_commanded is after the clamp: a torque at its effort limit was clamped.
+      if (std::abs(state.tau_commanded[i]) >= effort_(i) * (1.0 - 1e-9)) at_limit = true;
+    }
+    if (at_limit) ++stats.torque_limit_ticks;
+
+    // Until a status of this tick follows: the latest one (sample and hold), or defaults.
+    if (have_status) {
+      ApplyStatus(status, &rec);
+    } else {
+      ++stats.states_without_status;
+      rec.status = wbc::ControllerStatus::kOk;
+      rec.qp_status = wbc::qp::QpStatus::kOptimal;
+      rec.qp_iterations = 0;
+      rec.qp_time_s = 0.0;
+      rec.tick_s = 0.0;
+    }
+    pending = true;
+    pending_has_status = have_status && status.tick == state.tick;
+    pending_tick = state.tick;
+  }
+  flush();
+
+  // lcm_eventlog stops at the first event it cannot read whole: bytes after the last complete
+  // event mean a log cut inside an event (or damaged beyond its sync word).
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && good_end >= 0 && static_cast<std::uintmax_t>(good_end) < size) {
+    stats.trailing_bytes = static_cast<std::int64_t>(size - static_cast<std::uintmax_t>(good_end));
+    if (warnings != nullptr) {
+      std::fprintf(warnings,
+                   "wbcd-log: warning: %lld bytes after event %lld could not be read (log cut "
+                   "inside an event?)\n",
+                   static_cast<long long>(stats.trailing_bytes),
+                   static_cast<long long>(stats.events - 1));
+    }
+  }
+  return stats;
+}
+
+std::string AddLogSection(const std::string& summary, const LogStats& s,
+                          const std::string& log_path) {
+  nlohmann::json j = nlohmann::json::parse(summary);
+  // Made from simulator truth that the log does not carry: unknown, not zero.
+  const char* unknown[] = {"door_max_angle_rad",
+                           "ee_contact_fraction",
+                           "wall_contact_fraction",
+                           "wall_force_min_n",
+                           "wall_force_max_n",
+                           "wall_force_mean_n",
+                           "realtime_factor_with_logging"};
+  for (const char* key : unknown) {
+    if (j.contains(key)) j[key] = nullptr;
+  }
+  nlohmann::json l;
+  l["file"] = log_path;
+  l["events"] = s.events;
+  l["robot_state_t"] = s.states;
+  l["reference_t"] = s.references;
+  l["wbc_status_t"] = s.statuses;
+  l["other_events"] = s.other_events;
+  l["undecodable"] = s.undecodable;
+  nlohmann::json failures = nlohmann::json::array();
+  for (const DecodeFailure& f : s.failures) {
+    failures.push_back({{"event", f.event}, {"channel", f.channel}, {"type", f.type}});
+  }
+  l["undecodable_events"] = failures;
+  l["trailing_bytes"] = s.trailing_bytes;
+  l["tick_first"] = s.tick_first;
+  l["tick_last"] = s.tick_last;
+  l["tick_gaps"] = s.tick_gaps;
+  l["ticks_missing"] = s.ticks_missing;
+  l["tick_gap_max"] = s.tick_gap_max;
+  l["tick_gap_max_after_tick"] =
+      s.tick_gap_max_after >= 0 ? nlohmann::json(s.tick_gap_max_after) : nlohmann::json(nullptr);
+  l["tick_not_increasing"] = s.tick_not_increasing;
+  const std::int64_t span = s.tick_last - s.tick_first + 1;
+  l["tick_drop_fraction"] =
+      span > 0 ? static_cast<double>(s.ticks_missing) / static_cast<double>(span) : 0.0;
+  const char* modes[] = {"INIT", "STANDBY", "ACTIVE", "DAMPING", "FAULT", "ESTOP"};
+  nlohmann::json mode_ticks = nlohmann::json::object();
+  for (int m = 0; m < 6; ++m) mode_ticks[modes[m]] = s.mode_ticks[m];
+  l["mode_ticks"] = mode_ticks;
+  l["states_before_mission"] = s.states_before_mission;
+  l["states_without_reference"] = s.states_without_reference;
+  l["states_without_status"] = s.states_without_status;
+  l["states_with_own_status"] = s.states_with_own_status;
+  l["mission_start_utime_us"] = s.mission_start_utime;
+  l["wall_span_s"] = static_cast<double>(s.last_timestamp_us - s.first_timestamp_us) * 1e-6;
+  l["not_in_log"] = {"door_angle", "ee_contact", "ee_object", "ee_fn"};
+  l["wheel_normal_force"] =
+      "QP-predicted contact force (robot_state_t.f_contact_W z), not measured";
+  l["torque_limit_violations"] = "ticks with a commanded torque at its effort limit";
+  j["torque_limit_violations"] = s.torque_limit_ticks;
+  j["log"] = l;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace wbcd::log

@@ -1,0 +1,117 @@
+// wbcd-log LOG --out DIR [--config FILE] [--scenario SCENARIO.yaml]
+//
+// Turns an LCM log of wbcd (lcm-logger's file, e.g. /var/log/wbcd/wbcd.lcmlog.0 from
+// wbcd-logger.service) into the outputs of wbcd-sim: DIR/timeseries.csv, DIR/summary.json with a
+// "log" section (events per channel, undecodable events, tick-counter gaps) and the Fig. 6
+// plots (docs/logging.md lists what the log cannot give). Reads the file only, no network.
+//
+// --config: the daemon's configuration (channel names, the model for the CoM and the end
+// effector); default /etc/wbcd/wbcd.yaml, the one wbcd.service runs with. --scenario: the
+// mission the planner ran (its phases and contact window); without it one phase "run".
+// Exit 0 when the log was read (also with undecodable events or tick gaps: see summary.json),
+// 1 on a bad command line, configuration or a missing or unreadable log (one line on stderr).
+
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "daemon/config/config.h"
+#include "tools/log/log_replay.h"
+#include "tools/sim/scenario.h"
+#include "tools/sim/sim_report.h"
+#include "wbc/errors.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: wbcd-log LOG --out DIR [--config FILE] [--scenario SCENARIO.yaml]";
+constexpr const char* kDefaultConfig = "/etc/wbcd/wbcd.yaml";
+
+// SimReport, made when the mission starts (its setup comes from the first ACTIVE state).
+class ReportSink final : public wbcd::log::RecordSink {
+ public:
+  explicit ReportSink(std::string dir) : dir_(std::move(dir)) {}
+  void Begin(const wbcd::sim::ReportSetup& setup) override {
+    report_ = std::make_unique<wbcd::sim::SimReport>(dir_, setup);
+  }
+  void Add(const wbcd::sim::TickRecord& record) override { report_->Add(record); }
+  wbcd::sim::SimReport* report() { return report_.get(); }
+
+ private:
+  std::string dir_;
+  std::unique_ptr<wbcd::sim::SimReport> report_;
+};
+
+int Run(int argc, char** argv) {
+  std::string log_path, out_dir, config_path = kDefaultConfig, scenario_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--out" || arg == "--config" || arg == "--scenario") {
+      if (i + 1 >= argc) throw wbc::ConfigError(arg + " needs a value; " + kUsage);
+      (arg == "--out" ? out_dir : arg == "--config" ? config_path : scenario_path) = argv[++i];
+    } else if (log_path.empty() && arg.rfind("--", 0) != 0) {
+      log_path = arg;
+    } else {
+      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
+    }
+  }
+  if (log_path.empty() || out_dir.empty()) throw wbc::ConfigError(kUsage);
+
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(config_path);
+  std::optional<wbcd::sim::Scenario> scenario;
+  if (!scenario_path.empty()) scenario = wbcd::sim::LoadScenario(scenario_path, {});
+
+  wbcd::log::LogReplay replay(robot.model, robot.config, scenario ? &*scenario : nullptr);
+  ReportSink sink(out_dir);
+  const wbcd::log::LogStats stats = replay.Run(log_path, &sink, stderr);
+  if (sink.report() == nullptr) {
+    // No ACTIVE state: nothing to plot, but the log facts still go into summary.json.
+    std::fprintf(stderr, "wbcd-log: warning: no robot_state_t in MODE_ACTIVE on %s: no mission\n",
+                 robot.config.lcm.state_channel.c_str());
+    wbcd::sim::ReportSetup none;
+    none.mission = "unknown";
+    none.phase_names = {"run"};
+    sink.Begin(none);
+  }
+  // wall_s = 0: the "with logging" real-time factor of wbcd-sim has no meaning here (null).
+  // The mission time the records cover, as wbcd-sim counts it: up to the end of the last tick.
+  const double covered_s =
+      stats.records > 0 ? stats.mission_s + robot.config.control_period_s : 0.0;
+  const std::string summary = sink.report()->Finish(covered_s, 0.0, stats.torque_limit_ticks,
+                                                    scenario ? scenario->file : "");
+  const std::string text = wbcd::log::AddLogSection(summary, stats, log_path);
+  const std::string path = out_dir + "/summary.json";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw wbc::ConfigError(path + ": cannot open for writing");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  std::fputs(text.c_str(), stdout);
+  if (stats.tick_gaps > 0) {
+    std::fprintf(stderr,
+                 "wbcd-log: warning: %lld gaps in the tick counter of %s, %lld ticks missing, "
+                 "the largest %lld after tick %lld\n",
+                 static_cast<long long>(stats.tick_gaps), robot.config.lcm.state_channel.c_str(),
+                 static_cast<long long>(stats.ticks_missing),
+                 static_cast<long long>(stats.tick_gap_max),
+                 static_cast<long long>(stats.tick_gap_max_after));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const wbc::ConfigError& e) {
+    std::fprintf(stderr, "wbcd-log: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wbcd-log: error: %s\n", e.what());
+    return 1;
+  }
+}

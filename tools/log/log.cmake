@@ -1,4 +1,4 @@
-# Logging and monitoring tools (issue 7, item 5): wbcd-log. Included from
+# Logging and monitoring tools (issue 7, item 5): wbcd-log and wbcd-spy. Included from
 # tools/CMakeLists.txt, so CMAKE_CURRENT_SOURCE_DIR is tools/.
 #
 # wbcd_log_replay: an LCM log -> sim::TickRecord (a library: test/log drives it directly). It
@@ -17,5 +17,13 @@ add_executable(wbcd-log log/wbcd_log_main.cc)
 wbcd_target_settings(wbcd-log)
 target_link_libraries(wbcd-log PRIVATE wbcd_log_replay)
 
+# wbcd-spy: lcm-spy with the wbcd types jar (Debian's /usr/bin/lcm-spy does not start on Java
+# 17). The build tree's copy points at the build tree's jar; the installed one at
+# ${datadir}/wbcd/wbcd_lcmtypes.jar, where lcmtypes/ installs it.
 include(GNUInstallDirs)
+set(WBCD_SPY_DEFAULT_JAR ${WBCD_LCMTYPES_JAR})
+configure_file(spy/wbcd-spy ${CMAKE_CURRENT_BINARY_DIR}/wbcd-spy @ONLY)
+set(WBCD_SPY_DEFAULT_JAR ${CMAKE_INSTALL_FULL_DATADIR}/wbcd/wbcd_lcmtypes.jar)
+configure_file(spy/wbcd-spy ${CMAKE_CURRENT_BINARY_DIR}/install/wbcd-spy @ONLY)
 install(TARGETS wbcd-log RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${CMAKE_CURRENT_BINARY_DIR}/install/wbcd-spy DESTINATION ${CMAKE_INSTALL_BINDIR})

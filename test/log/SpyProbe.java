@@ -16,7 +16,6 @@ import java.awt.Window;
 import java.awt.event.InputEvent;
 import java.awt.event.MouseEvent;
 import java.io.FileWriter;
-import java.io.IOException;
 import java.io.PrintWriter;
 import java.util.ArrayList;
 import java.util.Arrays;
@@ -29,7 +28,8 @@ public class SpyProbe {
   public static void premain(String args) {
     final String[] parts = args.split(";", 2);
     final String out = parts[0];
-    final List<String> channels = Arrays.asList(parts.length > 1 ? parts[1].split(",") : new String[0]);
+    final List<String> channels =
+        Arrays.asList(parts.length > 1 ? parts[1].split(",") : new String[0]);
     Thread t = new Thread(() -> run(out, channels), "wbcd-spy-probe");
     t.setDaemon(true);
     t.start();
@@ -63,7 +63,9 @@ public class SpyProbe {
         if (t == null) return;
         TableModel m = t.getModel();
         StringBuilder h = new StringBuilder();
-        for (int c = 0; c < m.getColumnCount(); ++c) h.append(c > 0 ? "\t" : "").append(m.getColumnName(c));
+        for (int c = 0; c < m.getColumnCount(); ++c) {
+          h.append(c > 0 ? "\t" : "").append(m.getColumnName(c));
+        }
         lines.add(h.toString());
         for (int r = 0; r < m.getRowCount(); ++r) {
           StringBuilder b = new StringBuilder();
@@ -125,8 +127,6 @@ public class SpyProbe {
       for (Window win : Window.getWindows()) if (win.isShowing()) ++windows;
       w.println("probe: windows showing: " + windows);
       w.println("probe: done");
-    } catch (IOException | InterruptedException e) {
-      System.err.println("wbcd-spy probe: " + e);
     } catch (Exception e) {
       System.err.println("wbcd-spy probe: " + e);
     }

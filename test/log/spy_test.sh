@@ -76,7 +76,10 @@ cat "$out/spy.log"
 echo "--- lcm-spy channel table (read in its JVM):"
 cat "$out/table.txt" 2>/dev/null || true
 fail=0
-grep -qs "probe: done" "$out/table.txt" || { echo "spy_test: FAIL: the probe did not finish"; fail=1; }
+if ! grep -qs "probe: done" "$out/table.txt"; then
+  echo "spy_test: FAIL: the probe did not finish"
+  fail=1
+fi
 grep -q "Found 5 LCM types" "$out/spy.log" || {
   echo "spy_test: FAIL: lcm-spy did not report 'Found 5 LCM types'"; fail=1; }
 for i in "${!channels[@]}"; do
@@ -97,7 +100,10 @@ done
 if [ -s "$out/spy.png" ]; then
   sd=$(convert "$out/spy.png" -format '%[fx:standard_deviation]' info:)
   echo "spy_test: screenshot $out/spy.png, grey-level standard deviation $sd"
-  awk -v s="$sd" 'BEGIN { exit !(s > 0.01) }' || { echo "spy_test: FAIL: blank screenshot"; fail=1; }
+  if ! awk -v s="$sd" 'BEGIN { exit !(s > 0.01) }'; then
+    echo "spy_test: FAIL: blank screenshot"
+    fail=1
+  fi
 fi
 [ $fail -eq 0 ] && echo "spy_test: PASS"
 exit $fail

@@ -328,6 +328,8 @@ TEST(WbcdLogTool, ReproducesTheCsvAndMetricsOfTheRun) {
   EXPECT_EQ(g["tick_gap_max"], 0);
   EXPECT_EQ(g["trailing_bytes"], 0);
   EXPECT_EQ(g["states_before_mission"], kStandbyTicks);
+  EXPECT_EQ(g["states_with_own_status"], kTicks);
+  EXPECT_EQ(g["states_without_status"], 0);
   EXPECT_EQ(g["mode_ticks"]["ACTIVE"], kTicks);
   EXPECT_EQ(g["mission_start_utime_us"], kClockOffsetUs);
   std::printf("wbcd-log reproduced %d CSV values and the metrics of a %d-tick drive\n", compared,
@@ -390,6 +392,40 @@ TEST(WbcdLogTool, TickGapIsReportedWithItsSize) {
   EXPECT_EQ(g["tick_gap_max_after_tick"], kStandbyTicks + 699);
   EXPECT_NEAR(g["tick_drop_fraction"].get<double>(), 10.0 / (kTicks + kStandbyTicks), 1e-12);
   EXPECT_EQ(g["undecodable"], 0);
+}
+
+TEST(WbcdLogTool, StatusAtTheDaemonsRateIsHeldBetweenItsTicks) {
+  // The daemon publishes wbc_status_t at 100 Hz: keep the status of every 10th tick only. Those
+  // ticks get their own status; the 9 after each hold it (sample and hold).
+  std::vector<Event> events;
+  for (const Event& e : Drive().events) {
+    if (e.channel == "WBCD_STATUS") {
+      wbcd::wbc_status_t st;
+      ASSERT_GE(st.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+      if (st.tick % 10 != 0) continue;
+    }
+    events.push_back(e);
+  }
+  const std::string dir = TempDir("status100");
+  WriteLog(dir + "/s.lcmlog", events);
+  const ToolRun tool = RunLog(dir + "/s.lcmlog --out " + dir + "/out --config " + kConfig);
+  ASSERT_EQ(tool.exit_code, 0) << tool.output;
+  const nlohmann::json g = ReadJson(dir + "/out/summary.json")["log"];
+  EXPECT_EQ(g["wbc_status_t"], kTicks / 10);
+  EXPECT_EQ(g["states_with_own_status"], kTicks / 10);
+  // Mission ticks 0..4 (tick counter 5..9) come before the first status (tick 10).
+  EXPECT_EQ(g["states_without_status"], 10 - kStandbyTicks);
+  const Csv sim = ReadCsv(Drive().sim_dir + "/timeseries.csv");
+  const Csv log = ReadCsv(dir + "/out/timeseries.csv");
+  ASSERT_EQ(log.rows.size(), sim.rows.size());
+  std::size_t col = 0;
+  while (col < sim.header.size() && sim.header[col] != "qp_time_us") ++col;
+  ASSERT_LT(col, sim.header.size());
+  for (std::size_t r = 10 - kStandbyTicks; r < log.rows.size(); ++r) {
+    // Row r is tick r + kStandbyTicks; its status is that of the last tick divisible by 10.
+    const std::size_t held = (r + kStandbyTicks) / 10 * 10 - kStandbyTicks;
+    EXPECT_EQ(log.rows[r][col], sim.rows[held][col]) << "row " << r;
+  }
 }
 
 TEST(WbcdLogTool, LogCutInsideAnEventIsReported) {

@@ -174,11 +174,12 @@ LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* wa
   // latest state waits (pending) until the next state, so that a status of the same tick that
   // follows it still applies to it.
   sim::TickRecord rec;
-  bool pending = false, pending_has_status = false;
+  bool pending = false, pending_has_status = false, pending_held = false;
   std::int64_t pending_tick = 0;
   const auto flush = [&] {
     if (!pending) return;
     if (pending_has_status) ++stats.states_with_own_status;
+    if (!pending_has_status && !pending_held) ++stats.states_without_status;
     sink->Add(rec);
     ++stats.records;
     stats.mission_s = rec.t_s;
@@ -283,7 +284,6 @@ LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* wa
     if (have_status) {
       ApplyStatus(status, &rec);
     } else {
-      ++stats.states_without_status;
       rec.status = wbc::ControllerStatus::kOk;
       rec.qp_status = wbc::qp::QpStatus::kOptimal;
       rec.qp_iterations = 0;
@@ -291,6 +291,7 @@ LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* wa
       rec.tick_s = 0.0;
     }
     pending = true;
+    pending_held = have_status;
     pending_has_status = have_status && status.tick == state.tick;
     pending_tick = state.tick;
   }

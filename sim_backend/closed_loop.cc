@@ -85,6 +85,7 @@ ClosedLoop::ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup)
   mission_ = std::make_unique<planner::Mission>(model, path, start, std::move(plan));
   if (setup_.reach_check_s > 0.0) mission_->CheckReach(setup_.reach_check_s);
 
+  tau_max_ = model.JointEffortLimits();
   state_ = controller_.MakeState();
   ref_ = controller_.MakeReference();
   out_ = controller_.MakeOutput();
@@ -139,6 +140,14 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->ee_in_contact = world.ee_contact().in_contact;
   rec->ee_normal_force_n = world.ee_contact().normal_force_n;
   rec->ee_contact_object = static_cast<int>(world.ee_contact().object);
+  rec->torque_clamped = false;
+  rec->torque_at_limit = false;
+  for (Eigen::Index j = 0; j < out_.tau.size(); ++j) {
+    const double limit = tau_max_(j);
+    rec->torque_clamped = rec->torque_clamped ||
+                          std::abs(out_.tau_qp(j) + out_.tau_feedback(j)) > limit * (1.0 + 1e-9);
+    rec->torque_at_limit = rec->torque_at_limit || std::abs(out_.tau(j)) >= limit * (1.0 - 1e-9);
+  }
   rec->qp_status = out_.qp_status;
   rec->qp_iterations = out_.qp_iterations;
   rec->qp_time_s = out_.times.qp;

@@ -63,7 +63,11 @@ struct TickRecord {
   double door_angle_rad = 0.0;     ///< 0 without a door [rad]
   bool ee_in_contact = false;      ///< the end effector's sphere touches something
   double ee_normal_force_n = 0.0;  ///< its contact normal force [N]
-  int ee_contact_object = 0;       ///< what it touches (sim_world.h ContactObject)
+  int ee_contact_object = 0;       ///< what it touches (world_objects.h ContactObject)
+  /// The controller's torque (QP + joint impedance) exceeded an effort limit and was clamped.
+  bool torque_clamped = false;
+  /// Some commanded joint torque is at its effort limit (clamped, or the QP's bound active).
+  bool torque_at_limit = false;
   wbc::ControllerStatus status = wbc::ControllerStatus::kOk;
   wbc::qp::QpStatus qp_status = wbc::qp::QpStatus::kOptimal;
   int qp_iterations = 0;
@@ -107,6 +111,7 @@ class ClosedLoop {
   hal::Command cmd_;
   std::array<int, kNumWheels> wheel_q_index_{};
   int ee_frame_ = -1;
+  Eigen::VectorXd tau_max_;  // effort limits (na) [N m]
 };
 
 }  // namespace wbcd::sim

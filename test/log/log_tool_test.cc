@@ -311,9 +311,10 @@ TEST(WbcdLogTool, ReproducesTheCsvAndMetricsOfTheRun) {
   EXPECT_EQ(l["phases"].size(), s["phases"].size());
   EXPECT_NEAR(l["phases"]["drive"]["com_x_rms_m"].get<double>(),
               s["phases"]["drive"]["com_x_rms_m"].get<double>(), 1e-12);
-  // The sim counts ticks with a command above the effort limit; the log, ticks with a commanded
-  // (clamped) torque at it: the same ticks with ideal actuators.
-  EXPECT_EQ(l["torque_limit_violations"].get<std::int64_t>(), run.clamps);
+  // The log has only the clamped command: ticks at a limit, as the sim counts them; whether a
+  // limit was violated (the controller wanted more) it cannot tell.
+  EXPECT_EQ(l["torque_at_limit_ticks"], s["torque_at_limit_ticks"]);
+  EXPECT_TRUE(l["torque_limit_violations"].is_null());
   // Simulator truth: unknown, not zero.
   EXPECT_TRUE(l["door_max_angle_rad"].is_null());
   EXPECT_TRUE(l["ee_contact_fraction"].is_null());

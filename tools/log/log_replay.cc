@@ -253,6 +253,12 @@ LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* wa
       stats.mission_start_utime = state.utime;
       StartMission(q, sink);
     }
+    // The mission is what the controller did: DAMPING, FAULT and the rest after (or between)
+    // ACTIVE spans, such as the shutdown's damping, are counted, not reported.
+    if (state.mode != wbc_status_t::MODE_ACTIVE) {
+      ++stats.states_not_active;
+      continue;
+    }
     if (!have_reference) {
       ++stats.states_without_reference;
       continue;
@@ -356,17 +362,21 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
   nlohmann::json mode_ticks = nlohmann::json::object();
   for (int m = 0; m < 6; ++m) mode_ticks[modes[m]] = s.mode_ticks[m];
   l["mode_ticks"] = mode_ticks;
+  l["states_not_active"] = s.states_not_active;
   l["states_before_mission"] = s.states_before_mission;
   l["states_without_reference"] = s.states_without_reference;
   l["states_without_status"] = s.states_without_status;
   l["states_with_own_status"] = s.states_with_own_status;
   l["mission_start_utime_us"] = s.mission_start_utime;
   l["wall_span_s"] = static_cast<double>(s.last_timestamp_us - s.first_timestamp_us) * 1e-6;
-  l["not_in_log"] = {"door_angle", "ee_contact", "ee_object", "ee_fn"};
+  l["not_in_log"] = {"door_angle", "ee_contact", "ee_object", "ee_fn", "torque_limit_violations"};
   l["wheel_normal_force"] =
       "QP-predicted contact force (robot_state_t.f_contact_W z), not measured";
-  l["torque_limit_violations"] = "ticks with a commanded torque at its effort limit";
-  j["torque_limit_violations"] = s.torque_limit_ticks;
+  // The log has the commanded (clamped) torque only, not what the controller wanted: a clamp
+  // cannot be told from a QP solution on its torque bound. So the violations are unknown here
+  // and the ticks at a limit are given (wbcd-sim's torque_at_limit_ticks).
+  j["torque_limit_violations"] = nullptr;
+  j["torque_at_limit_ticks"] = s.torque_limit_ticks;
   j["log"] = l;
   return j.dump(2) + "\n";
 }

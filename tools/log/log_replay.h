@@ -74,6 +74,7 @@ struct LogStats {
 
   std::int64_t mode_ticks[6] = {};            ///< states per wbc_status_t.MODE_* [-]
   std::int64_t states_before_mission = 0;     ///< before the first ACTIVE state [-]
+  std::int64_t states_not_active = 0;         ///< after it, not in ACTIVE: not reported [-]
   std::int64_t states_without_reference = 0;  ///< in the mission, no reference yet: skipped [-]
   std::int64_t states_without_status = 0;     ///< no wbc_status_t yet: QP fields default [-]
   std::int64_t states_with_own_status = 0;    ///< paired with the wbc_status_t of their tick [-]

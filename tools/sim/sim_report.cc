@@ -126,6 +126,8 @@ void SimReport::Add(const TickRecord& r) {
   if (r.qp_status != wbc::qp::QpStatus::kOptimal) ++qp_failures_;
   if (r.status != wbc::ControllerStatus::kOk) ++controller_failures_;
   if (r.wheels_in_contact < kNumWheels) ++contact_lost_ticks_;
+  if (r.torque_clamped) ++torque_clamped_ticks_;
+  if (r.torque_at_limit) ++torque_at_limit_ticks_;
   qp_iterations_max_ = std::max(qp_iterations_max_, r.qp_iterations);
   if (r.tilt_rad > kFallTiltRad || r.base_z_m < kFallBaseHeightM) fell_ = true;
   tick_us_.push_back(r.tick_s * 1e6);
@@ -171,7 +173,11 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   j["controller_failures"] = controller_failures_;
   j["contact_lost_ticks"] = contact_lost_ticks_;
   j["qp_iterations_max"] = qp_iterations_max_;
-  j["torque_limit_violations"] = torque_clamps;
+  // A violation: a tick on which the torque the controller wanted (QP + joint impedance) or the
+  // command the backend got was beyond an effort limit and had to be clamped. A QP solution on
+  // its torque bound is not one (it is inside the limits); those ticks are counted apart.
+  j["torque_limit_violations"] = std::max(torque_clamps, torque_clamped_ticks_);
+  j["torque_at_limit_ticks"] = torque_at_limit_ticks_;
   j["tick_us_p50"] = Percentile(tick_us_, 0.50);
   j["tick_us_p99"] = Percentile(tick_us_, 0.99);
   // Physics + controller only (read, Update, write); the run's wall time includes the logging.

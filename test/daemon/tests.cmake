@@ -103,3 +103,16 @@ add_test(NAME daemon_e2e_test
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/lcm-netns $<TARGET_FILE:daemon_e2e_test>)
 set_tests_properties(daemon_e2e_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 add_dependencies(wbcd_daemon_tests daemon_e2e_test)
+
+# The door mission in real time through wbcd, wbcd-planner and lcm-logger, converted by
+# wbcd-log (scripts/run-mission). Label scenario: Release pass only; RUN_SERIAL: it is paced by
+# the wall clock, so it runs alone.
+wbcd_add_gtest(door_mission_e2e_test
+  SOURCES daemon/door_mission_test.cc
+  LIBS nlohmann_json::nlohmann_json
+  LABELS scenario
+  TIMEOUT 120)
+target_include_directories(door_mission_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(door_mission_e2e_test PRIVATE WBCD_BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(door_mission_e2e_test wbcd wbcd-planner wbcd-log)
+set_tests_properties(door_mission_e2e_test PROPERTIES RUN_SERIAL TRUE)

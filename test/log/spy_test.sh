@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# spy_test.sh WBCD_SPY PUBLISHER PROBE_JAR OUT_DIR LCM_NETNS
+# spy_test.sh WBCD_SPY PUBLISHER PROBE_JAR OUT_DIR LCM_NETNS [WBCD CONFIG]
 #
 # wbcd-spy against live traffic (issue 7, item 5): inside a private network namespace
 # (scripts/lcm-netns: lo up, multicast route on lo; LCM never reaches a real interface), a
-# headless X server (Xvfb), spy_publisher sending every wbcd type on its channel, and wbcd-spy
+# headless X server (Xvfb), the running daemon WBCD (sim backend, --autostart) publishing
+# robot_state_t, wbc_status_t and hal_status_t, spy_publisher sending the two types the daemon
+# receives (reference_t, command_t; without WBCD it sends all five), and wbcd-spy
 # itself, unchanged, with test/log/SpyProbe.java loaded into its JVM as an agent
 # (JAVA_TOOL_OPTIONS) to read lcm-spy's channel table. Passes when every channel is listed with
 # its wbcd type (lcm-spy shows "?? <fingerprint>" for a type it does not know), has messages,
@@ -12,9 +14,14 @@
 # Exit 0 pass, 1 fail, 77 skipped (a missing prerequisite, named on stdout).
 set -euo pipefail
 
-spy=$1 publisher=$2 probe=$3 out=$4 netns=$5
+spy=$1 publisher=$2 probe=$3 out=$4 netns=$5 wbcd=${6:-} config=${7:-}
 url="udpm://239.255.76.67:7667?ttl=0"
 channels=(WBCD_STATE WBCD_REFERENCE WBCD_COMMAND WBCD_STATUS WBCD_HAL_STATUS)
+# What spy_publisher sends on: with the daemon running, only what the daemon receives (the
+# rest goes to channels no one checks).
+published=("${channels[@]}")
+[ -n "$wbcd" ] && published=(SPY_UNUSED_STATE WBCD_REFERENCE WBCD_COMMAND SPY_UNUSED_STATUS
+                            SPY_UNUSED_HAL_STATUS)
 types=(robot_state_t reference_t command_t wbc_status_t hal_status_t)
 
 skip() {
@@ -56,7 +63,16 @@ for _ in $(seq 50); do [ -s "$out/display" ] && break; sleep 0.1; done
 display=":$(head -n1 "$out/display")"
 echo "spy_test: Xvfb on $display, LCM $url in a private network namespace"
 
-"$publisher" "$url" 40 "${channels[@]}" >"$out/publisher.log" 2>&1 &
+if [ -n "$wbcd" ]; then
+  # The daemon at 100 Hz: at its 1 kHz lcm-spy counts about 2 of 1700 robot_state_t as
+  # "undecodable" once the probe opens the structure viewer (reproducible here; 0 at 100 Hz,
+  # 0 of 11000 in wbcd-log's C++ decode of a 1 kHz log). Not understood yet: docs/logging.md.
+  "$wbcd" --config "$config" --autostart --duration 40 --set realtime.enabled=false \
+    --set safety.overrun_streak=10000 --set control_period_s=0.01 >"$out/wbcd.log" 2>&1 &
+  pids+=($!)
+  echo "spy_test: wbcd running (sim backend), spy_publisher sends reference_t and command_t"
+fi
+"$publisher" "$url" 40 "${published[@]}" >"$out/publisher.log" 2>&1 &
 pids+=($!)
 list=$(IFS=,; echo "${channels[*]}")
 DISPLAY=$display JAVA_TOOL_OPTIONS="-javaagent:$probe=$out/table.txt;$list" \

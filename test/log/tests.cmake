@@ -49,6 +49,8 @@ if(WBCD_LCMTYPES_JAR)
   add_test(NAME spy_test
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/log/spy_test.sh ${PROJECT_BINARY_DIR}/tools/wbcd-spy
             $<TARGET_FILE:spy_publisher> ${probe_jar} ${CMAKE_CURRENT_BINARY_DIR}/spy_test
-            ${PROJECT_SOURCE_DIR}/scripts/lcm-netns)
+            ${PROJECT_SOURCE_DIR}/scripts/lcm-netns $<TARGET_FILE:wbcd>
+            ${PROJECT_SOURCE_DIR}/config/wbcd.yaml)
+  add_dependencies(spy_publisher wbcd)
   set_tests_properties(spy_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()

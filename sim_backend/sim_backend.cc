@@ -25,9 +25,8 @@ void SimBackend::OnConfigure() {
     throw wbc::ConfigError("sim backend: actuator_bandwidth_hz must be >= 0 and finite");
   }
   const Eigen::VectorXd& per_joint = params_.actuator_bandwidth_per_joint_hz;
-  if (per_joint.size() != 0 &&
-      (per_joint.size() != model_.num_joints() || !per_joint.allFinite() ||
-       (per_joint.array() < 0.0).any())) {
+  if (per_joint.size() != 0 && (per_joint.size() != model_.num_joints() || !per_joint.allFinite() ||
+                                (per_joint.array() < 0.0).any())) {
     throw wbc::ConfigError(
         "sim backend: actuator_bandwidth_per_joint_hz needs one finite value >= 0 per joint (" +
         std::to_string(model_.num_joints()) + ")");

@@ -71,11 +71,11 @@ class SimBackend final : public hal::Backend {
   SimBackendParams params_;
   std::unique_ptr<SimWorld> world_;
   std::unique_ptr<SensorModel> sensors_;
-  hal::State truth_;             // exact sensors at the current step
-  Eigen::VectorXd tau_max_;      // na, effort limits [N m]
-  Eigen::VectorXd tau_applied_;  // na
-  Eigen::VectorXd q_;            // nq, scratch for the true state
-  Eigen::VectorXd v_;            // nv
+  hal::State truth_;                // exact sensors at the current step
+  Eigen::VectorXd tau_max_;         // na, effort limits [N m]
+  Eigen::VectorXd tau_applied_;     // na
+  Eigen::VectorXd q_;               // nq, scratch for the true state
+  Eigen::VectorXd v_;               // nv
   Eigen::VectorXd actuator_alpha_;  // na, first-order filter gain per step, 1 = ideal
   std::int64_t torque_limit_clamps_ = 0;
 };

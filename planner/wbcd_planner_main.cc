@@ -133,22 +133,6 @@ class StateListener {
   wbcd::robot_state_t decoded_;
 };
 
-std::unique_ptr<wbcd::planner::EndEffectorPlan> MakePlan(const wbcd::sim::Scenario& s,
-                                                         const wbcd::planner::Path& path,
-                                                         const wbcd::planner::Pose& ee0_rel) {
-  switch (s.mission) {
-    case wbcd::sim::MissionKind::kDoor:
-      if (!s.door) throw wbc::ConfigError(s.file + ": mission door needs world.door");
-      return std::make_unique<wbcd::planner::DoorPlan>(path, ee0_rel, s.door->geometry,
-                                                       s.door_plan);
-    case wbcd::sim::MissionKind::kWall:
-      return std::make_unique<wbcd::planner::WallPlan>(path, ee0_rel, s.wall_plan);
-    case wbcd::sim::MissionKind::kDrive:
-      break;
-  }
-  return std::make_unique<wbcd::planner::HoldPlan>(path, ee0_rel);
-}
-
 // The mission from the robot's configuration in `state` (the same start as wbcd-sim's closed
 // loop builds from its initial configuration).
 std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
@@ -177,7 +161,7 @@ std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
   path.p_WB0 = q.head<3>();
   const wbcd::planner::Pose ee0_rel{start.X_WE0.p - path.p_WB0, start.X_WE0.R};
   return std::make_unique<wbcd::planner::Mission>(model, path, start,
-                                                  MakePlan(scenario, path, ee0_rel));
+                                                  wbcd::sim::MakeArmPlan(scenario, path, ee0_rel));
 }
 
 timespec AddNs(timespec t, long ns) {

@@ -171,6 +171,20 @@ void ApplyWorld(const Scenario& s, SimWorldParams* w) {
   }
 }
 
+std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const planner::Path& path,
+                                                      const planner::Pose& ee0_rel) {
+  switch (s.mission) {
+    case MissionKind::kDoor:
+      if (!s.door) throw ConfigError(s.file + ": mission door needs world.door");
+      return std::make_unique<planner::DoorPlan>(path, ee0_rel, s.door->geometry, s.door_plan);
+    case MissionKind::kWall:
+      return std::make_unique<planner::WallPlan>(path, ee0_rel, s.wall_plan);
+    case MissionKind::kDrive:
+      break;
+  }
+  return std::make_unique<planner::HoldPlan>(path, ee0_rel);
+}
+
 Eigen::VectorXd ActuatorBandwidths(const Scenario& s, const wbc::Model& model,
                                    const std::array<std::string, kNumWheels>& wheel_joints) {
   Eigen::VectorXd f = Eigen::VectorXd::Constant(model.num_joints(), s.leg_bandwidth_hz);

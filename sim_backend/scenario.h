@@ -9,12 +9,14 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "planner/door_plan.h"
 #include "planner/drive_profile.h"
+#include "planner/end_effector_plan.h"
 #include "planner/wall_plan.h"
 #include "sim_backend/sensor_model.h"
 #include "sim_backend/sim_world.h"
@@ -87,6 +89,13 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
 /// The scenario's world in the simulator's terms (the robot-specific fields, such as the time
 /// step and the wheel radius, are left to the caller).
 void ApplyWorld(const Scenario& scenario, SimWorldParams* world);
+
+/// The arm's plan of the scenario's mission (DoorPlan, WallPlan, or HoldPlan for the drive) on
+/// the planned path, from the initial end-effector pose relative to the initial base position:
+/// the one plan wbcd-sim, wbcd-planner and wbcd-log build. Throws wbc::ConfigError.
+std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& scenario,
+                                                      const planner::Path& path,
+                                                      const planner::Pose& ee0_rel);
 
 /// The actuator bandwidth of every joint (na, model order) [Hz]: wheels (`wheel_joints`), arm
 /// (model.arm_bodies()), legs (the rest).

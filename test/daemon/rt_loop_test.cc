@@ -25,9 +25,10 @@ namespace {
 
 constexpr std::int64_t kPeriodUs = 1000;
 
-// Under the sanitizers a tick is many times slower: the QP's wall-time budget (0.4 ms) would cut
-// solves short and fail them. The loop logic under test does not depend on the budget.
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+// Under the sanitizers and at -O0 (no NDEBUG: the debug pass) a tick is many times slower: the
+// QP's wall-time budget (0.4 ms) would cut solves short and fail them. The loop logic under test
+// does not depend on the budget.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
 const std::vector<std::string> kOverrides = {"realtime.enabled=false",
                                              "controller.qp_time_budget_s=0.05"};
 #else

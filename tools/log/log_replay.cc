@@ -25,23 +25,6 @@
 namespace wbcd::log {
 namespace {
 
-// The arm's plan of the scenario's mission from the mission start (the same plans as wbcd-sim
-// and wbcd-planner build).
-std::unique_ptr<planner::EndEffectorPlan> MakePlan(const sim::Scenario& s,
-                                                   const planner::Path& path,
-                                                   const planner::Pose& ee0_rel) {
-  switch (s.mission) {
-    case sim::MissionKind::kDoor:
-      if (!s.door) throw wbc::ConfigError(s.file + ": mission door needs world.door");
-      return std::make_unique<planner::DoorPlan>(path, ee0_rel, s.door->geometry, s.door_plan);
-    case sim::MissionKind::kWall:
-      return std::make_unique<planner::WallPlan>(path, ee0_rel, s.wall_plan);
-    case sim::MissionKind::kDrive:
-      break;
-  }
-  return std::make_unique<planner::HoldPlan>(path, ee0_rel);
-}
-
 // Decodes `ev` as T; on failure counts and warns (fingerprint mismatch and truncation both make
 // the generated decode() return a negative length).
 template <typename T>
@@ -114,7 +97,7 @@ void LogReplay::StartMission(const Eigen::VectorXd& q, RecordSink* sink) {
     path.p_WB0 = q.head<3>();
     const planner::Pose ee0_rel{X_WE0.translation() - path.p_WB0,
                                 Eigen::Quaterniond(X_WE0.rotation())};
-    plan_ = MakePlan(*scenario_, path, ee0_rel);
+    plan_ = sim::MakeArmPlan(*scenario_, path, ee0_rel);
     setup.mission = sim::ToString(scenario_->mission);
     setup.phase_names = plan_->PhaseNames();
     setup.contact_window = plan_->ContactWindow();

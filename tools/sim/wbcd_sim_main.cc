@@ -31,25 +31,6 @@ constexpr double kStandingBaseHeightM = 0.5785;
 
 constexpr const char* kUsage = "usage: wbcd-sim run SCENARIO.yaml --out DIR [--set key=value ...]";
 
-wbcd::sim::ArmPlanFactory ArmPlan(const wbcd::sim::Scenario& s) {
-  using wbcd::planner::EndEffectorPlan;
-  using wbcd::planner::Path;
-  using wbcd::planner::Pose;
-  switch (s.mission) {
-    case wbcd::sim::MissionKind::kDoor:
-      return [s](const Path& path, const Pose& ee0) -> std::unique_ptr<EndEffectorPlan> {
-        return std::make_unique<wbcd::planner::DoorPlan>(path, ee0, s.door->geometry, s.door_plan);
-      };
-    case wbcd::sim::MissionKind::kWall:
-      return [s](const Path& path, const Pose& ee0) -> std::unique_ptr<EndEffectorPlan> {
-        return std::make_unique<wbcd::planner::WallPlan>(path, ee0, s.wall_plan);
-      };
-    case wbcd::sim::MissionKind::kDrive:
-      break;
-  }
-  return {};
-}
-
 // Sleeps until `deadline` on CLOCK_MONOTONIC (absolute: no drift from the loop's own time).
 void SleepUntil(const timespec& deadline) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
@@ -105,7 +86,9 @@ int Run(int argc, char** argv) {
   setup.backend.actuator_bandwidth_per_joint_hz =
       wbcd::sim::ActuatorBandwidths(scenario, model, world.wheel_joints);
   setup.drive = scenario.drive;
-  setup.arm_plan = ArmPlan(scenario);
+  setup.arm_plan = [&scenario](const wbcd::planner::Path& path, const wbcd::planner::Pose& ee0) {
+    return wbcd::sim::MakeArmPlan(scenario, path, ee0);
+  };
   setup.reach_check_s = scenario.duration_s;
 
   wbcd::sim::ClosedLoop loop(model, setup);

@@ -11,14 +11,13 @@
 
 #include "daemon/config/config.h"
 #include "planner/arm_ik.h"
+#include "test/planner/arm_ik_fixture.h"
 #include "wbc/controller/tasks.h"
 
 namespace {
 
 using wbcd::planner::ArmIk;
 using wbcd::planner::Pose;
-
-const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
 
 double Residual(ArmIk& ik, const Pose& target, const Eigen::VectorXd& q) {
   const Pose now = ik.Forward(q);
@@ -108,18 +107,7 @@ Eigen::VectorXd SolveWithIpopt(ArmIk& ik, const Pose& target, const Eigen::Vecto
   return nlp->solution();
 }
 
-class ArmIkIpoptTest : public ::testing::Test {
- protected:
-  ArmIkIpoptTest() : robot_(wbcd::LoadConfigAndModel(kConfig)), ik_(robot_.model, "arm_ee") {}
-  Eigen::VectorXd NominalArm() const {
-    Eigen::VectorXd q(ik_.num_arm_joints());
-    for (int k = 0; k < q.size(); ++k)
-      q(k) = robot_.config.robot.nominal_posture(ik_.joint_index(k));
-    return q;
-  }
-  wbcd::LoadedRobot robot_;
-  ArmIk ik_;
-};
+using ArmIkIpoptTest = wbcd::test::ArmIkFixture;
 
 TEST_F(ArmIkIpoptTest, BothReachTheDoorMissionsPreContactPose) {
   // The door mission's pre-contact pose in the base frame (config/scenarios/door.yaml):

@@ -3,6 +3,7 @@
 // Solve allocation-free.
 
 #include "planner/arm_ik.h"
+#include "test/planner/arm_ik_fixture.h"
 
 #include <gtest/gtest.h>
 
@@ -16,20 +17,7 @@ namespace {
 using wbcd::planner::ArmIk;
 using wbcd::planner::Pose;
 
-const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-
-class ArmIkTest : public ::testing::Test {
- protected:
-  ArmIkTest() : robot_(wbcd::LoadConfigAndModel(kConfig)), ik_(robot_.model, "arm_ee") {}
-  Eigen::VectorXd NominalArm() const {
-    Eigen::VectorXd q(ik_.num_arm_joints());
-    for (int k = 0; k < q.size(); ++k)
-      q(k) = robot_.config.robot.nominal_posture(ik_.joint_index(k));
-    return q;
-  }
-  wbcd::LoadedRobot robot_;
-  ArmIk ik_;
-};
+using ArmIkTest = wbcd::test::ArmIkFixture;
 
 TEST_F(ArmIkTest, ArmIsTheSixJointsAfterArm1) {
   ASSERT_EQ(ik_.num_arm_joints(), 6);

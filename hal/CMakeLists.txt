@@ -8,3 +8,9 @@ target_link_libraries(hal PUBLIC Eigen3::Eigen)
 if(WBCD_CHECK_RUNTIME_MALLOC)
   target_compile_definitions(hal PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 endif()
+
+# The CAN stack (docs/can.md), bottom up: the transport (hal/can), CANopen (hal/canopen), the
+# device profiles (hal/devices), and the CAN backend that joins them to hal::Backend.
+add_subdirectory(can)
+add_subdirectory(canopen)
+add_subdirectory(devices)

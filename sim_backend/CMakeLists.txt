@@ -7,3 +7,4 @@ wbcd_target_settings(sim_backend)
 target_include_directories(sim_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(sim_backend PUBLIC wbcd::wbc wbcd::hal wbcd::planner PkgConfig::BULLET
   PRIVATE wbcd::config yaml-cpp)
+add_subdirectory(rig)

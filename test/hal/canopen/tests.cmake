@@ -1,0 +1,1 @@
+# CANopen master tests (hal/canopen, and the rig's CANopen slave in sim_backend/rig).

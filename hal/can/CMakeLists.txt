@@ -2,7 +2,10 @@
 # frames and the bus-load budget. Linux headers only.
 add_library(hal_can
   bus.cc
+  bus_load.cc
+  error_frame.cc
   memory_bus.cc
+  socketcan_bus.cc
 )
 add_library(wbcd::hal_can ALIAS hal_can)
 wbcd_target_settings(hal_can)

@@ -2,6 +2,7 @@
 version: 1
 control_period_s: 0.001          # 1 kHz control loop
 backend: sim                     # sim (Bullet, sim_backend/) | can (SocketCAN, hal/)
+can_map: can/towrisir.yaml       # the CAN map (docs/can.md), relative to this file; used by backend: can
 
 robot:
   urdf: towrisir.urdf            # relative to this file

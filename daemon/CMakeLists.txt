@@ -4,11 +4,12 @@ add_library(wbcd_config
   config/yaml_reader.cc
   config/config_loader.cc
   config/yaml_overrides.cc
+  config/can_map_loader.cc
 )
 add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(wbcd_config PUBLIC wbcd::wbc PRIVATE yaml-cpp)
+target_link_libraries(wbcd_config PUBLIC wbcd::wbc wbcd::hal_can_map PRIVATE yaml-cpp)
 
 # Lock-free primitives between the RT thread and the others (header-only, issue 7).
 add_library(wbcd_rt INTERFACE)

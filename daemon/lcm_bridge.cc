@@ -61,6 +61,31 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
 
 LcmBridge::~LcmBridge() = default;
 
+void LcmBridge::SetBackendNames(std::vector<std::string> devices, std::vector<std::string> buses) {
+  device_names_ = std::move(devices);
+  bus_names_ = std::move(buses);
+  if (device_names_.empty()) return;
+  hal_status_t& m = hal_status_;
+  const std::size_t n = device_names_.size();
+  m.num_devices = static_cast<std::int32_t>(n);
+  m.device_name = device_names_;
+  m.device_state.assign(n, hal_status_t::DEVICE_UNKNOWN);
+  m.device_error_code.assign(n, 0);
+  m.device_age_us.assign(n, 0);
+  m.device_timeouts.assign(n, 0);
+  m.device_emcy_count.assign(n, 0);
+  m.device_rx_frames.assign(n, 0);
+  const std::size_t b = bus_names_.size();
+  m.num_buses = static_cast<std::int32_t>(b);
+  m.bus_name = bus_names_;
+  m.bus_state.assign(b, hal_status_t::BUS_ERROR_ACTIVE);
+  m.bus_rx_frames.assign(b, 0);
+  m.bus_tx_frames.assign(b, 0);
+  m.bus_error_frames.assign(b, 0);
+  m.bus_tx_dropped.assign(b, 0);
+  m.bus_load.assign(b, 0.0);
+}
+
 void LcmBridge::OnReferenceC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
   static_cast<LcmBridge*>(self)->OnReference(rbuf->data, rbuf->data_size);
 }
@@ -107,6 +132,18 @@ std::string LcmBridge::TransitionText(const Transition& t) const {
       std::string(ToString(t.from)) + " -> " + ToString(t.to) + ": " + ToString(t.reason);
   if (t.cause != t.reason && t.cause != Reason::kNone) {
     text += std::string(" after ") + ToString(t.cause);
+  }
+  const FaultDetail& d = t.detail;
+  if (d.device >= 0 && static_cast<std::size_t>(d.device) < device_names_.size()) {
+    text += ": node " + device_names_[static_cast<std::size_t>(d.device)];
+  }
+  if (d.bus >= 0 && static_cast<std::size_t>(d.bus) < bus_names_.size()) {
+    text += " on " + bus_names_[static_cast<std::size_t>(d.bus)];
+  }
+  if (d.code != 0) {
+    char code[32];
+    std::snprintf(code, sizeof(code), " (error code 0x%04X)", static_cast<unsigned>(d.code));
+    text += code;
   }
   if (t.reason == Reason::kStaleReference) {
     char buf[160];
@@ -179,6 +216,33 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
   m.tick = s.state.tick;
   m.read_failures = s.read_failures;
   m.write_failures = s.write_failures;
+  if (!device_names_.empty()) {
+    // A bus backend: its own table. Sizes fixed by SetBackendNames; the report holds at most
+    // hal::kMaxHealthDevices / kMaxHealthBuses (the backend refuses larger maps).
+    const hal::HealthReport& h = s.health;
+    for (std::int32_t i = 0; i < m.num_devices && i < h.num_devices; ++i) {
+      const hal::DeviceReport& d = h.devices[static_cast<std::size_t>(i)];
+      const auto k = static_cast<std::size_t>(i);
+      m.device_state[k] = static_cast<std::int8_t>(d.state);
+      m.device_error_code[k] = d.error_code;
+      m.device_age_us[k] = d.age_us;
+      m.device_timeouts[k] = d.timeouts;
+      m.device_emcy_count[k] = d.emcy_count;
+      m.device_rx_frames[k] = d.rx_frames;
+    }
+    for (std::int32_t i = 0; i < m.num_buses && i < h.num_buses; ++i) {
+      const hal::BusReport& b = h.buses[static_cast<std::size_t>(i)];
+      const auto k = static_cast<std::size_t>(i);
+      m.bus_state[k] = b.state;
+      m.bus_rx_frames[k] = b.rx_frames;
+      m.bus_tx_frames[k] = b.tx_frames;
+      m.bus_error_frames[k] = b.error_frames;
+      m.bus_tx_dropped[k] = b.tx_dropped;
+      m.bus_load[k] = b.load;
+    }
+    lcm_.publish(config_.lcm.hal_status_channel, &m);
+    return;
+  }
   const bool torque =
       s.state.mode == wbc_status_t::MODE_ACTIVE || s.state.mode == wbc_status_t::MODE_DAMPING;
   m.device_state[0] = s.read_failures > 0 && s.state.mode == wbc_status_t::MODE_FAULT

@@ -43,6 +43,10 @@ class LcmBridge {
   /// Any thread: ends Run() at its next iteration.
   void Stop() { stop_.store(true, std::memory_order_relaxed); }
 
+  /// The backend's devices and buses (hal::Backend::device_names, bus_names): hal_status_t then
+  /// reports each of them, and fault transitions name theirs. Call before Run().
+  void SetBackendNames(std::vector<std::string> devices, std::vector<std::string> buses);
+
   /// For tests and the final log line.
   const ReferenceCounters& reference_counters() const { return validator_.counters(); }
   std::int64_t commands_accepted() const { return commands_accepted_; }
@@ -86,6 +90,8 @@ class LcmBridge {
   std::int64_t states_published_ = 0;
   wbc_status_t status_;
   hal_status_t hal_status_;
+  std::vector<std::string> device_names_;
+  std::vector<std::string> bus_names_;
   // Window (since the last wbc_status_t) figures [us].
   double tick_time_max_us_ = 0.0;
   double period_min_us_ = 0.0;

@@ -15,6 +15,23 @@ namespace {
 
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 
+// The safety reason of a device or bus fault the backend reports.
+Reason ToReason(hal::FaultKind kind) noexcept {
+  switch (kind) {
+    case hal::FaultKind::kNone:
+      return Reason::kNone;
+    case hal::FaultKind::kDeviceFault:
+      return Reason::kDriveFault;
+    case hal::FaultKind::kDeviceTimeout:
+      return Reason::kDriveTimeout;
+    case hal::FaultKind::kBusOff:
+      return Reason::kCanBusOff;
+    case hal::FaultKind::kBusErrorPassive:
+      return Reason::kCanErrorPassive;
+  }
+  return Reason::kBackendReadFailed;
+}
+
 double MonotonicSeconds() noexcept { return static_cast<double>(MonotonicUs()) * 1e-6; }
 
 wbc::ControllerSetup MakeControllerSetup(const Config& c) {
@@ -189,12 +206,22 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
       state_fault = Reason::kNone;
     }
   }
+  state_ok_ = state_fault == Reason::kNone;
+  // The devices and buses: a fault there leaves the state usable (damping works) but not the
+  // actuators; the backend names the node or bus.
+  hal_fault_ = backend_->fault();
+  if (state_fault == Reason::kNone && hal_fault_.kind != hal::FaultKind::kNone) {
+    state_fault = ToReason(hal_fault_.kind);
+  }
   healthy_ = state_fault == Reason::kNone;
   if (safety_.mode() == Mode::kInit && healthy_) {
     safety_.StartupDone(tick_, now);
     if (options_.autostart) safety_.Apply(Request::kEnable, true, tick_, now);
   }
-  if (!healthy_) safety_.Fault(state_fault, tick_, now);
+  if (!healthy_) {
+    safety_.Fault(state_fault, tick_, now,
+                  FaultDetail{hal_fault_.device, hal_fault_.bus, hal_fault_.code});
+  }
 
   // Commands, shutdown, timing faults.
   ApplyCommands(healthy_, now);
@@ -218,7 +245,7 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
   }
   safety_.Advance(tick_, now);
   if (safety_.damping()) {
-    if (healthy_) {
+    if (state_ok_) {
       controller_.DampingTorque(state_, cmd_.joint_torque);
     } else {
       cmd_.joint_torque.setZero();  // no valid qd to damp with
@@ -235,7 +262,11 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
       safety_.Fault(Reason::kBackendWriteFailed, tick_, now);
     }
   }
-  if (!wrote) cmd_.joint_torque.setZero();
+  if (!wrote) {
+    cmd_.joint_torque.setZero();
+    // Torque off: a bus backend still runs its cycle (SYNC, heartbeat, drives held).
+    if (backend_->Idle(now) != hal::IoStatus::kOk) ++write_failures_;
+  }
   FillSnapshot(timing, MonotonicUs());
   ch_->snapshots.TryPush(snap_);
   ++tick_;
@@ -243,6 +274,8 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
 }
 
 void RtLoop::FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) noexcept {
+  snap_.hal_fault = hal_fault_;
+  backend_->ReadHealth(&snap_.health);
   robot_state_t& s = snap_.state;
   s.utime = sensors_.stamp_us;
   s.tick = tick_;

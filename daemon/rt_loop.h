@@ -113,7 +113,9 @@ class RtLoop {
   bool have_ref_ = false;
   bool fresh_ = false;
   bool holding_ = false;
-  bool healthy_ = false;
+  bool healthy_ = false;   // state usable and no device or bus fault
+  bool state_ok_ = false;  // the measurements are usable (damping can use them)
+  hal::FaultReport hal_fault_{};
   bool controller_ran_ = false;
   std::int64_t tick_ = 0;
   std::int64_t read_failures_ = 0;

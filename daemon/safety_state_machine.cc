@@ -95,7 +95,8 @@ SafetyStateMachine::SafetyStateMachine(std::int64_t damping_duration_us) noexcep
 
 void SafetyStateMachine::Enter(Mode to, Reason reason, Reason cause, std::int64_t tick,
                                std::int64_t now_us) noexcept {
-  recent_[Slot(transitions_)] = Transition{mode_, to, reason, cause, tick, now_us};
+  recent_[Slot(transitions_)] = Transition{mode_, to, reason, cause, tick, now_us, detail_};
+  detail_ = {};
   mode_ = to;
   ++transitions_;
 }
@@ -103,6 +104,7 @@ void SafetyStateMachine::Enter(Mode to, Reason reason, Reason cause, std::int64_
 void SafetyStateMachine::StartDamping(Reason reason, Reason cause, std::int64_t tick,
                                       std::int64_t now_us) noexcept {
   fault_cause_ = cause;
+  fault_detail_ = detail_;
   damping_end_us_ = now_us + damping_duration_us_;
   Enter(Mode::kDamping, reason, cause, tick, now_us);
 }
@@ -152,19 +154,25 @@ bool SafetyStateMachine::Apply(Request request, bool healthy, std::int64_t tick,
   return false;
 }
 
-bool SafetyStateMachine::Fault(Reason reason, std::int64_t tick, std::int64_t now_us) noexcept {
+bool SafetyStateMachine::Fault(Reason reason, std::int64_t tick, std::int64_t now_us,
+                               FaultDetail detail) noexcept {
   switch (mode_) {
     case Mode::kActive:
+      detail_ = detail;
       StartDamping(reason, reason, tick, now_us);
       return true;
     case Mode::kDamping:
       // Already damping (commanded or shutdown): the phase now ends in FAULT. The first fault
       // is the one reported.
-      if (fault_cause_ == Reason::kNone) fault_cause_ = reason;
+      if (fault_cause_ == Reason::kNone) {
+        fault_cause_ = reason;
+        fault_detail_ = detail;
+      }
       return false;
     case Mode::kInit:
     case Mode::kStandby:
       // No torque on: nothing to damp.
+      detail_ = detail;
       Enter(Mode::kFault, reason, reason, tick, now_us);
       return true;
     case Mode::kFault:
@@ -187,6 +195,7 @@ void SafetyStateMachine::Shutdown(std::int64_t tick, std::int64_t now_us) noexce
 void SafetyStateMachine::Advance(std::int64_t tick, std::int64_t now_us) noexcept {
   if (mode_ == Mode::kDamping && now_us >= damping_end_us_) {
     if (fault_cause_ != Reason::kNone) {
+      detail_ = fault_detail_;
       Enter(Mode::kFault, Reason::kDampingDone, fault_cause_, tick, now_us);
     } else {
       const Reason reason = shutdown_ ? Reason::kShutdown : Reason::kDampingDone;

@@ -58,6 +58,14 @@ enum class Request : std::int8_t { kNone = 0, kEnable, kDamp, kEstop, kClearFaul
 const char* ToString(Mode mode) noexcept;
 const char* ToString(Reason reason) noexcept;
 
+/// Which device or bus a fault is about (the backend's device_names() / bus_names() indices),
+/// and its error code: carried with the fault's transitions so that the report names the node.
+struct FaultDetail {
+  std::int16_t device = -1;
+  std::int16_t bus = -1;
+  std::uint32_t code = 0;
+};
+
 /// One transition (or, for a stale reference, a report in ACTIVE without a mode change).
 struct Transition {
   Mode from = Mode::kInit;
@@ -68,6 +76,7 @@ struct Transition {
   Reason cause = Reason::kNone;
   std::int64_t tick = 0;     ///< control tick of the transition [-]
   std::int64_t time_us = 0;  ///< CLOCK_MONOTONIC [us]
+  FaultDetail detail{};      ///< of `cause`, when it is a device or bus fault
 };
 
 class SafetyStateMachine {
@@ -81,7 +90,8 @@ class SafetyStateMachine {
   /// Returns true if it caused a transition; a refused request is counted in refused().
   bool Apply(Request request, bool healthy, std::int64_t tick, std::int64_t now_us) noexcept;
   /// A fault (one of the fault reasons). Returns true if it caused a transition.
-  bool Fault(Reason reason, std::int64_t tick, std::int64_t now_us) noexcept;
+  bool Fault(Reason reason, std::int64_t tick, std::int64_t now_us,
+             FaultDetail detail = {}) noexcept;
   /// Records a report that changes no mode (the stale reference while ACTIVE): it is published
   /// like a transition, from and to the current mode.
   void Report(Reason reason, std::int64_t tick, std::int64_t now_us) noexcept;
@@ -132,6 +142,8 @@ class SafetyStateMachine {
   std::int64_t damping_end_us_ = 0;
   bool estop_damping_ = false;          // ESTOP still in its damping phase
   Reason fault_cause_ = Reason::kNone;  // the fault of the current damping phase, if any
+  FaultDetail fault_detail_{};          // and its device or bus
+  FaultDetail detail_{};                // detail of the transition being entered
   bool shutdown_ = false;
 };
 

@@ -18,6 +18,7 @@
 #include "daemon/rt/latest_mailbox.h"
 #include "daemon/rt/spsc_ring.h"
 #include "daemon/safety_state_machine.h"
+#include "hal/health.h"
 #include "wbc/controller/controller_io.h"
 
 namespace wbcd {
@@ -75,6 +76,8 @@ struct TickSnapshot {
   std::int64_t reference_age_us = -1;  ///< since its acceptance, -1 for none
   std::int64_t read_failures = 0;
   std::int64_t write_failures = 0;
+  hal::FaultReport hal_fault{};  ///< the backend's fault of this tick
+  hal::HealthReport health{};    ///< the backend's devices and buses (hal_status_t)
 };
 
 /// Snapshot ring capacity: 512 ticks (0.5 s at 1 kHz) of slack for the LCM thread.

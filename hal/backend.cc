@@ -79,6 +79,11 @@ IoStatus Backend::Write(TimeUs time_us, const Command& command) noexcept {
   return OnWrite(time_us, command);
 }
 
+IoStatus Backend::Idle(TimeUs time_us) noexcept {
+  if (state_ == LifecycleState::kUnconfigured) return IoStatus::kNotAllowed;
+  return OnIdle(time_us);
+}
+
 State Backend::MakeState() const {
   State s;
   s.joint_position = Eigen::VectorXd::Zero(num_joints());

@@ -34,6 +34,10 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/health.h"
 
 namespace hal {
 
@@ -98,6 +102,19 @@ class Backend {
   IoStatus Read(TimeUs time_us, State* state) noexcept;
   /// Sends `command` (made by MakeCommand). Allowed ACTIVE only.
   IoStatus Write(TimeUs time_us, const Command& command) noexcept;
+  /// A tick without torque (the daemon's STANDBY, FAULT, ESTOP): the actuators get no torque,
+  /// and a bus backend keeps its cycle alive (SYNC, heartbeat, drives held torque-free).
+  /// Allowed INACTIVE and ACTIVE; the simulator does nothing (it advances only on Write).
+  IoStatus Idle(TimeUs time_us) noexcept;
+
+  /// The first device or bus fault seen by the last Read (kNone when all is well). Read's status
+  /// says whether the measurements are usable; this says whether the actuators are.
+  virtual FaultReport fault() const noexcept { return {}; }
+  /// Fills `report` with the devices and buses (as device_names() and bus_names() order them).
+  virtual void ReadHealth(HealthReport* report) const noexcept { report->num_devices = 0; }
+  /// The devices and buses of ReadHealth, for hal_status_t and fault messages.
+  virtual std::vector<std::string> device_names() const { return {}; }
+  virtual std::vector<std::string> bus_names() const { return {}; }
 
   LifecycleState lifecycle_state() const { return state_; }
   /// Number of actuated joints (na), valid after construction.
@@ -116,6 +133,7 @@ class Backend {
   /// Called only when allowed and with correctly sized arguments.
   virtual IoStatus OnRead(TimeUs time_us, State* state) noexcept = 0;
   virtual IoStatus OnWrite(TimeUs time_us, const Command& command) noexcept = 0;
+  virtual IoStatus OnIdle(TimeUs /*time_us*/) noexcept { return IoStatus::kOk; }
 
  private:
   LifecycleState state_ = LifecycleState::kUnconfigured;

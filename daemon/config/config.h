@@ -62,6 +62,9 @@ struct Config {
   int version = 1;
   double control_period_s = 0.001;
   BackendType backend = BackendType::kSim;
+  /// The CAN map (config/can/*.yaml, docs/can.md), absolute or relative to the cwd; empty when
+  /// the file names none. Required with backend: can.
+  std::string can_map_path;
   RobotConfig robot;
   ControllerConfig controller;
   SafetyConfig safety;

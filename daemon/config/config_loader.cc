@@ -207,6 +207,14 @@ Config LoadConfig(const std::string& path, std::vector<std::string>* defaults,
   config.control_period_s = root.RequiredDouble("control_period_s", 1e-4, 0.1);
   const std::string backend = root.RequiredChoice("backend", {"sim", "can"});
   config.backend = backend == "sim" ? BackendType::kSim : BackendType::kCan;
+  const std::string can_map = root.OptionalString("can_map", "");
+  if (!can_map.empty()) {
+    const std::filesystem::path base = std::filesystem::path(path).parent_path();
+    config.can_map_path =
+        std::filesystem::path(can_map).is_absolute() ? can_map : (base / can_map).string();
+  } else if (config.backend == BackendType::kCan) {
+    root.Fail("backend", "backend: can needs can_map: (the CAN map file, docs/can.md)");
+  }
   config.robot = ReadRobot(root.RequiredMap("robot"));
   config.controller =
       ReadController(root.RequiredMap("controller"), static_cast<int>(config.robot.joints.size()));

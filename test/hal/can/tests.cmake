@@ -7,3 +7,6 @@ wbcd_add_gtest(hal_can_transport_test
 wbcd_add_gtest(hal_socketcan_test
   SOURCES hal/can/socketcan_test.cc
   LIBS wbcd::hal_can)
+wbcd_add_gtest(hal_can_map_test
+  SOURCES hal/can/can_map_test.cc
+  LIBS wbcd::config)

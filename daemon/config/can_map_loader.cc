@@ -1,0 +1,259 @@
+// Loader of the CAN map. Each section has its own function; each value its range.
+
+#include "daemon/config/can_map_loader.h"
+
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "daemon/config/yaml_overrides.h"
+#include "daemon/config/yaml_reader.h"
+#include "hal/can/bus_load.h"
+#include "wbc/errors.h"
+
+namespace wbcd {
+namespace {
+
+using wbc::ConfigError;
+
+const std::map<std::string, hal::CanProfile> kProfiles = {
+    {"cia402_drive", hal::CanProfile::kCia402Drive},
+    {"hydraulic_joint", hal::CanProfile::kHydraulicJoint},
+    {"imu", hal::CanProfile::kImu},
+    {"base_position", hal::CanProfile::kBasePosition},
+};
+
+// "0x6041:0 u16": index, sub-index and type of one mapped object.
+hal::PdoEntryConfig ParseEntry(const std::string& text, const std::string& where) {
+  unsigned index = 0;
+  unsigned sub = 0;
+  char type[8] = {};
+  int consumed = 0;
+  if (std::sscanf(text.c_str(), "%x:%u %7s%n", &index, &sub, type, &consumed) != 3 ||
+      consumed != static_cast<int>(text.size()) || index > 0xFFFF || sub > 0xFF) {
+    throw ConfigError(where + ": '" + text +
+                      "' is not an object entry of the form \"0x6041:0 u16\"");
+  }
+  const std::string t = type;
+  static const std::map<std::string, std::pair<int, bool>> kTypes = {
+      {"u8", {8, false}},  {"i8", {8, true}},    {"u16", {16, false}},
+      {"i16", {16, true}}, {"u32", {32, false}}, {"i32", {32, true}}};
+  const auto it = kTypes.find(t);
+  if (it == kTypes.end()) {
+    throw ConfigError(where + ": '" + text + "': type '" + t +
+                      "' is not one of u8, i8, u16, i16, u32, i32");
+  }
+  return {static_cast<std::uint16_t>(index), static_cast<std::uint8_t>(sub),
+          static_cast<std::uint8_t>(it->second.first), it->second.second};
+}
+
+struct ProfileLayout {
+  std::vector<hal::PdoConfig> rpdos;
+  std::vector<hal::PdoConfig> tpdos;
+};
+
+ProfileLayout ReadLayout(YamlReader r, bool fd_allowed) {
+  ProfileLayout layout;
+  for (const char* dir : {"rpdo", "tpdo"}) {
+    for (int n = 1; n <= 4; ++n) {
+      const std::string key = std::string(dir) + std::to_string(n);
+      if (!r.Has(key)) continue;
+      std::vector<int> lines;
+      const std::vector<std::string> items = r.RequiredStringList(key, &lines);
+      hal::PdoConfig pdo;
+      pdo.number = n;
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        pdo.entries.push_back(ParseEntry(
+            items[i], r.file() + ":" + std::to_string(lines[i]) + ": " + r.path() + "." + key));
+      }
+      if (pdo.entries.empty()) r.Fail(key, "a PDO maps at least one object");
+      const int max_bytes = fd_allowed ? 64 : 8;
+      if (pdo.bytes() > max_bytes) {
+        r.Fail(key, "maps " + std::to_string(pdo.bytes()) + " bytes; a PDO holds at most " +
+                        std::to_string(max_bytes) + (fd_allowed ? "" : " (classical CAN)"));
+      }
+      (dir[0] == 'r' ? layout.rpdos : layout.tpdos).push_back(pdo);
+    }
+  }
+  r.Finish();
+  return layout;
+}
+
+hal::CanBusConfig ReadBus(YamlReader r) {
+  hal::CanBusConfig bus;
+  bus.name = r.RequiredString("name");
+  bus.interface = r.RequiredString("interface");
+  if (bus.interface.empty() || bus.interface.size() > 15) {
+    r.Fail("interface", "'" + bus.interface + "' is not an interface name (1..15 characters)");
+  }
+  bus.bitrate_bps = r.RequiredDouble("bitrate", 1e4, 1e6);
+  bus.fd = r.OptionalBool("fd", false);
+  bus.data_bitrate_bps = r.OptionalDouble("data_bitrate", 0.0, 0.0, 8e6);
+  if (!bus.fd && bus.data_bitrate_bps > 0.0) {
+    r.Fail("data_bitrate", "needs fd: true (a data bit rate is a CAN FD setting)");
+  }
+  r.Finish();
+  return bus;
+}
+
+}  // namespace
+
+hal::CanMap LoadCanMap(const std::string& path, const std::vector<std::string>& joints,
+                       const std::vector<std::string>& overrides) {
+  YamlReader root = overrides.empty()
+                        ? YamlReader::FromFile(path, nullptr)
+                        : YamlReader(LoadWithOverrides(path, overrides), path, "", nullptr);
+  hal::CanMap map;
+  map.source = path;
+  const int version = root.RequiredInt("version", 1, 1000);
+  if (version != 1) root.Fail("version", "version " + std::to_string(version) + " is not 1");
+  map.bus_load_ceiling = root.OptionalDouble("bus_load_ceiling", 0.7, 0.05, 1.0);
+  {
+    YamlReader hb = root.RequiredMap("heartbeat");
+    map.master_heartbeat_ms = hb.RequiredInt("master_ms", 1, 1000);
+    map.node_heartbeat_ms = hb.RequiredInt("node_ms", 1, 1000);
+    map.heartbeat_timeout_ms = hb.RequiredInt("timeout_ms", 2, 10000);
+    if (map.heartbeat_timeout_ms <= map.master_heartbeat_ms ||
+        map.heartbeat_timeout_ms <= map.node_heartbeat_ms) {
+      hb.Fail("timeout_ms", "must exceed the heartbeat periods (a single late frame is no fault)");
+    }
+    hb.Finish();
+  }
+  map.pdo_timeout_periods = root.OptionalInt("pdo_timeout_periods", 3, 1, 1000);
+  map.sdo_timeout_ms = root.OptionalInt("sdo_timeout_ms", 200, 1, 10000);
+  map.enable_timeout_ms = root.OptionalInt("enable_timeout_ms", 500, 1, 10000);
+
+  std::map<std::string, int> bus_index;
+  for (YamlReader b : root.RequiredMapList("buses")) {
+    const int line = b.LineOf("");
+    hal::CanBusConfig bus = ReadBus(b);
+    if (!bus_index.emplace(bus.name, static_cast<int>(map.buses.size())).second) {
+      throw ConfigError(root.file() + ":" + std::to_string(line) + ": buses: bus '" + bus.name +
+                        "' is defined twice");
+    }
+    map.buses.push_back(bus);
+  }
+  if (map.buses.empty()) root.Fail("buses", "the map has no bus");
+
+  std::map<std::string, ProfileLayout> layouts;
+  YamlReader profiles = root.RequiredMap("profiles");
+  for (const auto& [name, profile] : kProfiles) {
+    (void)profile;
+    if (profiles.Has(name)) layouts[name] = ReadLayout(profiles.RequiredMap(name), true);
+  }
+  profiles.Finish();
+
+  std::map<std::string, int> joint_index;
+  for (std::size_t i = 0; i < joints.size(); ++i) joint_index[joints[i]] = static_cast<int>(i);
+  std::set<std::string> names;
+  std::set<std::pair<int, int>> bus_nodes;
+  for (YamlReader d : root.RequiredMapList("devices")) {
+    hal::CanDeviceConfig dev;
+    dev.name = d.RequiredString("name");
+    const std::string profile =
+        d.RequiredChoice("profile", {"cia402_drive", "hydraulic_joint", "imu", "base_position"});
+    dev.profile = kProfiles.at(profile);
+    const std::string bus = d.RequiredString("bus");
+    const auto b = bus_index.find(bus);
+    if (b == bus_index.end()) d.Fail("bus", "no bus named '" + bus + "' in buses");
+    dev.bus = b->second;
+    dev.node_id = static_cast<std::uint8_t>(d.RequiredInt("node", 1, 127));
+    if (!names.insert(dev.name).second) d.Fail("name", "device '" + dev.name + "' is listed twice");
+    if (!bus_nodes.insert({dev.bus, dev.node_id}).second) {
+      d.Fail("node",
+             "node id " + std::to_string(dev.node_id) + " is used twice on bus '" + bus + "'");
+    }
+    const auto layout = layouts.find(profile);
+    if (layout == layouts.end()) d.Fail("profile", "profiles has no PDO layout for " + profile);
+    dev.rpdos = layout->second.rpdos;
+    dev.tpdos = layout->second.tpdos;
+    for (const auto* list : {&dev.rpdos, &dev.tpdos}) {
+      for (const hal::PdoConfig& p : *list) {
+        if (p.bytes() > 8 && !map.buses[dev.bus].fd) {
+          d.Fail("bus", "profile " + profile + " has a " + std::to_string(p.bytes()) +
+                            "-byte PDO, but bus '" + bus + "' is not CAN FD");
+        }
+      }
+    }
+    const bool is_joint = dev.profile == hal::CanProfile::kCia402Drive ||
+                          dev.profile == hal::CanProfile::kHydraulicJoint;
+    if (is_joint) {
+      const auto j = joint_index.find(dev.name);
+      if (j == joint_index.end()) {
+        d.Fail("name", "'" + dev.name + "' is not a joint of robot.joints");
+      }
+      dev.joint = j->second;
+      hal::JointScalingConfig& s = dev.scaling;
+      s.counts_per_rad = d.RequiredDouble("counts_per_rad", 1.0, 1e9);
+      s.direction = d.RequiredInt("direction", -1, 1);
+      if (s.direction == 0) d.Fail("direction", "must be 1 or -1");
+      s.offset_rad = d.OptionalDouble("offset_rad", 0.0, -2.0 * M_PI, 2.0 * M_PI);
+      if (dev.profile == hal::CanProfile::kCia402Drive) {
+        s.rated_torque_nm = d.RequiredDouble("rated_torque_nm", 1e-3, 1e4);
+      } else {
+        s.torque_lsb_nm = d.RequiredDouble("torque_lsb_nm", 1e-5, 10.0);
+      }
+    } else if (dev.name != profile) {
+      d.Fail("name", "the " + profile + " node must be named '" + profile + "'");
+    }
+    d.Finish();
+    map.devices.push_back(dev);
+  }
+  root.Finish();
+
+  std::vector<int> nodes_of_joint(joints.size(), 0);
+  for (const hal::CanDeviceConfig& dev : map.devices) {
+    if (dev.joint >= 0) ++nodes_of_joint[static_cast<std::size_t>(dev.joint)];
+  }
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    if (nodes_of_joint[j] == 0) {
+      throw ConfigError(path + ": devices: joint '" + joints[j] + "' has no node");
+    }
+  }
+  for (const char* needed : {"imu", "base_position"}) {
+    if (names.count(needed) == 0) {
+      throw ConfigError(path + ": devices: no '" + std::string(needed) +
+                        "' node (the state must come over the bus)");
+    }
+  }
+  return map;
+}
+
+std::vector<double> BusLoads(const hal::CanMap& map, double period_s) {
+  std::vector<double> loads;
+  for (int b = 0; b < static_cast<int>(map.buses.size()); ++b) {
+    const hal::CanBusConfig& bus = map.buses[static_cast<std::size_t>(b)];
+    const hal::can::BitTiming timing{bus.bitrate_bps, bus.data_bitrate_bps};
+    std::vector<hal::can::FrameShape> frames;
+    for (const hal::CycleFrame& f : hal::CycleFrames(map, b)) {
+      frames.push_back({f.len, f.fd, false});
+    }
+    double load = hal::can::BusLoad(frames, period_s, timing);
+    // Heartbeats (1 byte, classical) of the master and of every node, per period on average.
+    int producers = 1;
+    for (const hal::CanDeviceConfig& d : map.devices) producers += d.bus == b ? 1 : 0;
+    const double hb_time = hal::can::FrameTimeS({1, false, false}, timing);
+    load += hb_time / (map.master_heartbeat_ms * 1e-3) +
+            (producers - 1) * hb_time / (map.node_heartbeat_ms * 1e-3);
+    loads.push_back(load);
+  }
+  return loads;
+}
+
+void CheckBusLoad(const hal::CanMap& map, double period_s) {
+  const std::vector<double> loads = BusLoads(map, period_s);
+  for (std::size_t b = 0; b < loads.size(); ++b) {
+    if (loads[b] > map.bus_load_ceiling) {
+      std::ostringstream msg;
+      msg.precision(3);
+      msg << map.source << ": bus '" << map.buses[b].name << "' ("
+          << map.buses[b].interface << ") would be loaded " << 100.0 * loads[b] << " % at "
+          << 1.0 / period_s << " Hz, above the ceiling of " << 100.0 * map.bus_load_ceiling
+          << " % (bus_load_ceiling): move nodes to another bus, use CAN FD, or lower the rate";
+      throw ConfigError(msg.str());
+    }
+  }
+}
+
+}  // namespace wbcd

@@ -1,0 +1,7 @@
+# The CAN map (plain data shared by the daemon's loader and wbcd-rig) and the CAN backend:
+# hal::Backend over SocketCAN, CANopen and the device profiles (docs/can.md).
+add_library(hal_can_map can_map.cc)
+add_library(wbcd::hal_can_map ALIAS hal_can_map)
+wbcd_target_settings(hal_can_map)
+target_include_directories(hal_can_map PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(hal_can_map PUBLIC wbcd::hal_can)

@@ -1,0 +1,37 @@
+#include "hal/can_backend/can_map.h"
+
+#include "hal/can/frame.h"
+
+namespace hal {
+
+const char* ToString(CanProfile profile) noexcept {
+  switch (profile) {
+    case CanProfile::kCia402Drive:
+      return "cia402_drive";
+    case CanProfile::kHydraulicJoint:
+      return "hydraulic_joint";
+    case CanProfile::kImu:
+      return "imu";
+    case CanProfile::kBasePosition:
+      return "base_position";
+  }
+  return "?";
+}
+
+std::vector<CycleFrame> CycleFrames(const CanMap& map, int bus) {
+  const bool fd = map.buses[static_cast<std::size_t>(bus)].fd;
+  std::vector<CycleFrame> frames = {{0, false}};  // SYNC (no counter), classical
+  for (const CanDeviceConfig& d : map.devices) {
+    if (d.bus != bus) continue;
+    for (const auto* list : {&d.rpdos, &d.tpdos}) {
+      for (const PdoConfig& p : *list) {
+        // On an FD bus the PDOs travel as FD frames (with BRS when a data rate is set).
+        const auto bytes = static_cast<std::uint8_t>(p.bytes());
+        frames.push_back({fd ? can::FdLengthFor(bytes) : bytes, fd});
+      }
+    }
+  }
+  return frames;
+}
+
+}  // namespace hal

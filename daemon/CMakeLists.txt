@@ -60,3 +60,10 @@ wbcd_target_settings(wbcd-planner)
 target_include_directories(wbcd-planner PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::sim_backend)
 install(TARGETS wbcd-planner RUNTIME DESTINATION lib/wbcd)
+
+# wbcd-cmd: operator requests (enable, damp, estop, clear-fault) over LCM.
+add_executable(wbcd-cmd ${PROJECT_SOURCE_DIR}/tools/cmd/wbcd_cmd_main.cc)
+wbcd_target_settings(wbcd-cmd)
+target_include_directories(wbcd-cmd PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(wbcd-cmd PRIVATE wbcd::config wbcd::lcmtypes)
+install(TARGETS wbcd-cmd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

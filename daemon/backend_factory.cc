@@ -1,30 +1,34 @@
 #include "daemon/backend_factory.h"
 
-#include "sim_backend/scenario.h"
+#include "daemon/config/can_map_loader.h"
+#include "hal/can_backend/can_backend.h"
 #include "sim_backend/sim_backend.h"
 #include "wbc/errors.h"
 
 namespace wbcd {
 
 std::unique_ptr<hal::Backend> MakeBackend(const Config& config, const wbc::Model& model,
-                                          const std::string& sim_world) {
+                                          const std::string& sim_world,
+                                          const std::vector<std::string>& can_map_overrides) {
   if (config.backend == BackendType::kCan) {
-    throw wbc::ConfigError(config.source + ": backend: can is not built yet (issue 8); use sim");
+    if (!sim_world.empty()) {
+      throw wbc::ConfigError("--sim-world is for backend: sim; with backend: can the world is "
+                             "wbcd-rig's (docs/can.md)");
+    }
+    hal::CanBackendOptions o;
+    o.map = LoadCanMap(config.can_map_path, config.robot.joints, can_map_overrides);
+    CheckBusLoad(o.map, config.control_period_s);
+    o.bus_loads = BusLoads(o.map, config.control_period_s);
+    o.num_joints = model.num_joints();
+    o.period_s = config.control_period_s;
+    const Eigen::VectorXd effort = model.JointEffortLimits();
+    o.max_torque_nm.assign(effort.data(), effort.data() + effort.size());
+    return std::make_unique<hal::CanBackend>(std::move(o));
   }
-  sim::SimBackendParams p;
-  p.initial_q = model.NeutralConfiguration();
-  p.initial_q(2) = kStandingBaseHeightM;
-  p.initial_q.tail(model.num_joints()) = config.robot.nominal_posture;
-  p.world.time_step_s = config.control_period_s;
-  p.world.wheel_radius_m = config.robot.wheel_radius_m;
-  if (!sim_world.empty()) {
-    const sim::Scenario scenario = sim::LoadScenario(sim_world, {});
-    sim::ApplyWorld(scenario, &p.world);
-    p.sensors = scenario.sensors;
-    p.actuator_bandwidth_per_joint_hz =
-        sim::ActuatorBandwidths(scenario, model, p.world.wheel_joints);
-  }
-  return std::make_unique<sim::SimBackend>(model, p);
+  return std::make_unique<sim::SimBackend>(
+      model, sim::StandingRobotParams(model, config.robot.nominal_posture,
+                                      config.control_period_s, config.robot.wheel_radius_m,
+                                      sim_world));
 }
 
 }  // namespace wbcd

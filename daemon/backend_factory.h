@@ -6,19 +6,21 @@
 
 #include "daemon/config/config.h"
 #include "hal/backend.h"
+#include "sim_backend/standing_robot.h"
 #include "wbc/model.h"
 
 namespace wbcd {
 
-/// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
-inline constexpr double kStandingBaseHeightM = 0.5785;
+using sim::kStandingBaseHeightM;
 
-/// `sim`: SimBackend with the robot standing in the nominal posture at the origin, one physics
-/// step per control period, on flat ground with ideal sensors and actuators, or in the world
-/// (bumps, door, wall, friction), sensors and actuators of the wbcd-sim scenario file
-/// `sim_world` (config/scenarios/*.yaml; its mission part is the planner's). `can`: a
-/// wbc::ConfigError (issue 8). Keeps `model`.
+/// `sim`: SimBackend with the robot standing in the nominal posture at the origin
+/// (sim::StandingRobotParams), on flat ground or in the world of the wbcd-sim scenario file
+/// `sim_world` (config/scenarios/*.yaml; its mission part is the planner's).
+/// `can`: hal::CanBackend on the buses of the CAN map (config can_map, docs/can.md), after the
+/// bus-load check at the control rate (a wbc::ConfigError names the bus and its load).
+/// `can_map_overrides` ("key=value") apply to the CAN map file. Keeps `model`.
 std::unique_ptr<hal::Backend> MakeBackend(const Config& config, const wbc::Model& model,
-                                          const std::string& sim_world = "");
+                                          const std::string& sim_world = "",
+                                          const std::vector<std::string>& can_map_overrides = {});
 
 }  // namespace wbcd

@@ -157,8 +157,10 @@ std::string LcmBridge::TransitionText(const Transition& t) const {
 }
 
 void LcmBridge::LogTransition(const Transition& t) {
-  std::fprintf(stderr, "wbcd: tick %lld: %s\n", static_cast<long long>(t.tick),
-               TransitionText(t).c_str());
+  // The CLOCK_MONOTONIC time lets a test on the same machine (the vcan rig) measure reaction
+  // times against its own clock.
+  std::fprintf(stderr, "wbcd: tick %lld (t %lld us): %s\n", static_cast<long long>(t.tick),
+               static_cast<long long>(t.time_us), TransitionText(t).c_str());
 }
 
 void LcmBridge::PublishStatus(const TickSnapshot& s) {

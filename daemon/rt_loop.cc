@@ -121,6 +121,16 @@ void RtLoop::ApplyCommands(bool healthy, std::int64_t now_us) noexcept {
     const std::size_t k = static_cast<std::size_t>(r);
     if (commands_now_.count[k] != commands_seen_.count[k]) {
       commands_seen_.count[k] = commands_now_.count[k];
+      if (r == Request::kClearFault &&
+          (safety_.mode() == Mode::kFault || safety_.mode() == Mode::kEstop)) {
+        // The drives' own faults first (a CiA 402 fault reset): they clear over the next cycles,
+        // so an unhealthy clear is retried until they are back or the window closes.
+        backend_->RequestFaultReset();
+        if (!healthy) {
+          clear_fault_until_us_ = now_us + kClearFaultWindowUs;
+          continue;
+        }
+      }
       safety_.Apply(r, healthy, tick_, now_us);
     }
   }
@@ -194,9 +204,12 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
   // Read and estimate.
   const hal::IoStatus read = backend_->Read(now, &sensors_);
   Reason state_fault = Reason::kNone;
+  hal_fault_ = backend_->fault();
   if (read != hal::IoStatus::kOk) {
     ++read_failures_;
-    state_fault = Reason::kBackendReadFailed;
+    // A bus backend says why (a silent node, bus-off); otherwise the read itself failed.
+    state_fault = hal_fault_.kind != hal::FaultKind::kNone ? ToReason(hal_fault_.kind)
+                                                            : Reason::kBackendReadFailed;
   } else {
     state_fault = estimator_.Update(sensors_, &state_);
     // A joint beyond its limit is a fault of the control (ACTIVE) only. While damping the robot
@@ -209,7 +222,6 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
   state_ok_ = state_fault == Reason::kNone;
   // The devices and buses: a fault there leaves the state usable (damping works) but not the
   // actuators; the backend names the node or bus.
-  hal_fault_ = backend_->fault();
   if (state_fault == Reason::kNone && hal_fault_.kind != hal::FaultKind::kNone) {
     state_fault = ToReason(hal_fault_.kind);
   }
@@ -225,6 +237,15 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
 
   // Commands, shutdown, timing faults.
   ApplyCommands(healthy_, now);
+  if (clear_fault_until_us_ != 0) {
+    if (healthy_ && now <= clear_fault_until_us_) {
+      safety_.Apply(Request::kClearFault, true, tick_, now);
+      clear_fault_until_us_ = 0;
+    } else if (now > clear_fault_until_us_) {
+      safety_.Apply(Request::kClearFault, false, tick_, now);  // refused and counted
+      clear_fault_until_us_ = 0;
+    }
+  }
   if (ch_->shutdown.load(std::memory_order_relaxed)) safety_.Shutdown(tick_, now);
   if (timing.overrun_streak >= safety_config_.overrun_streak) {
     safety_.Fault(Reason::kOverrunStreak, tick_, now);

@@ -112,6 +112,9 @@ class Backend {
   virtual FaultReport fault() const noexcept { return {}; }
   /// Fills `report` with the devices and buses (as device_names() and bus_names() order them).
   virtual void ReadHealth(HealthReport* report) const noexcept { report->num_devices = 0; }
+  /// The daemon's CLEAR_FAULT: ask the devices in FAULT for a fault reset (a bus backend sends
+  /// the reset on its next cycles; the simulator has nothing to reset). Tick-side, noexcept.
+  virtual void RequestFaultReset() noexcept {}
   /// The devices and buses of ReadHealth, for hal_status_t and fault messages.
   virtual std::vector<std::string> device_names() const { return {}; }
   virtual std::vector<std::string> bus_names() const { return {}; }

@@ -10,4 +10,5 @@ list(APPEND SIM_BACKEND_SOURCES
   sim_backend.cc
   closed_loop.cc
   scenario.cc
+  standing_robot.cc
 )

@@ -21,13 +21,13 @@
 #include "planner/wall_plan.h"
 #include "sim_backend/closed_loop.h"
 #include "sim_backend/scenario.h"
+#include "sim_backend/standing_robot.h"
 #include "tools/sim/sim_report.h"
 #include "wbc/errors.h"
 
 namespace {
 
 /// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
-constexpr double kStandingBaseHeightM = 0.5785;
 
 constexpr const char* kUsage = "usage: wbcd-sim run SCENARIO.yaml --out DIR [--set key=value ...]";
 
@@ -76,7 +76,7 @@ int Run(int argc, char** argv) {
   setup.controller.control_period_s = robot.config.control_period_s;
   setup.nominal_posture = robot.config.robot.nominal_posture;
   setup.backend.initial_q = model.NeutralConfiguration();
-  setup.backend.initial_q(2) = kStandingBaseHeightM;
+  setup.backend.initial_q(2) = sim::kStandingBaseHeightM;
   setup.backend.initial_q.tail(model.num_joints()) = robot.config.robot.nominal_posture;
   wbcd::sim::SimWorldParams& world = setup.backend.world;
   world.time_step_s = robot.config.control_period_s;

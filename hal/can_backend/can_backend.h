@@ -1,0 +1,138 @@
+#pragma once
+// CanBackend: hal::Backend over SocketCAN and CANopen (docs/can.md). It owns one Bus per map bus,
+// a CANopen master per bus (SYNC producer, heartbeat producer and consumer) and, per node, the
+// PDO bindings and the device driver (CiA 402 drive, hydraulic joint, IMU, base position).
+//
+// Configure() is the start-up (blocking, may throw, names the node and object on error):
+//   1. open every bus (exact-id filters: the TPDO, EMCY, heartbeat and SDO-response ids);
+//   2. NMT reset communication, then wait for every node's boot-up;
+//   3. per node by SDO: heartbeat producer time (0x1017), consumer of the master's heartbeat
+//      (0x1016:1), the PDO layout of the map (CiA 301 remapping sequence), the drive's mode of
+//      operation CST (0x6060 = 10, read back from 0x6061) and the scaling objects it reports
+//      (0x6076 rated torque, hydraulic 0x2111 torque LSB), checked against the map;
+//   4. NMT start, one SYNC, and every node's TPDOs within enable_timeout_ms.
+// The tick (Read, Write, Idle) is noexcept and allocation-free:
+//   Read   drains every bus, decodes TPDOs, EMCYs, heartbeats and error frames, checks each
+//          node's PDO age (in SYNCs) and heartbeat, and assembles the State in model order;
+//   Write  runs the drives' state machines towards "enabled", scales the torques, sends the
+//          RPDOs, then the SYNC and (when due) the heartbeat on every bus;
+//   Idle   the same with the drives held (402 switch-on-disabled with the brake, hydraulic HOLD)
+//          and zero torque.
+// A SYNC after the RPDOs means the nodes apply this tick's command at once and answer with
+// their TPDOs, which the next Read takes: one period from measurement to actuation.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hal/backend.h"
+#include "hal/can/bus.h"
+#include "hal/can/error_frame.h"
+#include "hal/can_backend/can_map.h"
+#include "hal/canopen/heartbeat.h"
+#include "hal/canopen/pdo.h"
+#include "hal/devices/cia402.h"
+#include "hal/devices/hydraulic_joint.h"
+#include "hal/devices/joint_scaling.h"
+
+namespace hal {
+
+/// The master's node id on every bus (its heartbeat is 0x77F). The map may not use it.
+inline constexpr std::uint8_t kMasterNodeId = 127;
+
+/// Opens the bus of `config` receiving only `accept_ids` (standard ids). The default opens a
+/// SocketCanBus; tests give an in-memory bus.
+using BusOpener = std::function<std::unique_ptr<can::Bus>(const CanBusConfig& config,
+                                                          const std::vector<std::uint32_t>& ids)>;
+
+struct CanBackendOptions {
+  CanMap map;
+  int num_joints = 0;
+  double period_s = 1e-3;                ///< control period [s]
+  std::vector<double> max_torque_nm;     ///< per model joint: commands saturate here [N m]
+  std::vector<double> bus_loads;         ///< budgeted load of each bus (hal_status_t) [0..1]
+  BusOpener open_bus;                    ///< empty: SocketCAN
+  /// Called while Configure() waits (for the in-memory tests, which run the nodes in-process).
+  std::function<void()> startup_idle;
+};
+
+class CanBackend final : public Backend {
+ public:
+  explicit CanBackend(CanBackendOptions options);
+  ~CanBackend() override;
+
+  int num_joints() const override { return options_.num_joints; }
+  FaultReport fault() const noexcept override { return fault_; }
+  void ReadHealth(HealthReport* report) const noexcept override;
+  std::vector<std::string> device_names() const override;
+  std::vector<std::string> bus_names() const override;
+  /// Asks every drive and hydraulic node in FAULT for a fault reset (the daemon's CLEAR_FAULT).
+  void RequestFaultReset() noexcept override;
+
+ protected:
+  void OnConfigure() override;
+  void OnActivate() override {}
+  void OnDeactivate() override;
+  IoStatus OnRead(TimeUs time_us, State* state) noexcept override;
+  IoStatus OnWrite(TimeUs time_us, const Command& command) noexcept override;
+  IoStatus OnIdle(TimeUs time_us) noexcept override;
+
+ private:
+  struct Pdo {
+    canopen::PdoBinding binding;
+    int number = 1;
+  };
+  // One node at run time.
+  struct Node {
+    const CanDeviceConfig* config = nullptr;
+    int bus = 0;
+    canopen::ProcessImage image;
+    std::vector<Pdo> rpdos;
+    std::vector<Pdo> tpdos;
+    devices::JointScaling scaling;
+    devices::Cia402Master drive;
+    devices::HydraulicJointMaster hydraulic;
+    // Process image slots of the objects the driver reads and writes.
+    std::array<canopen::ProcessImage::Slot, 8> in{};   // TPDO objects, by profile order
+    std::array<canopen::ProcessImage::Slot, 2> out{};  // RPDO objects, by profile order
+    std::uint32_t tpdo_mask = 0;          // TPDOs received since the last SYNC
+    std::int64_t sync_of_last_rx = 0;     // bus SYNC count when the node's TPDOs last arrived
+    std::int64_t last_rx_us = 0;
+    bool pdo_timed_out = false;
+    std::uint16_t emcy_code = 0;          // last EMCY error code (0: none / reset)
+    DeviceReport report;
+  };
+  // One bus at run time.
+  struct BusRuntime {
+    std::unique_ptr<can::Bus> bus;
+    can::BusState state = can::BusState::kErrorActive;
+    canopen::HeartbeatConsumer heartbeats;
+    std::unique_ptr<canopen::HeartbeatProducer> heartbeat;
+    std::int64_t syncs = 0;      // SYNCs sent
+    double load = 0.0;           // budgeted load at the control rate [0..1]
+    // Standard id -> node index (into nodes_) and message kind; -1: not ours.
+    std::vector<std::int16_t> node_of_id;
+    std::vector<std::int8_t> kind_of_id;
+    std::int64_t unknown_frames = 0;
+  };
+
+  void OpenBuses();
+  void StartNodes();
+  void ConfigureNode(Node& node);
+  void FirstCycle();
+  void Drain(BusRuntime& bus, std::int64_t now_us) noexcept;
+  void OnFrame(BusRuntime& bus, const can::Frame& frame, std::int64_t now_us) noexcept;
+  IoStatus Cycle(TimeUs time_us, const Command* command) noexcept;
+  void SetFault(FaultKind kind, int device, int bus, std::uint32_t code) noexcept;
+
+  CanBackendOptions options_;
+  std::vector<BusRuntime> buses_;
+  std::vector<Node> nodes_;
+  FaultReport fault_{};
+  std::int64_t now_us_ = 0;
+};
+
+}  // namespace hal

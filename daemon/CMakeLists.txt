@@ -42,7 +42,7 @@ add_library(wbcd::daemon ALIAS wbcd_daemon)
 wbcd_target_settings(wbcd_daemon)
 target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
-  wbcd::sim_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads)
+  wbcd::hal_can_backend wbcd::sim_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads)
 
 add_executable(wbcd wbcd_main.cc)
 wbcd_target_settings(wbcd)

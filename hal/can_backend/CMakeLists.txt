@@ -5,3 +5,10 @@ add_library(wbcd::hal_can_map ALIAS hal_can_map)
 wbcd_target_settings(hal_can_map)
 target_include_directories(hal_can_map PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(hal_can_map PUBLIC wbcd::hal_can)
+
+add_library(hal_can_backend can_backend.cc)
+add_library(wbcd::hal_can_backend ALIAS hal_can_backend)
+wbcd_target_settings(hal_can_backend)
+target_include_directories(hal_can_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(hal_can_backend PUBLIC wbcd::hal wbcd::hal_can_map wbcd::hal_can
+  wbcd::hal_canopen wbcd::hal_devices)

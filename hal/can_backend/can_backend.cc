@@ -281,10 +281,10 @@ void CanBackend::ConfigureNode(Node& n) {
     }
     if (d.profile == CanProfile::kCia402Drive) {
       canopen::SdoWriteI8(bus, d.node_id, devices::cia402::kModesOfOperation, 0,
-                          devices::cia402::kModeCyclicSynchronousTorque, sdo);
+                          devices::cia402::kModeCst, sdo);
       const std::int8_t mode =
           canopen::SdoReadI8(bus, d.node_id, devices::cia402::kModesOfOperationDisplay, 0, sdo);
-      if (mode != devices::cia402::kModeCyclicSynchronousTorque) {
+      if (mode != devices::cia402::kModeCst) {
         throw std::runtime_error(who + "mode of operation display 0x6061 is " +
                                  std::to_string(mode) + " after writing 10 (CST) to 0x6060");
       }
@@ -455,10 +455,11 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
         const auto j = static_cast<Eigen::Index>(d.joint);
         state->joint_position(j) =
             devices::PositionFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[1])));
-        state->joint_torque(j) =
-            devices::TorqueFromPermille(n.scaling, static_cast<std::int16_t>(im.value(n.in[2])));
+        // n.in follows cia402::kTpdoObjects: statusword, position, velocity, torque.
         state->joint_velocity(j) =
-            devices::VelocityFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[3])));
+            devices::VelocityFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[2])));
+        state->joint_torque(j) =
+            devices::TorqueFromPermille(n.scaling, static_cast<std::int16_t>(im.value(n.in[3])));
         const devices::Cia402State s =
             devices::DecodeStatusword(static_cast<std::uint16_t>(im.value(n.in[0])));
         in_fault = s == devices::Cia402State::kFault ||
@@ -472,6 +473,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
         const auto j = static_cast<Eigen::Index>(d.joint);
         state->joint_position(j) =
             devices::PositionFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[1])));
+        // n.in follows hydraulic::kTpdoObjects: status, position, torque, velocity, pA, pB.
         state->joint_torque(j) =
             devices::TorqueFromInt16(n.scaling, static_cast<std::int16_t>(im.value(n.in[2])));
         state->joint_velocity(j) =

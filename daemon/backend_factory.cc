@@ -12,8 +12,9 @@ std::unique_ptr<hal::Backend> MakeBackend(const Config& config, const wbc::Model
                                           const std::vector<std::string>& can_map_overrides) {
   if (config.backend == BackendType::kCan) {
     if (!sim_world.empty()) {
-      throw wbc::ConfigError("--sim-world is for backend: sim; with backend: can the world is "
-                             "wbcd-rig's (docs/can.md)");
+      throw wbc::ConfigError(
+          "--sim-world is for backend: sim; with backend: can the world is "
+          "wbcd-rig's (docs/can.md)");
     }
     hal::CanBackendOptions o;
     o.map = LoadCanMap(config.can_map_path, config.robot.joints, can_map_overrides);
@@ -26,9 +27,8 @@ std::unique_ptr<hal::Backend> MakeBackend(const Config& config, const wbc::Model
     return std::make_unique<hal::CanBackend>(std::move(o));
   }
   return std::make_unique<sim::SimBackend>(
-      model, sim::StandingRobotParams(model, config.robot.nominal_posture,
-                                      config.control_period_s, config.robot.wheel_radius_m,
-                                      sim_world));
+      model, sim::StandingRobotParams(model, config.robot.nominal_posture, config.control_period_s,
+                                      config.robot.wheel_radius_m, sim_world));
 }
 
 }  // namespace wbcd

@@ -209,7 +209,7 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     ++read_failures_;
     // A bus backend says why (a silent node, bus-off); otherwise the read itself failed.
     state_fault = hal_fault_.kind != hal::FaultKind::kNone ? ToReason(hal_fault_.kind)
-                                                            : Reason::kBackendReadFailed;
+                                                           : Reason::kBackendReadFailed;
   } else {
     state_fault = estimator_.Update(sensors_, &state_);
     // A joint beyond its limit is a fault of the control (ACTIVE) only. While damping the robot

@@ -34,14 +34,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: wbcd --config FILE [--set key=value ...] [--duration S] [--autostart] "
-    "[--sim-world SCENARIO.yaml]";
+    "[--sim-world SCENARIO.yaml] [--set-can key=value ...]";
 // How often the main thread looks at signals, the heartbeat and the clock [ms].
 constexpr long kMainPollMs = 10;
 
 struct Args {
   std::string config;
   std::vector<std::string> overrides;
-  double duration_s = 0.0;  // 0: until a signal
+  std::vector<std::string> can_overrides;  // --set-can: keys of the CAN map file
+  double duration_s = 0.0;                 // 0: until a signal
   bool autostart = false;
   std::string sim_world;  // a scenario file whose world the sim backend builds ("" = flat)
 };
@@ -55,6 +56,8 @@ Args Parse(int argc, char** argv) {
       a.config = argv[++i];
     } else if (arg == "--set" && has_value) {
       a.overrides.emplace_back(argv[++i]);
+    } else if (arg == "--set-can" && has_value) {
+      a.can_overrides.emplace_back(argv[++i]);
     } else if (arg == "--duration" && has_value) {
       char* end = nullptr;
       a.duration_s = std::strtod(argv[++i], &end);
@@ -96,9 +99,8 @@ int Run(int argc, char** argv) {
     }
   }
 
-  std::unique_ptr<hal::Backend> backend = wbcd::MakeBackend(config, robot.model, args.sim_world);
-  backend->Configure();
-  backend->Activate();
+  std::unique_ptr<hal::Backend> backend =
+      wbcd::MakeBackend(config, robot.model, args.sim_world, args.can_overrides);
 
   wbcd::AcceptedReference prototype;
   prototype.ref.posture = config.robot.nominal_posture;
@@ -107,6 +109,11 @@ int Run(int argc, char** argv) {
   options.autostart = args.autostart;
   wbcd::RtLoop loop(robot.model, config, backend.get(), channels.get(), options);
   wbcd::LcmBridge bridge(config, channels.get());
+  // The backend comes up last, just before the RT thread: a CAN backend's start-up ends with the
+  // nodes watching the daemon's heartbeat, and the loop must take over within their timeout.
+  backend->Configure();
+  backend->Activate();
+  bridge.SetBackendNames(backend->device_names(), backend->bus_names());
 
   std::thread lcm_thread([&bridge] { bridge.Run(); });
   std::promise<std::string> rt_setup;

@@ -2,7 +2,7 @@
 
 #include "sim_backend/scenario.h"
 
-namespace sim {
+namespace wbcd::sim {
 
 SimBackendParams StandingRobotParams(const wbc::Model& model,
                                      const Eigen::VectorXd& nominal_posture, double period_s,
@@ -22,4 +22,4 @@ SimBackendParams StandingRobotParams(const wbc::Model& model,
   return p;
 }
 
-}  // namespace sim
+}  // namespace wbcd::sim

@@ -9,7 +9,7 @@
 #include "sim_backend/sim_backend.h"
 #include "wbc/model.h"
 
-namespace sim {
+namespace wbcd::sim {
 
 /// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
 inline constexpr double kStandingBaseHeightM = 0.5785;
@@ -21,4 +21,4 @@ SimBackendParams StandingRobotParams(const wbc::Model& model,
                                      const Eigen::VectorXd& nominal_posture, double period_s,
                                      double wheel_radius_m, const std::string& sim_world);
 
-}  // namespace sim
+}  // namespace wbcd::sim

@@ -45,20 +45,28 @@ std::string NodeName(const CanDeviceConfig& d, const CanMap& map) {
 // The objects a profile's driver reads (TPDO) and writes (RPDO), in the order of Node::in / out.
 std::span<const devices::ObjectRef> InObjects(CanProfile p) {
   switch (p) {
-    case CanProfile::kCia402Drive: return devices::cia402::kTpdoObjects;
-    case CanProfile::kHydraulicJoint: return devices::hydraulic::kTpdoObjects;
-    case CanProfile::kImu: return devices::imu::kTpdoObjects;
-    case CanProfile::kBasePosition: return devices::base_position::kTpdoObjects;
+    case CanProfile::kCia402Drive:
+      return devices::cia402::kTpdoObjects;
+    case CanProfile::kHydraulicJoint:
+      return devices::hydraulic::kTpdoObjects;
+    case CanProfile::kImu:
+      return devices::imu::kTpdoObjects;
+    case CanProfile::kBasePosition:
+      return devices::base_position::kTpdoObjects;
   }
   return {};
 }
 
 std::span<const devices::ObjectRef> OutObjects(CanProfile p) {
   switch (p) {
-    case CanProfile::kCia402Drive: return devices::cia402::kRpdoObjects;
-    case CanProfile::kHydraulicJoint: return devices::hydraulic::kRpdoObjects;
-    case CanProfile::kImu: return devices::imu::kRpdoObjects;
-    case CanProfile::kBasePosition: return devices::base_position::kRpdoObjects;
+    case CanProfile::kCia402Drive:
+      return devices::cia402::kRpdoObjects;
+    case CanProfile::kHydraulicJoint:
+      return devices::hydraulic::kRpdoObjects;
+    case CanProfile::kImu:
+      return devices::imu::kRpdoObjects;
+    case CanProfile::kBasePosition:
+      return devices::base_position::kRpdoObjects;
   }
   return {};
 }
@@ -142,8 +150,8 @@ void CanBackend::OnConfigure() {
           char obj[16];
           std::snprintf(obj, sizeof(obj), "0x%04X:%u", objects[k].index, objects[k].sub);
           throw std::runtime_error(map.source + ": " + NodeName(d, map) + ": profile " +
-                                   ToString(d.profile) + " needs object " + obj + " in a " +
-                                   dir + ", which the map's layout lacks");
+                                   ToString(d.profile) + " needs object " + obj + " in a " + dir +
+                                   ", which the map's layout lacks");
         }
         (*slots)[k] = *slot;
       }
@@ -157,8 +165,7 @@ void CanBackend::OnConfigure() {
       n.scaling.rated_torque_nm = d.scaling.rated_torque_nm;
       n.scaling.nm_per_lsb = d.scaling.torque_lsb_nm;
       const auto j = static_cast<std::size_t>(d.joint);
-      n.scaling.max_torque_nm =
-          j < options_.max_torque_nm.size() ? options_.max_torque_nm[j] : 1e9;
+      n.scaling.max_torque_nm = j < options_.max_torque_nm.size() ? options_.max_torque_nm[j] : 1e9;
       if (!devices::IsValid(n.scaling)) {
         throw std::runtime_error(map.source + ": " + NodeName(d, map) + ": invalid scaling");
       }
@@ -197,8 +204,8 @@ void CanBackend::OpenBuses() {
     }
     bus.bus = options_.open_bus(map.buses[b], ids);
     bus.load = b < options_.bus_loads.size() ? options_.bus_loads[b] : 0.0;
-    bus.heartbeat = std::make_unique<canopen::HeartbeatProducer>(
-        kMasterNodeId, map.master_heartbeat_ms * 1000LL);
+    bus.heartbeat = std::make_unique<canopen::HeartbeatProducer>(kMasterNodeId,
+                                                                 map.master_heartbeat_ms * 1000LL);
   }
 }
 
@@ -208,8 +215,7 @@ void CanBackend::StartNodes() {
   std::vector<bool> booted(nodes_.size(), false);
   for (BusRuntime& bus : buses_) {
     if (bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kResetCommunication,
-                                              canopen::kBroadcastNodeId)) !=
-        can::SendStatus::kOk) {
+                                              canopen::kBroadcastNodeId)) != can::SendStatus::kOk) {
       throw std::runtime_error(map.source + ": sending NMT reset communication failed");
     }
   }
@@ -220,7 +226,8 @@ void CanBackend::StartNodes() {
       can::Frame f;
       while (bus.bus->Receive(&f) == can::ReceiveStatus::kFrame) {
         canopen::HeartbeatMessage hb;
-        if (f.error || !canopen::DecodeHeartbeat(f, &hb) || hb.state != canopen::NmtState::kBootUp) {
+        if (f.error || !canopen::DecodeHeartbeat(f, &hb) ||
+            hb.state != canopen::NmtState::kBootUp) {
           continue;
         }
         const std::int16_t i = bus.node_of_id[f.id];
@@ -246,8 +253,7 @@ void CanBackend::StartNodes() {
   for (Node& n : nodes_) ConfigureNode(n);
   for (BusRuntime& bus : buses_) {
     if (bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart,
-                                              canopen::kBroadcastNodeId)) !=
-        can::SendStatus::kOk) {
+                                              canopen::kBroadcastNodeId)) != can::SendStatus::kOk) {
       throw std::runtime_error(map.source + ": sending NMT start failed");
     }
   }
@@ -265,10 +271,10 @@ void CanBackend::ConfigureNode(Node& n) {
     canopen::SdoWriteU16(bus, d.node_id, 0x1017, 0,
                          static_cast<std::uint16_t>(map.node_heartbeat_ms), sdo);
     // 0x1016:1 consumer heartbeat time: the master's node id in bits 16-23, the time in ms.
-    canopen::SdoWriteU32(bus, d.node_id, 0x1016, 1,
-                         (std::uint32_t{kMasterNodeId} << 16) |
-                             static_cast<std::uint32_t>(map.heartbeat_timeout_ms),
-                         sdo);
+    canopen::SdoWriteU32(
+        bus, d.node_id, 0x1016, 1,
+        (std::uint32_t{kMasterNodeId} << 16) | static_cast<std::uint32_t>(map.heartbeat_timeout_ms),
+        sdo);
     for (const Pdo& p : n.rpdos) {
       const auto writes = canopen::PdoConfigurationWrites(p.binding.mapping(), p.number,
                                                           canopen::PdoDirection::kRpdo);
@@ -299,9 +305,8 @@ void CanBackend::ConfigureNode(Node& n) {
       const double lsb_nm =
           canopen::SdoReadU16(bus, d.node_id, devices::hydraulic::kTorqueLsb, 0, sdo) * 1e-3;
       if (std::abs(lsb_nm - d.scaling.torque_lsb_nm) > 1e-6) {
-        throw std::runtime_error(who + "the node's torque LSB 0x2111 is " +
-                                 std::to_string(lsb_nm) + " N m, the map says " +
-                                 std::to_string(d.scaling.torque_lsb_nm));
+        throw std::runtime_error(who + "the node's torque LSB 0x2111 is " + std::to_string(lsb_nm) +
+                                 " N m, the map says " + std::to_string(d.scaling.torque_lsb_nm));
       }
     }
   } catch (const canopen::SdoError& e) {
@@ -343,8 +348,7 @@ void CanBackend::OnDeactivate() {
   // then stops, the drives fault by their heartbeat consumer: they are torque-free already.
   Cycle(MonotonicUs(), nullptr);
   for (BusRuntime& bus : buses_) {
-    bus.bus->Send(
-        canopen::MakeNmtCommand(canopen::NmtCommand::kStop, canopen::kBroadcastNodeId));
+    bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStop, canopen::kBroadcastNodeId));
   }
 }
 
@@ -404,11 +408,16 @@ void CanBackend::SetFault(FaultKind kind, int device, int bus, std::uint32_t cod
   // The first fault by precedence: bus-off, device fault, timeout, error-passive.
   const auto rank = [](FaultKind k) {
     switch (k) {
-      case FaultKind::kBusOff: return 4;
-      case FaultKind::kDeviceFault: return 3;
-      case FaultKind::kDeviceTimeout: return 2;
-      case FaultKind::kBusErrorPassive: return 1;
-      case FaultKind::kNone: return 0;
+      case FaultKind::kBusOff:
+        return 4;
+      case FaultKind::kDeviceFault:
+        return 3;
+      case FaultKind::kDeviceTimeout:
+        return 2;
+      case FaultKind::kBusErrorPassive:
+        return 1;
+      case FaultKind::kNone:
+        return 0;
     }
     return 0;
   };
@@ -462,9 +471,9 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
             devices::TorqueFromPermille(n.scaling, static_cast<std::int16_t>(im.value(n.in[3])));
         const devices::Cia402State s =
             devices::DecodeStatusword(static_cast<std::uint16_t>(im.value(n.in[0])));
-        in_fault = s == devices::Cia402State::kFault ||
-                   s == devices::Cia402State::kFaultReactionActive;
-        n.report.state = in_fault ? DeviceHealth::kFault
+        in_fault =
+            s == devices::Cia402State::kFault || s == devices::Cia402State::kFaultReactionActive;
+        n.report.state = in_fault                                       ? DeviceHealth::kFault
                          : s == devices::Cia402State::kOperationEnabled ? DeviceHealth::kEnabled
                                                                         : DeviceHealth::kDisabled;
         break;
@@ -481,7 +490,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
         const devices::HydraulicState s =
             devices::DecodeHydraulicStatus(static_cast<std::uint16_t>(im.value(n.in[0])));
         in_fault = s == devices::HydraulicState::kFault;
-        n.report.state = in_fault ? DeviceHealth::kFault
+        n.report.state = in_fault                                ? DeviceHealth::kFault
                          : s == devices::HydraulicState::kActive ? DeviceHealth::kEnabled
                                                                  : DeviceHealth::kDisabled;
         break;

@@ -51,10 +51,10 @@ using BusOpener = std::function<std::unique_ptr<can::Bus>(const CanBusConfig& co
 struct CanBackendOptions {
   CanMap map;
   int num_joints = 0;
-  double period_s = 1e-3;                ///< control period [s]
-  std::vector<double> max_torque_nm;     ///< per model joint: commands saturate here [N m]
-  std::vector<double> bus_loads;         ///< budgeted load of each bus (hal_status_t) [0..1]
-  BusOpener open_bus;                    ///< empty: SocketCAN
+  double period_s = 1e-3;             ///< control period [s]
+  std::vector<double> max_torque_nm;  ///< per model joint: commands saturate here [N m]
+  std::vector<double> bus_loads;      ///< budgeted load of each bus (hal_status_t) [0..1]
+  BusOpener open_bus;                 ///< empty: SocketCAN
   /// Called while Configure() waits (for the in-memory tests, which run the nodes in-process).
   std::function<void()> startup_idle;
 };
@@ -98,11 +98,11 @@ class CanBackend final : public Backend {
     // Process image slots of the objects the driver reads and writes.
     std::array<canopen::ProcessImage::Slot, 8> in{};   // TPDO objects, by profile order
     std::array<canopen::ProcessImage::Slot, 2> out{};  // RPDO objects, by profile order
-    std::uint32_t tpdo_mask = 0;          // TPDOs received since the last SYNC
-    std::int64_t sync_of_last_rx = 0;     // bus SYNC count when the node's TPDOs last arrived
+    std::uint32_t tpdo_mask = 0;                       // TPDOs received since the last SYNC
+    std::int64_t sync_of_last_rx = 0;  // bus SYNC count when the node's TPDOs last arrived
     std::int64_t last_rx_us = 0;
     bool pdo_timed_out = false;
-    std::uint16_t emcy_code = 0;          // last EMCY error code (0: none / reset)
+    std::uint16_t emcy_code = 0;  // last EMCY error code (0: none / reset)
     DeviceReport report;
   };
   // One bus at run time.
@@ -111,8 +111,8 @@ class CanBackend final : public Backend {
     can::BusState state = can::BusState::kErrorActive;
     canopen::HeartbeatConsumer heartbeats;
     std::unique_ptr<canopen::HeartbeatProducer> heartbeat;
-    std::int64_t syncs = 0;      // SYNCs sent
-    double load = 0.0;           // budgeted load at the control rate [0..1]
+    std::int64_t syncs = 0;  // SYNCs sent
+    double load = 0.0;       // budgeted load at the control rate [0..1]
     // Standard id -> node index (into nodes_) and message kind; -1: not ours.
     std::vector<std::int16_t> node_of_id;
     std::vector<std::int8_t> kind_of_id;

@@ -2,3 +2,4 @@
 include(${CMAKE_CURRENT_LIST_DIR}/can/tests.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/canopen/tests.cmake)
 include(${CMAKE_CURRENT_LIST_DIR}/devices/tests.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/can_backend/tests.cmake)

@@ -1,0 +1,167 @@
+// The CAN backend against the rig over in-memory buses: start-up (NMT, SDO configuration, PDO
+// mapping, CiA 402 enable), the state that comes back, and the faults of issue 8 as the backend
+// reports them (the daemon maps them onto its safety reasons: rt_loop.cc).
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "test/hal/can_backend/rig_fixture.h"
+#include "test/support/no_alloc_guard.h"
+
+namespace wbcd::test {
+namespace {
+
+class CanBackendRigTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    f_ = std::make_unique<CanRigFixture>();
+    f_->backend_->Configure();
+    f_->backend_->Activate();
+  }
+  // Runs `n` cycles with torque on (zero torque: the robot is held by nothing but its own
+  // drives, which is enough for a few ms) and returns the last read status.
+  hal::IoStatus Run(int n, bool torque_on = true) {
+    hal::IoStatus s = hal::IoStatus::kOk;
+    for (int i = 0; i < n; ++i) s = f_->Cycle(torque_on);
+    return s;
+  }
+  std::unique_ptr<CanRigFixture> f_;
+};
+
+TEST_F(CanBackendRigTest, StartUpEnablesEveryDriveAndTheStateComesBack) {
+  EXPECT_EQ(Run(3, false), hal::IoStatus::kOk);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kNone);
+  // With torque on, every drive walks the enable sequence (a few cycles each).
+  Run(12);
+  hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  ASSERT_EQ(h.num_devices, 24);
+  for (int i = 0; i < h.num_devices; ++i) {
+    EXPECT_EQ(h.devices[static_cast<std::size_t>(i)].state, hal::DeviceHealth::kEnabled)
+        << f_->map_.devices[static_cast<std::size_t>(i)].name;
+  }
+  EXPECT_EQ(h.num_buses, 8);
+  EXPECT_GT(h.buses[0].tx_frames, 0);
+  EXPECT_GT(h.buses[0].load, 0.1);
+  // The TPDOs answering the last SYNC: the world after the rig's last step.
+  ASSERT_EQ(f_->backend_->Read(NowUs(), &f_->state_), hal::IoStatus::kOk);
+  // The measured state is the rig's world, through counts, per-mille and the map's direction
+  // and offset (the right wheels are mirrored, the knees offset by -0.5 rad).
+  const hal::State& truth = f_->rig_->state();
+  for (int j = 0; j < f_->backend_->num_joints(); ++j) {
+    EXPECT_NEAR(f_->state_.joint_position(j), truth.joint_position(j), 1e-3) << j;
+    EXPECT_NEAR(f_->state_.joint_velocity(j), truth.joint_velocity(j), 5e-3) << j;
+  }
+  EXPECT_NEAR(f_->state_.base_position_W.z(), truth.base_position_W.z(), 2e-4);
+  EXPECT_NEAR(f_->state_.imu_orientation_WB.angularDistance(truth.imu_orientation_WB), 0.0, 1e-3);
+}
+
+TEST_F(CanBackendRigTest, TorqueCommandReachesTheJointWithItsDirection) {
+  Run(15);
+  const int rf_wheel = f_->DeviceIndex("rf_wheel");
+  const auto j =
+      static_cast<Eigen::Index>(f_->map_.devices[static_cast<std::size_t>(rf_wheel)].joint);
+  f_->command_.joint_torque(j) = 5.0;  // N m, model sense; the drive counts the other way
+  Run(3);
+  EXPECT_NEAR(f_->state_.joint_torque(j), 5.0, 0.05);  // the drive's torque actual, scaled back
+}
+
+TEST_F(CanBackendRigTest, DriveFaultIsReportedWithTheNodeAndCode) {
+  Run(15);
+  f_->rig_->Apply({0.0, rig::FaultAction::kDriveFault, "lf_wheel", 0x2310, 0.0, "test"}, NowUs());
+  int cycles = 0;
+  while (f_->backend_->fault().kind == hal::FaultKind::kNone && cycles < 10) {
+    Run(1);
+    ++cycles;
+  }
+  const hal::FaultReport fault = f_->backend_->fault();
+  EXPECT_EQ(fault.kind, hal::FaultKind::kDeviceFault);
+  EXPECT_EQ(fault.device, f_->DeviceIndex("lf_wheel"));
+  EXPECT_LE(cycles, 3);  // within 3 periods (the check of issue 8)
+  Run(2);
+  EXPECT_EQ(f_->backend_->fault().code, 0x2310u);  // the EMCY's code
+  // The state itself stays usable: the daemon damps the other joints with it.
+  EXPECT_EQ(Run(1), hal::IoStatus::kOk);
+  // CLEAR_FAULT: a fault reset edge, then the drive comes back.
+  f_->backend_->RequestFaultReset();
+  Run(15);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kNone);
+}
+
+TEST_F(CanBackendRigTest, SilentNodeIsATimeoutAndTheStateUnusable) {
+  Run(15);
+  f_->rig_->Apply({0.0, rig::FaultAction::kSilence, "lf_haa", 0, 0.0, "test"}, NowUs());
+  hal::IoStatus s = hal::IoStatus::kOk;
+  int cycles = 0;
+  while (s == hal::IoStatus::kOk && cycles < 10) {
+    s = Run(1);
+    ++cycles;
+  }
+  EXPECT_EQ(s, hal::IoStatus::kError);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);
+  EXPECT_EQ(f_->backend_->fault().device, f_->DeviceIndex("lf_haa"));
+  EXPECT_LE(cycles, f_->map_.pdo_timeout_periods + 2);
+}
+
+TEST_F(CanBackendRigTest, BusOffStopsTheBusAndARestartBringsItBack) {
+  Run(15);
+  const int bus = f_->BusIndex("leg_rh");
+  f_->rig_->Apply({0.0, rig::FaultAction::kBusOff, "leg_rh", 0, 0.0, "test"}, NowUs());
+  EXPECT_EQ(Run(1), hal::IoStatus::kError);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kBusOff);
+  EXPECT_EQ(f_->backend_->fault().bus, bus);
+  const std::int64_t tx = f_->networks_[static_cast<std::size_t>(bus)]->sent().size();
+  Run(5);
+  hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  EXPECT_EQ(h.buses[static_cast<std::size_t>(bus)].state,
+            static_cast<std::int8_t>(hal::can::BusState::kBusOff));
+  EXPECT_EQ(static_cast<std::int64_t>(f_->networks_[static_cast<std::size_t>(bus)]->sent().size()),
+            tx);  // nothing sent while bus-off (recording is off: both 0, see below)
+  f_->rig_->Apply({0.0, rig::FaultAction::kRestart, "leg_rh", 0, 0.0, "test"}, NowUs());
+  Run(3);
+  f_->backend_->ReadHealth(&h);
+  EXPECT_EQ(h.buses[static_cast<std::size_t>(bus)].state,
+            static_cast<std::int8_t>(hal::can::BusState::kErrorActive));
+}
+
+TEST_F(CanBackendRigTest, DeadMasterFaultsTheDrivesByHeartbeat) {
+  Run(15);
+  // The daemon stops (no SYNC, no heartbeat); only the rig runs on.
+  const std::int64_t end = NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
+  while (NowUs() < end) {
+    f_->rig_->Poll(NowUs());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  bool lost = false;
+  for (const std::string& line : f_->log_) {
+    lost = lost || line.find("lf_wheel: FAULT, master heartbeat lost") != std::string::npos;
+  }
+  EXPECT_TRUE(lost) << ::testing::PrintToString(f_->log_);
+}
+
+TEST_F(CanBackendRigTest, TheTickAllocatesNothing) {
+  if (!NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
+  Run(15);
+  for (int i = 0; i < 50; ++i) {
+    std::int64_t allocations = 0;
+    {
+      NoAllocGuard guard;
+      f_->backend_->Read(NowUs(), &f_->state_);
+      if (i % 2 == 0) {
+        f_->backend_->Write(NowUs(), f_->command_);
+      } else {
+        f_->backend_->Idle(NowUs());
+      }
+      hal::HealthReport h;
+      f_->backend_->ReadHealth(&h);
+      static_cast<void>(f_->backend_->fault());
+      allocations = guard.count();
+    }
+    ASSERT_EQ(allocations, 0) << "cycle " << i;
+    f_->rig_->Poll(NowUs());  // the rig may allocate: it is not the tick
+  }
+}
+
+}  // namespace
+}  // namespace wbcd::test

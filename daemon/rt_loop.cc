@@ -28,6 +28,8 @@ Reason ToReason(hal::FaultKind kind) noexcept {
       return Reason::kCanBusOff;
     case hal::FaultKind::kBusErrorPassive:
       return Reason::kCanErrorPassive;
+    case hal::FaultKind::kSensorStale:
+      return Reason::kSensorTimeout;
   }
   return Reason::kBackendReadFailed;
 }
@@ -131,6 +133,7 @@ void RtLoop::ApplyCommands(bool healthy, std::int64_t now_us) noexcept {
           continue;
         }
       }
+      if (r == Request::kClearFault) clear_fault_until_us_ = 0;
       safety_.Apply(r, healthy, tick_, now_us);
     }
   }
@@ -265,17 +268,14 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     holding_ = false;  // a new hold is made from the state of the next ACTIVE tick
   }
   safety_.Advance(tick_, now);
-  if (safety_.damping()) {
-    if (state_ok_) {
-      controller_.DampingTorque(state_, cmd_.joint_torque);
-    } else {
-      cmd_.joint_torque.setZero();  // no valid qd to damp with
-    }
-  }
+  if (safety_.damping() && state_ok_) controller_.DampingTorque(state_, cmd_.joint_torque);
 
-  // Write (only with torque on: otherwise torque off, brakes on).
+  // Write (only with torque on: otherwise torque off, brakes on). A damping phase without a
+  // usable state (a silent node, a bus off) has no velocity to damp with: the actuators are
+  // held instead (Idle: closed valves, brakes), which is safer than zero torque on a
+  // hydraulic leg.
   bool wrote = false;
-  if (safety_.torque_on()) {
+  if (safety_.torque_on() && (state_ok_ || !safety_.damping())) {
     if (backend_->Write(now, cmd_) == hal::IoStatus::kOk) {
       wrote = true;
     } else {

@@ -117,7 +117,7 @@ class RtLoop {
   bool state_ok_ = false;  // the measurements are usable (damping can use them)
   hal::FaultReport hal_fault_{};
   // A CLEAR_FAULT that waits for the drives' fault reset (0: none) [us, CLOCK_MONOTONIC].
-  static constexpr std::int64_t kClearFaultWindowUs = 500000;
+  static constexpr std::int64_t kClearFaultWindowUs = 1500000;  // > the CAN backend's 1 s
   std::int64_t clear_fault_until_us_ = 0;
   bool controller_ran_ = false;
   std::int64_t tick_ = 0;

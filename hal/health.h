@@ -54,6 +54,7 @@ enum class FaultKind : std::uint8_t {
   kDeviceTimeout,    ///< a device's heartbeat or PDOs missing beyond their timeout
   kBusOff,           ///< a bus went bus-off (or its interface went down)
   kBusErrorPassive,  ///< a bus went error-passive
+  kSensorStale,      ///< a sensor node repeats an old sample (its sequence counter is stuck)
 };
 
 struct FaultReport {

@@ -386,7 +386,13 @@ void CanBackend::OnFrame(BusRuntime& bus, const can::Frame& f, std::int64_t now_
       if (emcy.error_code != 0) n.report.error_code = emcy.error_code;
     }
   } else if (kind == kKindHeartbeat) {
-    bus.heartbeats.Observe(f);
+    if (f.stamp_us != 0) {
+      bus.heartbeats.Observe(f);
+    } else {
+      can::Frame stamped = f;  // a bus without receive stamps (the in-memory bus): now
+      stamped.stamp_us = now_us;
+      bus.heartbeats.Observe(stamped);
+    }
   }
   // kKindSdo: a late SDO response after start-up; counted in rx_frames, nothing to do.
 }
@@ -413,6 +419,7 @@ void CanBackend::SetFault(FaultKind kind, int device, int bus, std::uint32_t cod
       case FaultKind::kDeviceFault:
         return 3;
       case FaultKind::kDeviceTimeout:
+      case FaultKind::kSensorStale:
         return 2;
       case FaultKind::kBusErrorPassive:
         return 1;
@@ -423,6 +430,16 @@ void CanBackend::SetFault(FaultKind kind, int device, int bus, std::uint32_t cod
   };
   if (rank(kind) <= rank(fault_.kind)) return;
   fault_ = {kind, static_cast<std::int16_t>(device), static_cast<std::int16_t>(bus), code};
+}
+
+bool CanBackend::SensorStale(Node& n, const BusRuntime& bus, std::uint8_t sequence) noexcept {
+  // A sensor node counts its samples; the same count for more than pdo_timeout_periods SYNCs
+  // means it repeats an old sample (a stuck sensor), however fresh its PDOs are.
+  if (sequence != n.sequence) {
+    n.sequence = sequence;
+    n.sync_of_new_sample = bus.syncs;
+  }
+  return bus.syncs - n.sync_of_new_sample > options_.map.pdo_timeout_periods;
 }
 
 IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
@@ -459,6 +476,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
     }
     n.report.age_us = n.last_rx_us > 0 ? now_us_ - n.last_rx_us : 0;
     bool in_fault = false;
+    bool stale = false;
     switch (d.profile) {
       case CanProfile::kCia402Drive: {
         const auto j = static_cast<Eigen::Index>(d.joint);
@@ -507,6 +525,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
         in_fault = (s.status.flags & devices::kSensorValid) == 0 ||
                    (s.status.flags & devices::kSensorError) != 0 || n.emcy_code != 0;
         n.report.state = in_fault ? DeviceHealth::kFault : DeviceHealth::kEnabled;
+        stale = SensorStale(n, bus, s.status.sequence);
         break;
       }
       case CanProfile::kBasePosition: {
@@ -522,10 +541,15 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
         in_fault = (s.status.flags & devices::kSensorValid) == 0 ||
                    (s.status.flags & devices::kSensorError) != 0 || n.emcy_code != 0;
         n.report.state = in_fault ? DeviceHealth::kFault : DeviceHealth::kEnabled;
+        stale = SensorStale(n, bus, s.status.sequence);
         break;
       }
     }
     if (pdo_late || silent) n.report.state = DeviceHealth::kOffline;
+    if (stale && !pdo_late && !silent) {
+      SetFault(FaultKind::kSensorStale, static_cast<int>(i), n.bus, 0);
+      usable = false;
+    }
     if (in_fault) SetFault(FaultKind::kDeviceFault, static_cast<int>(i), n.bus, n.emcy_code);
   }
   state->stamp_us = time_us;
@@ -535,6 +559,26 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
 
 IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept {
   const std::int64_t now = MonotonicUs();
+  if (now < fault_reset_until_us_) {
+    // A node whose master heartbeat timed out (a bus-off, a stall) fell back to
+    // pre-operational (CiA 301 0x1029 default) and keeps its PDO mapping: NMT start it again
+    // (once per node heartbeat period). A drive in FAULT gets its reset edge once its statuswords
+    // flow again.
+    for (Node& n : nodes_) {
+      BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
+      const canopen::NodeHeartbeat* hb = bus.heartbeats.Find(n.config->node_id);
+      if (hb != nullptr && hb->state == canopen::NmtState::kPreOperational &&
+          bus.state != can::BusState::kBusOff &&
+          now - n.nmt_start_sent_us > options_.map.node_heartbeat_ms * 1000LL) {
+        n.nmt_start_sent_us = now;
+        bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart, n.config->node_id));
+      }
+      if (n.drive.in_fault() && !n.drive.fault_reset_pending()) n.drive.RequestFaultReset();
+      if (n.hydraulic.in_fault() && !n.hydraulic.fault_reset_pending()) {
+        n.hydraulic.RequestFaultReset();
+      }
+    }
+  }
   for (Node& n : nodes_) {
     BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
     const CanDeviceConfig& d = *n.config;
@@ -580,9 +624,8 @@ IoStatus CanBackend::OnWrite(TimeUs time_us, const Command& command) noexcept {
 IoStatus CanBackend::OnIdle(TimeUs time_us) noexcept { return Cycle(time_us, nullptr); }
 
 void CanBackend::RequestFaultReset() noexcept {
+  fault_reset_until_us_ = MonotonicUs() + kFaultResetWindowUs;
   for (Node& n : nodes_) {
-    n.drive.RequestFaultReset();
-    n.hydraulic.RequestFaultReset();
     n.emcy_code = 0;  // a sensor's EMCY is acknowledged; a persisting error sends another
   }
 }

@@ -102,7 +102,10 @@ class CanBackend final : public Backend {
     std::int64_t sync_of_last_rx = 0;  // bus SYNC count when the node's TPDOs last arrived
     std::int64_t last_rx_us = 0;
     bool pdo_timed_out = false;
-    std::uint16_t emcy_code = 0;  // last EMCY error code (0: none / reset)
+    std::uint16_t emcy_code = 0;          // last EMCY error code (0: none / reset)
+    std::uint8_t sequence = 0;            // sensor nodes: last new-sample counter
+    std::int64_t sync_of_new_sample = 0;  // sensor nodes: bus SYNC count when it last changed
+    std::int64_t nmt_start_sent_us = 0;   // the last NMT start for it (fault reset window)
     DeviceReport report;
   };
   // One bus at run time.
@@ -126,6 +129,7 @@ class CanBackend final : public Backend {
   void Drain(BusRuntime& bus, std::int64_t now_us) noexcept;
   void OnFrame(BusRuntime& bus, const can::Frame& frame, std::int64_t now_us) noexcept;
   IoStatus Cycle(TimeUs time_us, const Command* command) noexcept;
+  bool SensorStale(Node& node, const BusRuntime& bus, std::uint8_t sequence) noexcept;
   void SetFault(FaultKind kind, int device, int bus, std::uint32_t code) noexcept;
 
   CanBackendOptions options_;
@@ -133,6 +137,10 @@ class CanBackend final : public Backend {
   std::vector<Node> nodes_;
   FaultReport fault_{};
   std::int64_t now_us_ = 0;
+  // RequestFaultReset opens a window in which each cycle restarts pre-operational nodes and asks
+  // faulted drives for a reset, until they are back [us, CLOCK_MONOTONIC; 0: closed].
+  static constexpr std::int64_t kFaultResetWindowUs = 1000000;
+  std::int64_t fault_reset_until_us_ = 0;
 };
 
 }  // namespace hal

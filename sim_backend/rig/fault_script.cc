@@ -27,6 +27,8 @@ const char* ToString(FaultAction action) noexcept {
       return "bus-off";
     case FaultAction::kRestart:
       return "restart";
+    case FaultAction::kReport:
+      return "report";
     case FaultAction::kQuit:
       return "quit";
   }
@@ -67,7 +69,8 @@ FaultCommand ParseFaultCommand(const std::string& line, bool timed, const std::s
       {"silence", FaultAction::kSilence},  {"resume", FaultAction::kResume},
       {"stick", FaultAction::kStick},      {"unstick", FaultAction::kUnstick},
       {"flood", FaultAction::kFlood},      {"bus-off", FaultAction::kBusOff},
-      {"restart", FaultAction::kRestart},  {"quit", FaultAction::kQuit}};
+      {"restart", FaultAction::kRestart},  {"report", FaultAction::kReport},
+      {"quit", FaultAction::kQuit}};
   std::istringstream in(line);
   std::vector<std::string> words;
   for (std::string w; in >> w;) words.push_back(w);
@@ -84,15 +87,14 @@ FaultCommand ParseFaultCommand(const std::string& line, bool timed, const std::s
   if (it == kActions.end()) {
     Fail(where, "unknown command '" + words[k] +
                     "' (fault, emcy, silence, resume, stick, unstick, flood, bus-off, restart, "
-                    "quit)");
+                    "report, quit)");
   }
   cmd.action = it->second;
   const std::vector<std::string> args(words.begin() + static_cast<long>(k) + 1, words.end());
   const bool needs_code =
       cmd.action == FaultAction::kDriveFault || cmd.action == FaultAction::kEmcy;
-  const std::size_t expected = cmd.action == FaultAction::kQuit                  ? 0
-                               : needs_code || cmd.action == FaultAction::kFlood ? 2
-                                                                                 : 1;
+  const bool bare = cmd.action == FaultAction::kQuit || cmd.action == FaultAction::kReport;
+  const std::size_t expected = bare ? 0 : needs_code || cmd.action == FaultAction::kFlood ? 2 : 1;
   if (args.size() != expected) {
     Fail(where, std::string(ToString(cmd.action)) + " takes " + std::to_string(expected) +
                     " argument(s), got " + std::to_string(args.size()));

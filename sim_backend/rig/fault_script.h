@@ -11,6 +11,7 @@
 //   at 5.0 flood leg_lf 0.5        # 0.5 s of back-to-back frames of id 0x001 on the bus
 //   at 6.0 bus-off leg_rh          # the bus goes bus-off: error frame, the nodes on it go quiet
 //   at 7.0 restart leg_rh          # the controller restarts: error frame, the nodes boot up
+//   at 8.0 report                 # log the base position and every node's state
 //   at 9.0 quit
 //
 // Times are the rig's simulated time [s]: SYNCs received times the control period, so a script
@@ -32,6 +33,7 @@ enum class FaultAction : std::uint8_t {
   kFlood,
   kBusOff,
   kRestart,
+  kReport,
   kQuit,
 };
 

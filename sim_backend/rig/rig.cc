@@ -198,6 +198,10 @@ void Rig::Apply(const FaultCommand& c, std::int64_t now_us) {
   const bool on_bus = c.action == FaultAction::kFlood || c.action == FaultAction::kBusOff ||
                       c.action == FaultAction::kRestart;
   if (c.action == FaultAction::kQuit) return;
+  if (c.action == FaultAction::kReport) {
+    for (const std::string& line : Report()) Log(now_us, "report: " + line);
+    return;
+  }
   const int index = on_bus ? FindBus(c.target) : FindNode(c.target);
   if (index < 0) {
     throw std::runtime_error(c.where + ": no " + (on_bus ? "bus" : "node") + " named '" + c.target +
@@ -238,6 +242,7 @@ void Rig::Apply(const FaultCommand& c, std::int64_t now_us) {
       if (options_.inject_error) options_.inject_error(index, off);
       break;
     }
+    case FaultAction::kReport:
     case FaultAction::kQuit:
       break;
   }

@@ -76,7 +76,7 @@ int Run(int argc, char** argv) {
   setup.controller.control_period_s = robot.config.control_period_s;
   setup.nominal_posture = robot.config.robot.nominal_posture;
   setup.backend.initial_q = model.NeutralConfiguration();
-  setup.backend.initial_q(2) = sim::kStandingBaseHeightM;
+  setup.backend.initial_q(2) = wbcd::sim::kStandingBaseHeightM;
   setup.backend.initial_q.tail(model.num_joints()) = robot.config.robot.nominal_posture;
   wbcd::sim::SimWorldParams& world = setup.backend.world;
   world.time_step_s = robot.config.control_period_s;

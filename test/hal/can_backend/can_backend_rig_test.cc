@@ -125,6 +125,53 @@ TEST_F(CanBackendRigTest, BusOffStopsTheBusAndARestartBringsItBack) {
             static_cast<std::int8_t>(hal::can::BusState::kErrorActive));
 }
 
+TEST_F(CanBackendRigTest, StuckSensorNodeIsStale) {
+  Run(15);
+  f_->rig_->Apply({0.0, rig::FaultAction::kStick, "imu", 0, 0.0, "test"}, NowUs());
+  hal::IoStatus s = hal::IoStatus::kOk;
+  int cycles = 0;
+  while (s == hal::IoStatus::kOk && cycles < 10) {
+    s = Run(1);
+    ++cycles;
+  }
+  EXPECT_EQ(s, hal::IoStatus::kError);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kSensorStale);
+  EXPECT_EQ(f_->backend_->fault().device, f_->DeviceIndex("imu"));
+  f_->rig_->Apply({0.0, rig::FaultAction::kUnstick, "imu", 0, 0.0, "test"}, NowUs());
+  EXPECT_EQ(Run(2), hal::IoStatus::kOk);
+}
+
+TEST_F(CanBackendRigTest, LongBusOffFaultsItsDrivesAndAFaultResetRecoversThem) {
+  Run(15);
+  f_->rig_->Apply({0.0, rig::FaultAction::kBusOff, "leg_lf", 0, 0.0, "test"}, NowUs());
+  // Longer than the nodes' heartbeat timeout: they lose the master, fault and drop to
+  // pre-operational (CiA 301 0x1029 default).
+  const std::int64_t end = NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
+  while (NowUs() < end) {
+    Run(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  f_->rig_->Apply({0.0, rig::FaultAction::kRestart, "leg_lf", 0, 0.0, "test"}, NowUs());
+  Run(5);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);  // no PDOs (pre-op)
+  // CLEAR_FAULT: NMT start for the pre-operational nodes (once their heartbeat says so), then
+  // the fault reset edges; one request opens the window for both.
+  f_->backend_->RequestFaultReset();
+  const std::int64_t until = NowUs() + 200000;
+  while (NowUs() < until && f_->backend_->fault().kind != hal::FaultKind::kNone) {
+    Run(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  Run(5);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kNone)
+      << "device " << f_->backend_->fault().device << "\n"
+      << ::testing::PrintToString(f_->rig_->Report());
+  hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  EXPECT_EQ(h.devices[static_cast<std::size_t>(f_->DeviceIndex("lf_wheel"))].state,
+            hal::DeviceHealth::kEnabled);
+}
+
 TEST_F(CanBackendRigTest, DeadMasterFaultsTheDrivesByHeartbeat) {
   Run(15);
   // The daemon stops (no SYNC, no heartbeat); only the rig runs on.

@@ -2,3 +2,6 @@
 wbcd_add_gtest(hal_can_backend_rig_test
   SOURCES hal/can_backend/can_backend_rig_test.cc support/no_alloc_guard.cc
   LIBS wbcd::hal_can_backend wbcd::rig_engine wbcd::config)
+wbcd_add_gtest(hal_rig_fault_script_test
+  SOURCES hal/can_backend/fault_script_test.cc
+  LIBS wbcd::rig_engine)

@@ -1,5 +1,7 @@
 #include "daemon/backend_factory.h"
 
+#include <cstdio>
+
 #include "daemon/config/can_map_loader.h"
 #include "hal/can_backend/can_backend.h"
 #include "sim_backend/sim_backend.h"
@@ -20,6 +22,11 @@ std::unique_ptr<hal::Backend> MakeBackend(const Config& config, const wbc::Model
     o.map = LoadCanMap(config.can_map_path, config.robot.joints, can_map_overrides);
     CheckBusLoad(o.map, config.control_period_s);
     o.bus_loads = BusLoads(o.map, config.control_period_s);
+    for (std::size_t b = 0; b < o.map.buses.size(); ++b) {
+      std::fprintf(stderr, "wbcd: CAN bus %s (%s): budgeted load %.1f %% at %.0f Hz\n",
+                   o.map.buses[b].name.c_str(), o.map.buses[b].interface.c_str(),
+                   100.0 * o.bus_loads[b], 1.0 / config.control_period_s);
+    }
     o.num_joints = model.num_joints();
     o.period_s = config.control_period_s;
     const Eigen::VectorXd effort = model.JointEffortLimits();

@@ -8,7 +8,7 @@ include(GNUInstallDirs)
 set(WBCD_SYSTEMD_UNIT_DIR lib/systemd/system CACHE STRING
     "Where the .service files go, relative to CMAKE_INSTALL_PREFIX")
 set(WBCD_SYSTEMD_NETWORK_DIR lib/systemd/network CACHE STRING
-    "Where the networkd .network/.netdev files go, relative to CMAKE_INSTALL_PREFIX")
+    "Where the networkd .network and .link files go, relative to CMAKE_INSTALL_PREFIX")
 set(WBCD_SYSUSERS_DIR lib/sysusers.d CACHE STRING
     "Where the sysusers.d file goes, relative to CMAKE_INSTALL_PREFIX")
 
@@ -20,8 +20,8 @@ set(WBCD_SYSTEMD_UNITS
 
 install(FILES ${WBCD_SYSTEMD_UNITS} DESTINATION ${WBCD_SYSTEMD_UNIT_DIR})
 install(FILES
-    80-wbcd-can0.network
-    80-wbcd-vcan0.netdev
-    80-wbcd-vcan0.network
+    80-wbcd-can-fd.network
+    80-wbcd-can-classic.network
+    80-wbcd-can.link
   DESTINATION ${WBCD_SYSTEMD_NETWORK_DIR})
 install(FILES wbcd.sysusers.conf DESTINATION ${WBCD_SYSUSERS_DIR} RENAME wbcd.conf)

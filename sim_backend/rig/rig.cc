@@ -7,16 +7,26 @@
 
 #include "hal/canopen/cob_id.h"
 #include "hal/canopen/nmt.h"
+#include "wbc/dynamics/crba.h"
+#include "wbc/dynamics/workspace.h"
 
 namespace rig {
 
 namespace {
 
-// The hold of a joint whose actuator applies no torque (closed valves, a brake): a stiff
-// spring-damper about where the hold began, saturated at the joint's effort limit. Full effort
-// at 0.1 rad; the damping ratio stays moderate at the 5 ms periods the VM runs.
-constexpr double kHoldFullEffortRad = 0.1;
-constexpr double kHoldDampingS = 0.01;  // kd = kp * 10 ms
+// The hold of a joint whose actuator applies no torque (closed valves, a brake): a spring-damper
+// about where the hold began, saturated at the joint's effort limit, tuned per joint from its
+// inertia to a natural frequency w and damping ratio 0.7. The torque is explicit in Bullet, so
+// w * dt stays at 0.4 (stable at the physics step) and w at most 100 rad/s. A wheel's inertia is
+// its rotor's plus a quarter of the robot's mass at the wheel radius: braked on the ground it
+// holds the robot, not only the wheel (with the rotor's alone the brake would let it roll).
+constexpr double kHoldOmegaDt = 0.4;
+constexpr double kHoldOmegaMax = 100.0;  // [rad/s]
+constexpr double kHoldDampingRatio = 0.7;
+
+// The physics step is at most 5 ms: at the VM's 50 Hz the rig steps 4 times per SYNC (the
+// daemon's torques held), which keeps the contacts as at 1 kHz.
+constexpr double kMaxPhysicsStepS = 0.005;
 
 // Flood frames: id 0x001 outranks every PDO, SYNC and heartbeat of the map.
 constexpr std::uint32_t kFloodId = 0x001;
@@ -31,6 +41,8 @@ Rig::Rig(const wbc::Model& model, RigOptions options)
     throw std::runtime_error("wbcd-rig: " + std::to_string(options_.buses.size()) +
                              " sockets for " + std::to_string(map.buses.size()) + " buses");
   }
+  substeps_ = std::max(1, static_cast<int>(std::ceil(options_.period_s / kMaxPhysicsStepS - 1e-9)));
+  options_.sim.world.time_step_s = options_.period_s / substeps_;
   sim_ = std::make_unique<wbcd::sim::SimBackend>(model_, options_.sim);
   sim_->Configure();
   sim_->Activate();
@@ -39,6 +51,26 @@ Rig::Rig(const wbc::Model& model, RigOptions options)
   sim_->Read(0, &state_);
   const Eigen::VectorXd effort = model_.JointEffortLimits();
   const int na = model_.num_joints();
+  {
+    wbc::Workspace ws(model_);
+    const Eigen::MatrixXd& M = wbc::Crba(model_, options_.sim.initial_q, &ws);
+    const double dt = options_.sim.world.time_step_s;
+    const double omega = std::min(kHoldOmegaMax, kHoldOmegaDt / dt);
+    const double r = options_.sim.world.wheel_radius_m;
+    hold_kp_.resize(static_cast<std::size_t>(na));
+    hold_kd_.resize(static_cast<std::size_t>(na));
+    for (int j = 0; j < na; ++j) {
+      double inertia = M(6 + j, 6 + j);  // [kg m^2]
+      for (const std::string& w : options_.sim.world.wheel_joints) {
+        const int body = model_.FindJoint(w);
+        if (body >= 0 && model_.bodies()[static_cast<std::size_t>(body)].v_index - 6 == j) {
+          inertia += 0.25 * model_.total_mass() * r * r;
+        }
+      }
+      hold_kp_[static_cast<std::size_t>(j)] = inertia * omega * omega;
+      hold_kd_[static_cast<std::size_t>(j)] = 2.0 * kHoldDampingRatio * inertia * omega;
+    }
+  }
   holding_.assign(static_cast<std::size_t>(na), false);
   hold_q_.assign(static_cast<std::size_t>(na), 0.0);
   held_tau_.assign(static_cast<std::size_t>(na), 0.0);
@@ -149,30 +181,34 @@ void Rig::Poll(std::int64_t now_us) {
 
 void Rig::Cycle(std::int64_t /*now_us*/) {
   const Eigen::VectorXd effort = model_.JointEffortLimits();
+  // The devices once per SYNC: what each joint gets for this control period.
   for (auto& np : nodes_) {
     RigNode& n = *np;
     if (!n.is_joint()) continue;
     const auto j = static_cast<std::size_t>(n.config().joint);
-    const auto ji = static_cast<Eigen::Index>(j);
     const Actuation a = n.Actuate();
     if (a.torque) {
       holding_[j] = false;
       held_tau_[j] = 0.0;
-      command_.joint_torque(ji) = a.tau_nm;
-      continue;
-    }
-    if (!holding_[j]) {
+      command_.joint_torque(static_cast<Eigen::Index>(j)) = a.tau_nm;
+    } else if (!holding_[j]) {
       holding_[j] = true;
-      hold_q_[j] = state_.joint_position(ji);
+      hold_q_[j] = state_.joint_position(static_cast<Eigen::Index>(j));
     }
-    const double kp = effort(ji) / kHoldFullEffortRad;
-    const double tau = -kp * (state_.joint_position(ji) - hold_q_[j]) -
-                       kp * kHoldDampingS * state_.joint_velocity(ji);
-    held_tau_[j] = std::clamp(tau, -effort(ji), effort(ji));
-    command_.joint_torque(ji) = held_tau_[j];
   }
-  sim_->Write(0, command_);  // one control period of physics
-  sim_->Read(0, &state_);
+  // The physics in substeps of at most kMaxPhysicsStepS; the holds react within the period.
+  for (int k = 0; k < substeps_; ++k) {
+    for (std::size_t j = 0; j < holding_.size(); ++j) {
+      if (!holding_[j]) continue;
+      const auto ji = static_cast<Eigen::Index>(j);
+      const double tau = -hold_kp_[j] * (state_.joint_position(ji) - hold_q_[j]) -
+                         hold_kd_[j] * state_.joint_velocity(ji);
+      held_tau_[j] = std::clamp(tau, -effort(ji), effort(ji));
+      command_.joint_torque(ji) = held_tau_[j];
+    }
+    sim_->Write(0, command_);
+    sim_->Read(0, &state_);
+  }
   for (auto& np : nodes_) {
     const int j = np->config().joint;
     np->Measure(state_, j >= 0 ? held_tau_[static_cast<std::size_t>(j)] : 0.0);

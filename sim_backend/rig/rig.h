@@ -4,10 +4,11 @@
 //
 // The rig is paced by the daemon's SYNCs: the first SYNC of a round (the daemon sends its RPDOs,
 // then a SYNC on every bus) runs the devices one cycle on the RPDO values received so far,
-// steps the physics one control period with the torques they apply (held joints get a stiff
-// hold: closed valves, brakes), writes the new measurements into the nodes' objects, and every
-// SYNC then makes its bus's nodes send their TPDOs. No SYNC, no time: the robot stands frozen
-// while the daemon starts, and stays frozen when it dies (the drives fault by heartbeat).
+// steps the physics one control period with the torques they apply (joints without torque are
+// held by a stiff spring-damper: closed valves, brakes), writes the new measurements into the
+// nodes' objects, and every SYNC then makes its bus's nodes send their TPDOs. No SYNC, no time: the
+// robot stands frozen while the daemon starts, and stays frozen when it dies (the drives fault by
+// heartbeat).
 //
 // Single-threaded: Poll() from one loop. Log lines go to the log callback, each with the
 // CLOCK_MONOTONIC time, so a test can measure the daemon's reactions against them.
@@ -78,8 +79,12 @@ class Rig {
   std::vector<bool> sync_pending_;   // a SYNC whose TPDOs are still to be sent
   std::vector<bool> bus_off_;
   std::vector<std::int64_t> flood_until_us_;
-  std::vector<bool> holding_;            // per joint: a hold is active
+  int substeps_ = 1;                     // physics steps per SYNC
+  std::vector<bool> actuated_;           // per joint: the actuator applies torque this cycle
+  std::vector<double> hold_kp_;          // per joint: hold stiffness [N m/rad]
+  std::vector<double> hold_kd_;          // per joint: hold damping [N m s/rad]
   std::vector<double> hold_q_;           // per joint: where it is held [rad]
+  std::vector<bool> holding_;            // per joint: a hold is active
   std::vector<double> held_tau_;         // per joint: the hold's torque [N m]
   std::vector<std::string> last_state_;  // per node: for logging changes
   std::int64_t cycles_ = 0;

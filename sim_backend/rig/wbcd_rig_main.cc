@@ -1,11 +1,12 @@
-// wbcd-rig --config config/wbcd.yaml [--set-can key=value ...] [--sim-world SCENARIO.yaml]
-//          [--faults SCRIPT] [--duration S]
+// wbcd-rig --config config/wbcd.yaml [--set key=value ...] [--set-can key=value ...]
+//          [--sim-world SCENARIO.yaml] [--faults SCRIPT] [--duration S]
 //
 // The vcan loopback test rig (issue 8; docs/can.md, "The rig"): emulates every node of the CAN
 // map (config can_map) on its interfaces (vcan in tests, named as the map names them), with the
 // Bullet world behind them: CiA 402 drives with their state machines and fault reactions,
 // hydraulic joint nodes with actuator dynamics, the IMU and the base-position node. wbcd with
-// backend: can then drives the simulated robot through real SocketCAN frames.
+// backend: can then drives the simulated robot through real SocketCAN frames. --set takes the
+// daemon's configuration keys (control_period_s must be the daemon's), --set-can the map's.
 //
 // Faults come from --faults (timed, simulated time) or stdin (one command per line, at once):
 // see sim_backend/rig/fault_script.h. Every event is logged to stderr with CLOCK_MONOTONIC; at
@@ -49,11 +50,13 @@ std::int64_t MonotonicUs() {
 }
 
 constexpr const char* kUsage =
-    "usage: wbcd-rig --config FILE [--set-can key=value ...] [--sim-world SCENARIO.yaml] "
+    "usage: wbcd-rig --config FILE [--set key=value ...] [--set-can key=value ...] "
+    "[--sim-world SCENARIO.yaml] "
     "[--faults SCRIPT] [--duration S]";
 
 struct Args {
   std::string config;
+  std::vector<std::string> overrides;  // --set: keys of the daemon's configuration
   std::vector<std::string> can_overrides;
   std::string sim_world;
   std::string faults;
@@ -67,6 +70,8 @@ Args Parse(int argc, char** argv) {
     const bool has_value = i + 1 < argc;
     if (arg == "--config" && has_value) {
       a.config = argv[++i];
+    } else if (arg == "--set" && has_value) {
+      a.overrides.emplace_back(argv[++i]);
     } else if (arg == "--set-can" && has_value) {
       a.can_overrides.emplace_back(argv[++i]);
     } else if (arg == "--sim-world" && has_value) {
@@ -94,7 +99,7 @@ std::string ReadFile(const std::string& path) {
 
 int Run(int argc, char** argv) {
   const Args args = Parse(argc, argv);
-  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config);
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, nullptr, args.overrides);
   const wbcd::Config& config = robot.config;
   if (config.can_map_path.empty()) throw wbc::ConfigError(args.config + ": no can_map");
   rig::RigOptions o;

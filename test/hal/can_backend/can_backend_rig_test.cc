@@ -187,6 +187,27 @@ TEST_F(CanBackendRigTest, DeadMasterFaultsTheDrivesByHeartbeat) {
   EXPECT_TRUE(lost) << ::testing::PrintToString(f_->log_);
 }
 
+// Torque off (the daemon's STANDBY and FAULT): the drives disabled with their brakes, the
+// hydraulic nodes in HOLD; the rig holds the joints and the robot stands, at 1 kHz and at the
+// VM's 50 Hz (4 physics steps per SYNC).
+class TorqueOffTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(TorqueOffTest, HeldJointsKeepTheRobotStanding) {
+  CanRigFixture f({"control_period_s=" + std::to_string(GetParam())});
+  f.backend_->Configure();
+  f.backend_->Activate();
+  const double z0 = f.rig_->state().base_position_W.z();
+  for (int i = 0; i < static_cast<int>(2.0 / GetParam()); ++i) f.Cycle(false);  // 2 s
+  EXPECT_NEAR(f.rig_->state().base_position_W.z(), z0, 0.03);
+  // The explicit brake lets the robot creep at the VM's 5 ms physics step (docs/can.md, "The
+  // rig", limits): the bound is loose there.
+  EXPECT_LT(std::abs(f.rig_->state().base_velocity_W.z()), 0.05);
+  EXPECT_LT(f.rig_->state().base_velocity_W.norm(), GetParam() < 0.005 ? 0.1 : 0.4);
+  EXPECT_EQ(f.backend_->fault().kind, hal::FaultKind::kNone);
+}
+
+INSTANTIATE_TEST_SUITE_P(Rates, TorqueOffTest, ::testing::Values(0.001, 0.02));
+
 TEST_F(CanBackendRigTest, TheTickAllocatesNothing) {
   if (!NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
   Run(15);

@@ -40,9 +40,12 @@ inline std::int64_t NowUs() {
 
 class CanRigFixture {
  public:
-  explicit CanRigFixture(std::vector<std::string> can_overrides = {}) {
+  /// `overrides` apply to config/wbcd.yaml, `can_overrides` to the CAN map.
+  explicit CanRigFixture(std::vector<std::string> overrides = {},
+                         std::vector<std::string> can_overrides = {}) {
     const std::string dir = std::string(WBCD_SOURCE_DIR) + "/config/";
-    robot_ = std::make_unique<LoadedRobot>(LoadConfigAndModel(dir + "wbcd.yaml"));
+    robot_ =
+        std::make_unique<LoadedRobot>(LoadConfigAndModel(dir + "wbcd.yaml", nullptr, overrides));
     const Config& c = robot_->config;
     map_ = LoadCanMap(c.can_map_path, c.robot.joints, can_overrides);
     for (std::size_t b = 0; b < map_.buses.size(); ++b) {

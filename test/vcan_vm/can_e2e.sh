@@ -1,0 +1,244 @@
+#!/bin/sh
+# Guest script of vcan_can_e2e_test (issue 8, deliverable 6): wbcd with backend: can drives
+# wbcd-rig over real SocketCAN frames on vcan, on Debian's kernel in QEMU (or, with run-in-vm
+# --host, on a kernel that has vcan). POSIX sh (busybox ash in the VM).
+#
+# usage (through run-in-vm, see tests.cmake): can_e2e.sh
+# The VM runs the project's code about 50x slower than the host (README.md, "Measurements"),
+# so the closed loop runs at 50 Hz here (control_period_s 0.02) and the nodes' heartbeat
+# timeout is 400 ms; both are printed in the summary.
+#
+# Checks, each a PASS or FAIL line in $WBCD_VM_OUT/can-e2e-summary.txt (the test fails on any
+# FAIL):
+#  1. SocketCanBus on the kernel: hal_socketcan_test with a classical and an FD vcan;
+#  2. start-up: NMT reset communication, SDO configuration, NMT start on the bus (candump), every
+#     drive enabled (rig), the daemon ACTIVE;
+#  3. candump: SYNC and the PDOs of a node at the configured rate;
+#  4. standing, then driving a short distance with wbcd-planner (the rig's world);
+#  5. a drive put in FAULT: the daemon goes to DAMPING within 3 periods and names the node;
+#     clear-fault and enable bring it back to ACTIVE;
+#  6. a silent node: a fault naming it within the heartbeat timeout; back to ACTIVE;
+#  7. a stuck IMU (its sample counter stops): a fault naming it; back to ACTIVE;
+#  8. an EMCY (the node carries on) and a flood of high-priority frames: no transition;
+#  9. bus-off: the daemon's fault names the bus within 3 periods and it sends nothing there;
+#     after the restart its drives (faulted by the lost heartbeat) recover with clear-fault;
+# 10. the daemon killed: the rig's drives fault by heartbeat within the timeout.
+set -u
+OUTDIR=${WBCD_VM_OUT:-/tmp}
+SUMMARY="$OUTDIR/can-e2e-summary.txt"
+: >"$SUMMARY"
+T=$(mktemp -d)
+CFG=/work/config/wbcd.yaml
+PERIOD_S=0.02
+PERIOD_US=20000
+HB_TIMEOUT_MS=400
+SETS="--set control_period_s=$PERIOD_S --set backend=can --set realtime.enabled=false"
+CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS"
+failures=0
+
+pass() { echo "PASS: $*"; echo "PASS: $*" >>"$SUMMARY"; }
+fail() { echo "FAIL: $*"; echo "FAIL: $*" >>"$SUMMARY"; failures=$((failures + 1)); }
+info() { echo "INFO: $*"; echo "INFO: $*" >>"$SUMMARY"; }
+# CLOCK_MONOTONIC now [us] (busybox: /proc/uptime, 10 ms resolution, the same clock in the VM).
+now_us() { awk '{ printf "%d\n", $1 * 1000000 }' /proc/uptime; }
+# wait_for FILE PATTERN SECONDS: until grep finds PATTERN (extended) in FILE.
+wait_for() {
+  n=0
+  while ! grep -Eq "$2" "$1" 2>/dev/null; do
+    n=$((n + 1))
+    [ $n -le $(($3 * 5)) ] || return 1
+    sleep 0.2
+  done
+}
+# count FILE PATTERN: matching lines.
+count() { grep -Ec "$2" "$1" 2>/dev/null || true; }
+# daemon_t PATTERN: the t of the last daemon transition line matching PATTERN [us].
+daemon_t() { grep -E "$1" "$T/wbcd.log" | tail -n 1 | sed -n 's/.*(t \([0-9]*\) us).*/\1/p'; }
+# rig_t PATTERN: the t of the last rig line matching PATTERN [us].
+rig_t() { grep -E "$1" "$T/rig.log" | tail -n 1 | sed -n 's/^wbcd-rig: t \([0-9]*\) us.*/\1/p'; }
+rig() { echo "$*" >&3; }
+cmd() { wbcd-cmd --config "$CFG" "$@"; }
+# back_to_active LABEL: clear-fault, enable, and wait for ACTIVE.
+back_to_active() {
+  n_active=$(count "$T/wbcd.log" "STANDBY -> ACTIVE")
+  wait_for "$T/wbcd.log" "DAMPING -> FAULT" 10 || true
+  cmd clear-fault
+  sleep 1.5
+  cmd enable
+  i=0
+  while [ "$(count "$T/wbcd.log" "STANDBY -> ACTIVE")" -le "$n_active" ]; do
+    i=$((i + 1))
+    if [ $i -gt 50 ]; then
+      fail "$1: back to ACTIVE after clear-fault and enable"
+      return 1
+    fi
+    sleep 0.2
+  done
+  pass "$1: back to ACTIVE after clear-fault and enable"
+}
+# within LABEL DELTA_US LIMIT_US
+within() {
+  if [ -n "$2" ] && [ "$2" -ge 0 ] && [ "$2" -le "$3" ]; then
+    pass "$1: $(($2 / 1000)) ms (limit $(($3 / 1000)) ms)"
+  else
+    fail "$1: '${2:-none}' us (limit $(($3 / 1000)) ms)"
+  fi
+}
+finish() {
+  for f in wbcd.log rig.log startup.candump rate.candump flood.candump; do
+    [ -f "$T/$f" ] && cp "$T/$f" "$OUTDIR/"
+  done
+  echo "can_e2e: $failures failure(s)"
+  echo "can_e2e: $failures failure(s)" >>"$SUMMARY"
+  exit $((failures > 0))
+}
+
+info "kernel $(uname -r), mode ${WBCD_VM_MODE:-?}, control period $PERIOD_S s, heartbeat timeout $HB_TIMEOUT_MS ms"
+
+# 1. The transport on the kernel.
+if WBCD_TEST_CAN_INTERFACE=can6 WBCD_TEST_CANFD_INTERFACE=can0 hal_socketcan_test \
+  >"$T/socketcan_test.log" 2>&1; then
+  pass "hal_socketcan_test on can6 (classical) and can0 (FD): $(grep -c '\[       OK' "$T/socketcan_test.log") cases"
+else
+  cat "$T/socketcan_test.log"
+  fail "hal_socketcan_test"
+fi
+if grep -q SKIPPED "$T/socketcan_test.log"; then fail "hal_socketcan_test skipped cases"; fi
+
+# 2. Start-up.
+candump -L can0 >"$T/startup.candump" 2>&1 &
+DUMP=$!
+mkfifo "$T/rig.in"
+wbcd-rig --config "$CFG" --set control_period_s=$PERIOD_S $CANSETS <"$T/rig.in" 2>"$T/rig.log" &
+RIG=$!
+exec 3>"$T/rig.in"
+wait_for "$T/rig.log" "nodes powered on" 60 || fail "wbcd-rig did not start: $(tail -n 3 "$T/rig.log")"
+wbcd --config "$CFG" $SETS $CANSETS --autostart 2>"$T/wbcd.log" &
+WBCD=$!
+if wait_for "$T/wbcd.log" "STANDBY -> ACTIVE" 120; then
+  pass "daemon ACTIVE over CAN ($(grep -c 'budgeted load' "$T/wbcd.log") buses, $(grep -m1 'budgeted load' "$T/wbcd.log" | sed 's/^wbcd: //'))"
+else
+  fail "daemon ACTIVE over CAN: $(tail -n 5 "$T/wbcd.log")"
+  finish
+fi
+wait_for "$T/rig.log" "start-up complete" 10 && pass "rig: every drive and hydraulic node enabled" ||
+  fail "rig: not every node enabled"
+sleep 0.5
+kill $DUMP 2>/dev/null
+wait $DUMP 2>/dev/null
+grep -q " 000#8200" "$T/startup.candump" && pass "candump: NMT reset communication (000#8200)" ||
+  fail "candump: no NMT reset communication"
+n_sdo=$(count "$T/startup.candump" " 60[1-4]#")
+n_sdo_resp=$(count "$T/startup.candump" " 58[1-4]#")
+[ "$n_sdo" -ge 40 ] && [ "$n_sdo_resp" -eq "$n_sdo" ] &&
+  pass "candump: SDO configuration of the leg_lf nodes, $n_sdo requests, $n_sdo_resp responses" ||
+  fail "candump: SDO requests $n_sdo, responses $n_sdo_resp"
+grep -q " 000#0100" "$T/startup.candump" && pass "candump: NMT start (000#0100)" ||
+  fail "candump: no NMT start"
+
+# 3. The cycle on the bus.
+timeout 3 candump -t a can0 >"$T/rate.candump" 2>/dev/null
+awk -v period="$PERIOD_S" '
+  { gsub(/[()]/, "", $1); t = $1 + 0; id = $3 }
+  id == "080" { if (n_sync == 0) t0 = t; t1 = t; n_sync++ }
+  id == "181" { n_tpdo++ } id == "201" { n_rpdo++ }
+  END {
+    rate = (n_sync > 1) ? (n_sync - 1) / (t1 - t0) : 0
+    printf "%d %d %d %.1f\n", n_sync, n_tpdo, n_rpdo, rate
+  }' "$T/rate.candump" >"$T/rate.txt"
+read n_sync n_tpdo n_rpdo rate <"$T/rate.txt"
+ok=$(awk -v r="$rate" -v p="$PERIOD_S" 'BEGIN { print (r > 0.8 / p && r < 1.2 / p) ? 1 : 0 }')
+[ "$ok" = 1 ] && pass "candump can0: SYNC at $rate Hz (configured $(awk -v p=$PERIOD_S 'BEGIN{print 1/p}') Hz), $n_sync SYNC, $n_rpdo RPDO 201, $n_tpdo TPDO 181 in 3 s" ||
+  fail "candump can0: SYNC at $rate Hz, $n_sync SYNC"
+d=$((n_sync - n_tpdo))
+[ "$n_tpdo" -gt 0 ] && [ ${d#-} -le 2 ] && [ "$n_rpdo" -gt 0 ] && pass "candump can0: one TPDO and RPDO of node 1 per SYNC" ||
+  fail "candump can0: TPDO 181 $n_tpdo, RPDO 201 $n_rpdo for $n_sync SYNC"
+
+# 4. Standing, then a short drive.
+sleep 2
+rig report
+sleep 0.5
+z=$(grep "report: cycles" "$T/rig.log" | tail -n 1 | sed -n 's/.*base at ([^,]*, [^,]*, \([^)]*\)) m.*/\1/p')
+ok=$(awk -v z="$z" 'BEGIN { print (z > 0.5 && z < 0.65) ? 1 : 0 }')
+[ "$ok" = 1 ] && pass "standing: base height $z m" || fail "standing: base height '$z' m"
+wbcd-planner --config "$CFG" --mission /work/config/scenarios/drive.yaml --rate 50 \
+  --horizon 0.1 --duration 6 --set drive.speed_m_s=0.3 2>"$T/planner.log"
+sleep 1
+rig report
+sleep 0.5
+x=$(grep "report: cycles" "$T/rig.log" | tail -n 1 | sed -n 's/.*base at (\([^,]*\),.*/\1/p')
+ok=$(awk -v x="$x" 'BEGIN { print (x > 0.3) ? 1 : 0 }')
+[ "$ok" = 1 ] && pass "drive: the base moved $x m forward (0.3 m/s for 6 s of wall time)" ||
+  fail "drive: base x '$x' m; planner: $(tail -n 2 "$T/planner.log")"
+grep -q "ACTIVE -> DAMPING" "$T/wbcd.log" && fail "a fault while standing or driving: $(grep 'ACTIVE -> DAMPING' "$T/wbcd.log" | head -n 1)"
+
+# 5. A drive in FAULT.
+rig fault lf_wheel 0x2310
+wait_for "$T/wbcd.log" "drive_fault: node lf_wheel" 10
+within "drive FAULT -> DAMPING (lf_wheel named)" \
+  "$(($(daemon_t "drive_fault: node lf_wheel") - $(rig_t "inject fault lf_wheel")))" $((3 * PERIOD_US))
+grep -q "ACTIVE -> DAMPING: drive_fault: node lf_wheel on leg_lf:can0 (error code 0x2310)" "$T/wbcd.log" &&
+  pass "the transition names the node, its bus and the EMCY code" || fail "the drive_fault transition text"
+back_to_active "drive fault"
+
+# 6. A silent node.
+rig silence lf_haa
+wait_for "$T/wbcd.log" "drive_timeout: node lf_haa" 10
+within "silent node -> fault (lf_haa named)" \
+  "$(($(daemon_t "drive_timeout: node lf_haa") - $(rig_t "inject silence lf_haa")))" $((HB_TIMEOUT_MS * 1000))
+rig resume lf_haa
+back_to_active "silent node"
+
+# 7. A stuck IMU.
+rig stick imu
+wait_for "$T/wbcd.log" "sensor_timeout: node imu" 10
+within "stuck IMU -> fault (imu named)" \
+  "$(($(daemon_t "sensor_timeout: node imu") - $(rig_t "inject stick imu")))" $((6 * PERIOD_US))
+rig unstick imu
+back_to_active "stuck IMU"
+
+# 8. An EMCY and a flood: the daemon carries on.
+n_before=$(count "$T/wbcd.log" " -> ")
+rig emcy arm_2 0x4310
+timeout 2 candump -L can0,001:7FF >"$T/flood.candump" 2>/dev/null &
+FLOOD_DUMP=$!
+rig flood leg_lf 0.5
+sleep 2.5
+wait $FLOOD_DUMP 2>/dev/null
+n_flood=$(count "$T/flood.candump" " 001#")
+n_after=$(count "$T/wbcd.log" " -> ")
+[ "$n_flood" -gt 100 ] && pass "flood: $n_flood frames of id 0x001 on can0 in 0.5 s" || fail "flood: $n_flood frames"
+[ "$n_after" -eq "$n_before" ] && pass "EMCY (arm_2 0x4310) and flood: no transition, still ACTIVE" ||
+  fail "EMCY and flood: $(grep ' -> ' "$T/wbcd.log" | tail -n 1)"
+
+# 9. Bus-off, then the controller's restart.
+rig bus-off leg_rh
+wait_for "$T/wbcd.log" "can_bus_off.*leg_rh" 10
+within "bus-off -> fault (leg_rh named)" \
+  "$(($(daemon_t "can_bus_off.*leg_rh") - $(rig_t "inject bus-off leg_rh")))" $((3 * PERIOD_US))
+sleep 1
+wait_for "$T/rig.log" "rh_wheel: FAULT.*master heartbeat lost" 5 &&
+  pass "bus-off longer than the heartbeat timeout: rh_wheel faulted by the lost heartbeat" ||
+  fail "rh_wheel did not fault during the bus-off"
+rig restart leg_rh
+sleep 0.5
+back_to_active "bus-off and restart"
+rig report
+sleep 0.5
+grep "report: node rh_wheel" "$T/rig.log" | tail -n 1 | grep -q "NMT operational, device OPERATION ENABLED" &&
+  pass "after the restart rh_wheel is operational and enabled again" || fail "rh_wheel after the restart: $(grep 'report: node rh_wheel' "$T/rig.log" | tail -n 1)"
+
+# 10. The daemon killed.
+kill -9 $WBCD
+t_kill=$(now_us)
+if wait_for "$T/rig.log" "lf_wheel: FAULT.*master heartbeat lost" 5; then
+  delta=$(($(rig_t "lf_wheel: FAULT.*master heartbeat lost") - t_kill))
+  within "daemon killed -> lf_wheel faults by heartbeat" "$delta" $(((HB_TIMEOUT_MS + 100) * 1000))
+else
+  fail "daemon killed: lf_wheel did not fault"
+fi
+rig quit
+exec 3>&-
+wait $RIG 2>/dev/null
+info "rig: $(grep 'wbcd-rig: cycles' "$T/rig.log" | tail -n 1)"
+finish

@@ -222,7 +222,8 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
       state_fault = Reason::kNone;
     }
   }
-  state_ok_ = state_fault == Reason::kNone;
+  // Usable for damping: read, finite and in range; a joint beyond its limit still is.
+  state_ok_ = state_fault == Reason::kNone || state_fault == Reason::kJointLimit;
   // The devices and buses: a fault there leaves the state usable (damping works) but not the
   // actuators; the backend names the node or bus.
   if (state_fault == Reason::kNone && hal_fault_.kind != hal::FaultKind::kNone) {

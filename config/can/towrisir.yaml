@@ -8,6 +8,7 @@ heartbeat:
   node_ms: 20                # written to every node's 0x1017
   timeout_ms: 100            # silence after which a node (or, at the node, the master) is lost
 pdo_timeout_periods: 3       # control periods without a node's TPDOs: the node timed out
+tpdo_wait_us: 0              # wait in Read for late TPDOs (synchronous window) [us]; 0: none
 sdo_timeout_ms: 200          # one SDO transfer at start-up
 enable_timeout_ms: 1000      # NMT start to every drive enabled (CiA 402, hydraulic FSM)
 

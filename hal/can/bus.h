@@ -53,6 +53,9 @@ class Bus {
   virtual const BusCounters& counters() const noexcept = 0;
   /// Whether this bus carries CAN FD frames.
   virtual bool fd() const noexcept = 0;
+  /// A file descriptor that poll() reports readable when a frame is queued, or -1 (the
+  /// in-memory bus): lets a reader wait for frames on several buses at once.
+  virtual int poll_fd() const noexcept { return -1; }
 
  protected:
   Bus() = default;

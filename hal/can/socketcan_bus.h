@@ -48,6 +48,7 @@ class SocketCanBus final : public Bus {
   SendStatus InjectErrorFrame(const Frame& error_frame) noexcept;
   const BusCounters& counters() const noexcept override { return counters_; }
   bool fd() const noexcept override { return options_.fd; }
+  int poll_fd() const noexcept override { return fd_; }
   const std::string& interface() const { return options_.interface; }
   /// The socket, for poll() by processes that wait for frames (the rig).
   int fd_handle() const { return fd_; }

@@ -180,6 +180,7 @@ void CanBackend::OpenBuses() {
   const CanMap& map = options_.map;
   buses_.clear();
   buses_.resize(map.buses.size());
+  num_poll_fds_ = 0;
   for (std::size_t b = 0; b < map.buses.size(); ++b) {
     BusRuntime& bus = buses_[b];
     bus.node_of_id.assign(kIds, -1);
@@ -203,6 +204,9 @@ void CanBackend::OpenBuses() {
       bus.heartbeats.Add(id, map.heartbeat_timeout_ms * 1000LL);
     }
     bus.bus = options_.open_bus(map.buses[b], ids);
+    if (bus.bus->poll_fd() >= 0) {
+      poll_fds_[static_cast<std::size_t>(num_poll_fds_++)] = {bus.bus->poll_fd(), POLLIN, 0};
+    }
     bus.load = b < options_.bus_loads.size() ? options_.bus_loads[b] : 0.0;
     bus.heartbeat = std::make_unique<canopen::HeartbeatProducer>(kMasterNodeId,
                                                                  map.master_heartbeat_ms * 1000LL);
@@ -442,14 +446,34 @@ bool CanBackend::SensorStale(Node& n, const BusRuntime& bus, std::uint8_t sequen
   return bus.syncs - n.sync_of_new_sample > options_.map.pdo_timeout_periods;
 }
 
+bool CanBackend::AllAnswered() const noexcept {
+  for (const Node& n : nodes_) {
+    if (n.sync_of_last_rx != buses_[static_cast<std::size_t>(n.bus)].syncs) return false;
+  }
+  return true;
+}
+
 IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
   const CanMap& map = options_.map;
   now_us_ = MonotonicUs();
   fault_ = {};
   bool usable = true;
+  for (BusRuntime& bus : buses_) Drain(bus, now_us_);
+  // The synchronous window: wait (on the sockets, bounded) for the answers to the last SYNC
+  // that are still out, so that a late node costs time, not a period of staleness.
+  const std::int64_t deadline = now_us_ + map.tpdo_wait_us;
+  while (map.tpdo_wait_us > 0 && num_poll_fds_ > 0 && !AllAnswered()) {
+    const std::int64_t left = deadline - MonotonicUs();
+    if (left <= 0) break;
+    const timespec timeout{0, static_cast<long>(left * 1000)};
+    if (ppoll(poll_fds_.data(), static_cast<nfds_t>(num_poll_fds_), &timeout, nullptr) <= 0) {
+      break;
+    }
+    now_us_ = MonotonicUs();
+    for (BusRuntime& bus : buses_) Drain(bus, now_us_);
+  }
   for (std::size_t b = 0; b < buses_.size(); ++b) {
     BusRuntime& bus = buses_[b];
-    Drain(bus, now_us_);
     bus.heartbeats.Check(now_us_);
     if (bus.state == can::BusState::kBusOff || bus.state == can::BusState::kStopped) {
       SetFault(FaultKind::kBusOff, -1, static_cast<int>(b), 0);

@@ -21,6 +21,8 @@
 // A SYNC after the RPDOs means the nodes apply this tick's command at once and answer with
 // their TPDOs, which the next Read takes: one period from measurement to actuation.
 
+#include <poll.h>
+
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -127,6 +129,7 @@ class CanBackend final : public Backend {
   void ConfigureNode(Node& node);
   void FirstCycle();
   void Drain(BusRuntime& bus, std::int64_t now_us) noexcept;
+  bool AllAnswered() const noexcept;
   void OnFrame(BusRuntime& bus, const can::Frame& frame, std::int64_t now_us) noexcept;
   IoStatus Cycle(TimeUs time_us, const Command* command) noexcept;
   bool SensorStale(Node& node, const BusRuntime& bus, std::uint8_t sequence) noexcept;
@@ -134,6 +137,8 @@ class CanBackend final : public Backend {
 
   CanBackendOptions options_;
   std::vector<BusRuntime> buses_;
+  std::array<pollfd, kMaxHealthBuses> poll_fds_{};  // the buses that have a poll fd
+  int num_poll_fds_ = 0;
   std::vector<Node> nodes_;
   FaultReport fault_{};
   std::int64_t now_us_ = 0;

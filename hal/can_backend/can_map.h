@@ -76,8 +76,11 @@ struct CanMap {
   int node_heartbeat_ms = 20;      ///< 0x1017 written to every node
   int heartbeat_timeout_ms = 100;  ///< silence after which a node (or the master) is lost
   int pdo_timeout_periods = 3;     ///< control periods without a node's TPDOs: a timeout
-  int sdo_timeout_ms = 200;        ///< one SDO transfer at start-up
-  int enable_timeout_ms = 500;     ///< the 402 / hydraulic enable sequence
+  /// How long Read waits for the TPDOs answering the last SYNC before it uses what it has (CiA
+  /// 301's synchronous window, 0x1007) [us]; 0: no wait (their answer has had a whole period).
+  int tpdo_wait_us = 0;
+  int sdo_timeout_ms = 200;     ///< one SDO transfer at start-up
+  int enable_timeout_ms = 500;  ///< the 402 / hydraulic enable sequence
 };
 
 /// Frames per control period that the map puts on bus `bus` (SYNC, every RPDO and TPDO), with

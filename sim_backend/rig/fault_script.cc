@@ -29,6 +29,8 @@ const char* ToString(FaultAction action) noexcept {
       return "restart";
     case FaultAction::kReport:
       return "report";
+    case FaultAction::kResetWorld:
+      return "reset-world";
     case FaultAction::kQuit:
       return "quit";
   }
@@ -65,11 +67,17 @@ std::uint16_t Code(const std::string& word, const std::string& where) {
 
 FaultCommand ParseFaultCommand(const std::string& line, bool timed, const std::string& where) {
   static const std::map<std::string, FaultAction> kActions = {
-      {"fault", FaultAction::kDriveFault}, {"emcy", FaultAction::kEmcy},
-      {"silence", FaultAction::kSilence},  {"resume", FaultAction::kResume},
-      {"stick", FaultAction::kStick},      {"unstick", FaultAction::kUnstick},
-      {"flood", FaultAction::kFlood},      {"bus-off", FaultAction::kBusOff},
-      {"restart", FaultAction::kRestart},  {"report", FaultAction::kReport},
+      {"fault", FaultAction::kDriveFault},
+      {"emcy", FaultAction::kEmcy},
+      {"silence", FaultAction::kSilence},
+      {"resume", FaultAction::kResume},
+      {"stick", FaultAction::kStick},
+      {"unstick", FaultAction::kUnstick},
+      {"flood", FaultAction::kFlood},
+      {"bus-off", FaultAction::kBusOff},
+      {"restart", FaultAction::kRestart},
+      {"report", FaultAction::kReport},
+      {"reset-world", FaultAction::kResetWorld},
       {"quit", FaultAction::kQuit}};
   std::istringstream in(line);
   std::vector<std::string> words;
@@ -87,13 +95,14 @@ FaultCommand ParseFaultCommand(const std::string& line, bool timed, const std::s
   if (it == kActions.end()) {
     Fail(where, "unknown command '" + words[k] +
                     "' (fault, emcy, silence, resume, stick, unstick, flood, bus-off, restart, "
-                    "report, quit)");
+                    "report, reset-world, quit)");
   }
   cmd.action = it->second;
   const std::vector<std::string> args(words.begin() + static_cast<long>(k) + 1, words.end());
   const bool needs_code =
       cmd.action == FaultAction::kDriveFault || cmd.action == FaultAction::kEmcy;
-  const bool bare = cmd.action == FaultAction::kQuit || cmd.action == FaultAction::kReport;
+  const bool bare = cmd.action == FaultAction::kQuit || cmd.action == FaultAction::kReport ||
+                    cmd.action == FaultAction::kResetWorld;
   const std::size_t expected = bare ? 0 : needs_code || cmd.action == FaultAction::kFlood ? 2 : 1;
   if (args.size() != expected) {
     Fail(where, std::string(ToString(cmd.action)) + " takes " + std::to_string(expected) +

@@ -12,6 +12,7 @@
 //   at 6.0 bus-off leg_rh          # the bus goes bus-off: error frame, the nodes on it go quiet
 //   at 7.0 restart leg_rh          # the controller restarts: error frame, the nodes boot up
 //   at 8.0 report                 # log the base position and every node's state
+//   at 8.5 reset-world            # the robot standing at the start again (between tests)
 //   at 9.0 quit
 //
 // Times are the rig's simulated time [s]: SYNCs received times the control period, so a script
@@ -34,6 +35,7 @@ enum class FaultAction : std::uint8_t {
   kBusOff,
   kRestart,
   kReport,
+  kResetWorld,
   kQuit,
 };
 

@@ -1,5 +1,7 @@
 #include "sim_backend/rig/rig.h"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,18 +16,24 @@ namespace rig {
 
 namespace {
 
+std::int64_t MonotonicUs() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
+}
+
 // The hold of a joint whose actuator applies no torque (closed valves, a brake): a spring-damper
 // about where the hold began, saturated at the joint's effort limit, tuned per joint from its
-// inertia to a natural frequency w and damping ratio 0.7. The torque is explicit in Bullet, so
-// w * dt stays at 0.4 (stable at the physics step) and w at most 100 rad/s. A wheel's inertia is
-// its rotor's plus a quarter of the robot's mass at the wheel radius: braked on the ground it
-// holds the robot, not only the wheel (with the rotor's alone the brake would let it roll).
+// inertia (the diagonal of M at the start posture) to a natural frequency w and damping ratio
+// 0.7. The torque is explicit in Bullet, so w * dt stays at 0.4 (stable at the physics step) and
+// w at most 100 rad/s. A wheel's brake is a damper (below).
 constexpr double kHoldOmegaDt = 0.4;
 constexpr double kHoldOmegaMax = 100.0;  // [rad/s]
 constexpr double kHoldDampingRatio = 0.7;
 
-// The physics step is at most 5 ms: at the VM's 50 Hz the rig steps 4 times per SYNC (the
-// daemon's torques held), which keeps the contacts as at 1 kHz.
+// The physics step is at most 10 ms: at the VM's 50 Hz the rig steps twice per SYNC (the
+// daemon's torques held), and the emulated CPU (50x slower) has time for no more within the
+// period (docs/can.md, "The VM test").
 constexpr double kMaxPhysicsStepS = 0.005;
 
 // Flood frames: id 0x001 outranks every PDO, SYNC and heartbeat of the map.
@@ -43,12 +51,7 @@ Rig::Rig(const wbc::Model& model, RigOptions options)
   }
   substeps_ = std::max(1, static_cast<int>(std::ceil(options_.period_s / kMaxPhysicsStepS - 1e-9)));
   options_.sim.world.time_step_s = options_.period_s / substeps_;
-  sim_ = std::make_unique<wbcd::sim::SimBackend>(model_, options_.sim);
-  sim_->Configure();
-  sim_->Activate();
-  state_ = sim_->MakeState();
-  command_ = sim_->MakeCommand();
-  sim_->Read(0, &state_);
+  ResetWorld();
   const Eigen::VectorXd effort = model_.JointEffortLimits();
   const int na = model_.num_joints();
   {
@@ -56,19 +59,27 @@ Rig::Rig(const wbc::Model& model, RigOptions options)
     const Eigen::MatrixXd& M = wbc::Crba(model_, options_.sim.initial_q, &ws);
     const double dt = options_.sim.world.time_step_s;
     const double omega = std::min(kHoldOmegaMax, kHoldOmegaDt / dt);
-    const double r = options_.sim.world.wheel_radius_m;
     hold_kp_.resize(static_cast<std::size_t>(na));
     hold_kd_.resize(static_cast<std::size_t>(na));
     for (int j = 0; j < na; ++j) {
-      double inertia = M(6 + j, 6 + j);  // [kg m^2]
+      const double inertia = M(6 + j, 6 + j);  // [kg m^2]
+      bool wheel = false;
       for (const std::string& w : options_.sim.world.wheel_joints) {
         const int body = model_.FindJoint(w);
-        if (body >= 0 && model_.bodies()[static_cast<std::size_t>(body)].v_index - 6 == j) {
-          inertia += 0.25 * model_.total_mass() * r * r;
-        }
+        wheel = wheel ||
+                (body >= 0 && model_.bodies()[static_cast<std::size_t>(body)].v_index - 6 == j);
       }
-      hold_kp_[static_cast<std::size_t>(j)] = inertia * omega * omega;
-      hold_kd_[static_cast<std::size_t>(j)] = 2.0 * kHoldDampingRatio * inertia * omega;
+      const auto ju = static_cast<std::size_t>(j);
+      if (wheel) {
+        // A brake holds the rate, not the angle: a damper that stops the rotor in one step
+        // (kd dt / I = 1, the explicit limit is 2). Rolling, the robot's mass turns the wheel and
+        // the torque saturates at the effort limit: it stops the robot within about 0.5 s.
+        hold_kp_[ju] = 0.0;
+        hold_kd_[ju] = inertia / dt;
+      } else {
+        hold_kp_[ju] = inertia * omega * omega;
+        hold_kd_[ju] = 2.0 * kHoldDampingRatio * inertia * omega;
+      }
     }
   }
   holding_.assign(static_cast<std::size_t>(na), false);
@@ -92,6 +103,18 @@ Rig::Rig(const wbc::Model& model, RigOptions options)
 }
 
 Rig::~Rig() = default;
+
+void Rig::ResetWorld() {
+  // A new world from the same parameters: the robot standing where it started, at rest. The
+  // holds are taken again where the joints are now.
+  sim_ = std::make_unique<wbcd::sim::SimBackend>(model_, options_.sim);
+  sim_->Configure();
+  sim_->Activate();
+  state_ = sim_->MakeState();
+  command_ = sim_->MakeCommand();
+  sim_->Read(0, &state_);
+  std::fill(holding_.begin(), holding_.end(), false);
+}
 
 void Rig::Log(std::int64_t now_us, const std::string& what) const {
   if (!options_.log) return;
@@ -130,8 +153,15 @@ void Rig::Poll(std::int64_t now_us) {
     }
   }
   if (new_round) {
-    // Every bus was drained above, so the round's RPDOs on all buses are in.
+    // Every bus was drained above, so the round's RPDOs on all buses are in. The nodes sample
+    // after the step and answer the SYNC with it (below): the daemon reads the world as its
+    // command left it, without the extra period a sample at the SYNC would add (at the VM's
+    // 50 Hz that period destabilises the loop; on the robot at 1 kHz it is the drives' way).
+    const std::int64_t t0 = MonotonicUs();
     Cycle(now_us);
+    const std::int64_t took = MonotonicUs() - t0;
+    cycle_us_sum_ += took;
+    cycle_us_max_ = std::max(cycle_us_max_, took);
     ++cycles_;
     last_cycle_us_ = now_us;
   } else if (now_us - last_cycle_us_ >= 2 * period_us_) {
@@ -149,10 +179,15 @@ void Rig::Poll(std::int64_t now_us) {
     sync_pending_[b] = false;
     Dispatch(static_cast<int>(b), hal::canopen::MakeSync(), now_us);  // the TPDOs go out
   }
+  // The state log is built from strings: look at most once per cycle or 10 ms (the emulated CPU
+  // of the VM is 50 times slower, and this loop runs every millisecond).
+  const bool look = new_round || now_us - last_look_us_ >= 10000;
+  if (look) last_look_us_ = now_us;
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     RigNode& n = *nodes_[i];
     if (!n.silent()) n.slave().Tick(now_us);
     n.FlushEmcy();
+    if (!look) continue;
     const std::string s =
         n.DeviceState() + (n.slave().master_heartbeat_lost() ? ", master heartbeat lost" : "");
     if (s != last_state_[i]) {
@@ -160,7 +195,7 @@ void Rig::Poll(std::int64_t now_us) {
       if (n.is_joint()) Log(now_us, n.config().name + ": " + s);
     }
   }
-  if (!all_enabled_logged_) {
+  if (!all_enabled_logged_ && look) {
     bool all = true;
     for (const auto& n : nodes_) all = all && n->enabled();
     if (all) {
@@ -234,6 +269,11 @@ void Rig::Apply(const FaultCommand& c, std::int64_t now_us) {
   const bool on_bus = c.action == FaultAction::kFlood || c.action == FaultAction::kBusOff ||
                       c.action == FaultAction::kRestart;
   if (c.action == FaultAction::kQuit) return;
+  if (c.action == FaultAction::kResetWorld) {
+    ResetWorld();
+    Log(now_us, "reset-world: the robot standing at the start again");
+    return;
+  }
   if (c.action == FaultAction::kReport) {
     for (const std::string& line : Report()) Log(now_us, "report: " + line);
     return;
@@ -279,6 +319,7 @@ void Rig::Apply(const FaultCommand& c, std::int64_t now_us) {
       break;
     }
     case FaultAction::kReport:
+    case FaultAction::kResetWorld:
     case FaultAction::kQuit:
       break;
   }
@@ -290,6 +331,11 @@ std::vector<std::string> Rig::Report() const {
   std::snprintf(buf, sizeof(buf), "cycles %lld, simulated %.3f s, base at (%.3f, %.3f, %.3f) m",
                 static_cast<long long>(cycles_), sim_time_s(), state_.base_position_W(0),
                 state_.base_position_W(1), state_.base_position_W(2));
+  lines.push_back(buf);
+  std::snprintf(
+      buf, sizeof(buf), "cycle (devices and physics) mean %.0f us, max %lld us",
+      cycles_ > 0 ? static_cast<double>(cycle_us_sum_) / static_cast<double>(cycles_) : 0.0,
+      static_cast<long long>(cycle_us_max_));
   lines.push_back(buf);
   for (const auto& n : nodes_) {
     const CanopenSlave& s = n->slave();

@@ -2,13 +2,13 @@
 // Rig: the vcan loopback test rig's engine (docs/can.md, "The rig"). Every node of the CAN map
 // on the buses given, and the Bullet world behind them (sim::SimBackend, lockstep).
 //
-// The rig is paced by the daemon's SYNCs: the first SYNC of a round (the daemon sends its RPDOs,
-// then a SYNC on every bus) runs the devices one cycle on the RPDO values received so far,
+// The rig is paced by the daemon's SYNCs (the daemon sends its RPDOs, then a SYNC on every
+// bus): the first SYNC of a round runs the devices one cycle on the RPDOs received so far,
 // steps the physics one control period with the torques they apply (joints without torque are
 // held by a stiff spring-damper: closed valves, brakes), writes the new measurements into the
-// nodes' objects, and every SYNC then makes its bus's nodes send their TPDOs. No SYNC, no time: the
-// robot stands frozen while the daemon starts, and stays frozen when it dies (the drives fault by
-// heartbeat).
+// nodes' objects, and every SYNC then makes its bus's nodes send their TPDOs. No SYNC, no time:
+// the robot stands frozen while the daemon starts, and stays frozen when it dies (the drives
+// fault by heartbeat).
 //
 // Single-threaded: Poll() from one loop. Log lines go to the log callback, each with the
 // CLOCK_MONOTONIC time, so a test can measure the daemon's reactions against them.
@@ -65,6 +65,7 @@ class Rig {
   int FindNode(const std::string& name) const;
   int FindBus(const std::string& name) const;
   void Log(std::int64_t now_us, const std::string& what) const;
+  void ResetWorld();
   void Cycle(std::int64_t now_us);
   void Dispatch(int bus, const hal::can::Frame& frame, std::int64_t now_us);
 
@@ -88,8 +89,11 @@ class Rig {
   std::vector<double> held_tau_;         // per joint: the hold's torque [N m]
   std::vector<std::string> last_state_;  // per node: for logging changes
   std::int64_t cycles_ = 0;
+  std::int64_t cycle_us_sum_ = 0;  // wall time of Cycle() [us]
+  std::int64_t cycle_us_max_ = 0;
   std::int64_t period_us_ = 1000;
   std::int64_t last_cycle_us_ = 0;  // CLOCK_MONOTONIC of the last cycle [us]
+  std::int64_t last_look_us_ = 0;   // the last look at the nodes' states for the log [us]
   bool all_enabled_logged_ = false;
 };
 

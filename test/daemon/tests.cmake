@@ -118,3 +118,9 @@ target_include_directories(door_mission_e2e_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(door_mission_e2e_test PRIVATE WBCD_BUILD_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(door_mission_e2e_test wbcd wbcd-planner wbcd-log)
 set_tests_properties(door_mission_e2e_test PROPERTIES RUN_SERIAL TRUE)
+
+# The RT loop over the CAN backend against the rig (in-memory buses): the VM test's closed loop
+# without the VM, at 1 kHz and at the VM's 50 Hz.
+wbcd_add_gtest(can_rt_loop_test
+  SOURCES daemon/can_rt_loop_test.cc
+  LIBS wbcd::daemon wbcd::rig_engine)

@@ -6,7 +6,11 @@
 # usage (through run-in-vm, see tests.cmake): can_e2e.sh
 # The VM runs the project's code about 50x slower than the host (README.md, "Measurements"),
 # so the closed loop runs at 50 Hz here (control_period_s 0.02) and the nodes' heartbeat
-# timeout is 400 ms; both are printed in the summary.
+# timeout is 400 ms; both are printed in the summary. The daemon waits for the rig's answers to
+# each SYNC for up to 100 ms (tpdo_wait_us, the synchronous window): the rig's world steps once
+# per SYNC, so the loop stays in lockstep when the emulated CPU is late (a stale answer adds a
+# period of delay, which the loop does not tolerate at 50 Hz), and a late tick is no fault here
+# (safety.overrun_streak raised; the summary reports the SYNC rate reached).
 #
 # Checks, each a PASS or FAIL line in $WBCD_VM_OUT/can-e2e-summary.txt (the test fails on any
 # FAIL):
@@ -32,8 +36,11 @@ CFG=/work/config/wbcd.yaml
 PERIOD_S=0.02
 PERIOD_US=20000
 HB_TIMEOUT_MS=400
-SETS="--set control_period_s=$PERIOD_S --set backend=can --set realtime.enabled=false"
-CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS"
+# joint_damping_nms: the damping phase's explicit damper on the lightest joint (the wrist) is
+# stable at 1 kHz with 20 N m s/rad but not at 20 ms; 2 is (docs/can.md, "The VM test").
+SETS="--set control_period_s=$PERIOD_S --set backend=can --set realtime.enabled=false
+  --set safety.overrun_streak=10000 --set safety.joint_damping_nms=2.0"
+CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS --set-can tpdo_wait_us=100000"
 failures=0
 
 pass() { echo "PASS: $*"; echo "PASS: $*" >>"$SUMMARY"; }
@@ -58,10 +65,18 @@ daemon_t() { grep -E "$1" "$T/wbcd.log" | tail -n 1 | sed -n 's/.*(t \([0-9]*\) 
 rig_t() { grep -E "$1" "$T/rig.log" | tail -n 1 | sed -n 's/^wbcd-rig: t \([0-9]*\) us.*/\1/p'; }
 rig() { echo "$*" >&3; }
 cmd() { wbcd-cmd --config "$CFG" "$@"; }
-# back_to_active LABEL: clear-fault, enable, and wait for ACTIVE.
+# back_to_active LABEL: after the damping phase (FAULT), the robot back on its wheels (the
+# damping phase lets it sink, by design), clear-fault, enable, and wait for ACTIVE.
 back_to_active() {
   n_active=$(count "$T/wbcd.log" "STANDBY -> ACTIVE")
-  wait_for "$T/wbcd.log" "DAMPING -> FAULT" 10 || true
+  i=0
+  while ! grep ' -> ' "$T/wbcd.log" | tail -n 1 | grep -q "DAMPING -> FAULT"; do
+    i=$((i + 1))
+    [ $i -le 75 ] || break
+    sleep 0.2
+  done
+  rig reset-world
+  sleep 0.3
   cmd clear-fault
   sleep 1.5
   cmd enable
@@ -147,8 +162,10 @@ awk -v period="$PERIOD_S" '
     printf "%d %d %d %.1f\n", n_sync, n_tpdo, n_rpdo, rate
   }' "$T/rate.candump" >"$T/rate.txt"
 read n_sync n_tpdo n_rpdo rate <"$T/rate.txt"
-ok=$(awk -v r="$rate" -v p="$PERIOD_S" 'BEGIN { print (r > 0.8 / p && r < 1.2 / p) ? 1 : 0 }')
-[ "$ok" = 1 ] && pass "candump can0: SYNC at $rate Hz (configured $(awk -v p=$PERIOD_S 'BEGIN{print 1/p}') Hz), $n_sync SYNC, $n_rpdo RPDO 201, $n_tpdo TPDO 181 in 3 s" ||
+# One SYNC per tick, never faster than configured; in lockstep with the rig the VM may hold less
+# (the loop waits for the world), at least half of it.
+ok=$(awk -v r="$rate" -v p="$PERIOD_S" 'BEGIN { print (r > 0.5 / p && r < 1.05 / p) ? 1 : 0 }')
+[ "$ok" = 1 ] && pass "candump can0: SYNC at $rate Hz (configured $(awk -v p=$PERIOD_S 'BEGIN{print 1/p}') Hz; the rate the VM holds in lockstep), $n_sync SYNC, $n_rpdo RPDO 201, $n_tpdo TPDO 181 in 3 s" ||
   fail "candump can0: SYNC at $rate Hz, $n_sync SYNC"
 d=$((n_sync - n_tpdo))
 [ "$n_tpdo" -gt 0 ] && [ ${d#-} -le 2 ] && [ "$n_rpdo" -gt 0 ] && pass "candump can0: one TPDO and RPDO of node 1 per SYNC" ||
@@ -161,14 +178,16 @@ sleep 0.5
 z=$(grep "report: cycles" "$T/rig.log" | tail -n 1 | sed -n 's/.*base at ([^,]*, [^,]*, \([^)]*\)) m.*/\1/p')
 ok=$(awk -v z="$z" 'BEGIN { print (z > 0.5 && z < 0.65) ? 1 : 0 }')
 [ "$ok" = 1 ] && pass "standing: base height $z m" || fail "standing: base height '$z' m"
+# Slowly: the planner's mission clock is the daemon's (wall time), the rig's world runs at the
+# pace of the lockstep, a little slower in the VM: the reference runs ahead by that ratio.
 wbcd-planner --config "$CFG" --mission /work/config/scenarios/drive.yaml --rate 50 \
-  --horizon 0.1 --duration 6 --set drive.speed_m_s=0.3 2>"$T/planner.log"
+  --horizon 0.1 --duration 4 --set drive.speed_m_s=0.15 2>"$T/planner.log"
 sleep 1
 rig report
 sleep 0.5
 x=$(grep "report: cycles" "$T/rig.log" | tail -n 1 | sed -n 's/.*base at (\([^,]*\),.*/\1/p')
-ok=$(awk -v x="$x" 'BEGIN { print (x > 0.3) ? 1 : 0 }')
-[ "$ok" = 1 ] && pass "drive: the base moved $x m forward (0.3 m/s for 6 s of wall time)" ||
+ok=$(awk -v x="$x" 'BEGIN { print (x > 0.2) ? 1 : 0 }')
+[ "$ok" = 1 ] && pass "drive: the base moved $x m forward (0.15 m/s for 4 s of wall time)" ||
   fail "drive: base x '$x' m; planner: $(tail -n 2 "$T/planner.log")"
 grep -q "ACTIVE -> DAMPING" "$T/wbcd.log" && fail "a fault while standing or driving: $(grep 'ACTIVE -> DAMPING' "$T/wbcd.log" | head -n 1)"
 

@@ -12,7 +12,9 @@ Estimator::Estimator(const wbc::Model& model, const EstimatorLimits& limits)
       q_upper_(model.JointUpperLimits()),
       qd_max_(model.JointVelocityLimits()) {}
 
-Reason Estimator::Update(const hal::State& sensors, wbc::ControllerState* state) const noexcept {
+Reason Estimator::Update(const hal::State& sensors, wbc::ControllerState* state,
+                         int* joint) const noexcept {
+  if (joint != nullptr) *joint = -1;
   sim::StateFromSensors(sensors, &state->q, &state->v);
   if (sensors.wheel_contact_known) state->wheel_in_contact = sensors.wheel_contact;
   if (!state->q.allFinite() || !state->v.allFinite()) return Reason::kInvalidState;
@@ -26,10 +28,12 @@ Reason Estimator::Update(const hal::State& sensors, wbc::ControllerState* state)
         std::isfinite(q_lower_(i)) && std::isfinite(q_upper_(i)) && q_lower_(i) < q_upper_(i);
     if (limited && (q < q_lower_(i) - limits_.joint_limit_margin ||
                     q > q_upper_(i) + limits_.joint_limit_margin)) {
+      if (joint != nullptr) *joint = static_cast<int>(i);
       return Reason::kJointLimit;
     }
     if (std::isfinite(qd_max_(i)) && qd_max_(i) > 0.0 &&
         std::abs(sensors.joint_velocity(i)) > limits_.velocity_limit_factor * qd_max_(i)) {
+      if (joint != nullptr) *joint = static_cast<int>(i);
       return Reason::kJointLimit;
     }
   }

@@ -31,7 +31,10 @@ class Estimator {
   /// Fills `state` (sized by Controller::MakeState) from `sensors`. Returns Reason::kNone for a
   /// usable state, kInvalidState for NaN, infinity, a non-unit IMU quaternion or an absurd
   /// speed, kJointLimit for a joint beyond its position or velocity limit (with the margins).
-  Reason Update(const hal::State& sensors, wbc::ControllerState* state) const noexcept;
+  /// `joint` (optional) receives the index of the joint beyond its limit (model joint order), or
+  /// -1.
+  Reason Update(const hal::State& sensors, wbc::ControllerState* state,
+                int* joint = nullptr) const noexcept;
 
  private:
   EstimatorLimits limits_;

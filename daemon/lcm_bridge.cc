@@ -140,6 +140,9 @@ std::string LcmBridge::TransitionText(const Transition& t) const {
   if (d.bus >= 0 && static_cast<std::size_t>(d.bus) < bus_names_.size()) {
     text += " on " + bus_names_[static_cast<std::size_t>(d.bus)];
   }
+  if (d.joint >= 0 && static_cast<std::size_t>(d.joint) < config_.robot.joints.size()) {
+    text += ": joint " + config_.robot.joints[static_cast<std::size_t>(d.joint)];
+  }
   if (d.code != 0) {
     char code[32];
     std::snprintf(code, sizeof(code), " (error code 0x%04X)", static_cast<unsigned>(d.code));

@@ -214,7 +214,7 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     state_fault = hal_fault_.kind != hal::FaultKind::kNone ? ToReason(hal_fault_.kind)
                                                            : Reason::kBackendReadFailed;
   } else {
-    state_fault = estimator_.Update(sensors_, &state_);
+    state_fault = estimator_.Update(sensors_, &state_, &limit_joint_);
     // A joint beyond its limit is a fault of the control (ACTIVE) only. While damping the robot
     // sinks under gravity towards its limits by design, and with torque off nothing the daemon
     // does moves it; the state stays usable either way (and a fault can be cleared).
@@ -236,7 +236,9 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
   }
   if (!healthy_) {
     safety_.Fault(state_fault, tick_, now,
-                  FaultDetail{hal_fault_.device, hal_fault_.bus, hal_fault_.code});
+                  FaultDetail{hal_fault_.device, hal_fault_.bus, hal_fault_.code,
+                              static_cast<std::int16_t>(
+                                  state_fault == Reason::kJointLimit ? limit_joint_ : -1)});
   }
 
   // Commands, shutdown, timing faults.
@@ -264,10 +266,13 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
 
   // Controller (ACTIVE) or damping; then the end of damping phases.
   if (safety_.controller_active() && healthy_) {
+    // A new control phase (ENABLE, or back from a commanded damp) starts from a clean slate.
+    if (!controlled_last_tick_) controller_.Reset();
     RunController();
   } else {
     holding_ = false;  // a new hold is made from the state of the next ACTIVE tick
   }
+  controlled_last_tick_ = controller_ran_;
   safety_.Advance(tick_, now);
   if (safety_.damping() && state_ok_) controller_.DampingTorque(state_, cmd_.joint_torque);
 

@@ -113,8 +113,11 @@ class RtLoop {
   bool have_ref_ = false;
   bool fresh_ = false;
   bool holding_ = false;
-  bool healthy_ = false;   // state usable and no device or bus fault
-  bool state_ok_ = false;  // the measurements are usable (damping can use them)
+  bool healthy_ = false;  // state usable and no device or bus fault
+  bool state_ok_ = false;
+  bool controlled_last_tick_ = false;  // the controller ran in the previous tick
+  int limit_joint_ = -1;               // the joint of the last kJointLimit  // the
+                                       // measurements are usable (damping can use them)
   hal::FaultReport hal_fault_{};
   // A CLEAR_FAULT that waits for the drives' fault reset (0: none) [us, CLOCK_MONOTONIC].
   static constexpr std::int64_t kClearFaultWindowUs = 1500000;  // > the CAN backend's 1 s

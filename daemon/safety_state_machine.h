@@ -64,6 +64,7 @@ struct FaultDetail {
   std::int16_t device = -1;
   std::int16_t bus = -1;
   std::uint32_t code = 0;
+  std::int16_t joint = -1;  ///< model joint of a joint-limit fault
 };
 
 /// One transition (or, for a stale reference, a report in ACTIVE without a mode change).

@@ -1,5 +1,5 @@
 // wbcd-planner --config config/wbcd.yaml --mission config/scenarios/door.yaml [--rate HZ]
-//              [--horizon S] [--duration S] [--set key=value ...]
+//              [--horizon S] [--duration S] [--tick-clock PERIOD_S] [--set key=value ...]
 //
 // The mission planner process (issue 7, deliverable 4; docs/daemon.md). It reads robot_state_t
 // from the daemon, builds the scenario's mission (drive, door or wall: planner::Mission) from
@@ -24,6 +24,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -43,16 +44,13 @@
 #include "planner/mission.h"
 #include "planner/wall_plan.h"
 #include "sim_backend/scenario.h"
-#include "wbc/dynamics/centroidal.h"
-#include "wbc/dynamics/jacobians.h"
-#include "wbc/dynamics/kinematics.h"
 #include "wbc/errors.h"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: wbcd-planner --config FILE --mission SCENARIO.yaml [--rate HZ] [--horizon S] "
-    "[--duration S] [--set key=value ...]";
+    "[--duration S] [--tick-clock PERIOD_S] [--set key=value ...]";
 
 std::atomic<bool> g_stop{false};
 
@@ -69,7 +67,8 @@ struct Args {
   std::string mission;
   double rate_hz = 100.0;
   double horizon_s = 0.05;
-  double duration_s = 0.0;  // 0: until a signal
+  double duration_s = 0.0;    // 0: until a signal
+  double tick_clock_s = 0.0;  // > 0: mission time = daemon ticks * this [s] (--tick-clock)
   std::vector<std::string> mission_overrides;
 };
 
@@ -97,6 +96,8 @@ Args Parse(int argc, char** argv) {
       a.horizon_s = PositiveNumber(arg, argv[++i]);
     } else if (arg == "--duration") {
       a.duration_s = PositiveNumber(arg, argv[++i]);
+    } else if (arg == "--tick-clock") {
+      a.tick_clock_s = PositiveNumber(arg, argv[++i]);
     } else if (arg == "--set") {
       a.mission_overrides.emplace_back(argv[++i]);
     } else {
@@ -143,25 +144,11 @@ std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
   for (int k = 0; k < 3; ++k) q(k) = state.p_WB[k];
   for (int k = 0; k < 4; ++k) q(3 + k) = state.quat_WB_xyzw[k];
   for (int i = 0; i < model.num_joints(); ++i) q(7 + i) = state.q[i];
-  wbc::Workspace ws(model);
-  wbcd::planner::MissionStart start;
-  start.p_WG0 = wbc::ComputeCenterOfMass(model, q, wbc::BodySubset::kQuadruped, &ws);
-  wbc::ForwardKinematics(model, q, &ws);
-  const int ee = model.FindFrame(config.robot.end_effector_frame);
-  const wbc::RigidTransform X_WE0 = wbc::FramePose(model, ws, ee);
-  start.X_WE0 = wbcd::planner::Pose{X_WE0.translation(), Eigen::Quaterniond(X_WE0.rotation())};
-  for (int w = 0; w < 4; ++w) {
-    start.q_wheel0(w) = state.q[wbcd::robot_state_t::WHEEL_OFFSET + w];
-  }
-  start.posture = config.robot.nominal_posture;
-  start.wheel_radius_m = config.robot.wheel_radius_m;
-  start.end_effector_frame = config.robot.end_effector_frame;
-  wbcd::planner::Path path;
-  path.drive = scenario.drive;
-  path.p_WB0 = q.head<3>();
-  const wbcd::planner::Pose ee0_rel{start.X_WE0.p - path.p_WB0, start.X_WE0.R};
-  return std::make_unique<wbcd::planner::Mission>(model, path, start,
-                                                  wbcd::sim::MakeArmPlan(scenario, path, ee0_rel));
+  std::array<int, 4> wheels{};
+  for (int w = 0; w < 4; ++w)
+    wheels[static_cast<std::size_t>(w)] = 7 + wbcd::robot_state_t::WHEEL_OFFSET + w;
+  return wbcd::sim::MakeMissionAt(scenario, model, q, wheels, config.robot.nominal_posture,
+                                  config.robot.wheel_radius_m, config.robot.end_effector_frame);
 }
 
 timespec AddNs(timespec t, long ns) {
@@ -226,7 +213,8 @@ int Run(int argc, char** argv) {
   wbcd::reference_t msg{};
   msg.validity_us = static_cast<std::int32_t>(std::lround(args.horizon_s * 1e6));
   std::int64_t seq = MonotonicUs();
-  std::int64_t mission_start_us = -1;  // robot_state_t.utime of the first ACTIVE state [us]
+  std::int64_t mission_start_us = -1;    // robot_state_t.utime of the first ACTIVE state [us]
+  std::int64_t mission_start_tick = -1;  // robot_state_t.tick of the same state [-]
   std::int64_t published = 0;
   const long period_ns = std::lround(1e9 / args.rate_hz);
   std::fprintf(stderr,
@@ -247,12 +235,16 @@ int Run(int argc, char** argv) {
     // ticks overrun. A wall-clock mission would then run ahead of the robot.
     if (mission_start_us < 0 && listener.state.mode == wbcd::wbc_status_t::MODE_ACTIVE) {
       mission_start_us = listener.state.utime;
+      mission_start_tick = listener.state.tick;
       std::fprintf(stderr, "wbcd-planner: the daemon is ACTIVE: mission time starts\n");
     }
-    const double t =
-        mission_start_us < 0
-            ? 0.0
-            : std::max(0.0, static_cast<double>(listener.state.utime - mission_start_us) * 1e-6);
+    // --tick-clock: the daemon's ticks as the clock, for a world that steps once per tick and
+    // runs slower than the wall clock (wbcd-rig in the VM test: its world steps once per SYNC).
+    const double elapsed_s =
+        args.tick_clock_s > 0.0
+            ? static_cast<double>(listener.state.tick - mission_start_tick) * args.tick_clock_s
+            : static_cast<double>(listener.state.utime - mission_start_us) * 1e-6;
+    const double t = mission_start_us < 0 ? 0.0 : std::max(0.0, elapsed_s);
     mission->Reference(std::min(t, scenario.duration_s), &ref);
     wbcd::ToLcm(ref, drive_modes, &msg);
     msg.utime = now;

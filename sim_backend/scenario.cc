@@ -6,6 +6,10 @@
 
 #include "daemon/config/yaml_overrides.h"
 #include "daemon/config/yaml_reader.h"
+#include "wbc/dynamics/centroidal.h"
+#include "wbc/dynamics/jacobians.h"
+#include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/workspace.h"
 #include "wbc/errors.h"
 
 namespace wbcd::sim {
@@ -280,6 +284,30 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   r.Finish();
   return s;
+}
+
+std::unique_ptr<planner::Mission> MakeMissionAt(const Scenario& scenario, const wbc::Model& model,
+                                                const Eigen::VectorXd& q,
+                                                const std::array<int, 4>& wheel_q_index,
+                                                const Eigen::VectorXd& nominal_posture,
+                                                double wheel_radius_m,
+                                                const std::string& end_effector_frame) {
+  wbc::Workspace ws(model);
+  planner::MissionStart start;
+  start.p_WG0 = wbc::ComputeCenterOfMass(model, q, wbc::BodySubset::kQuadruped, &ws);
+  wbc::ForwardKinematics(model, q, &ws);
+  const wbc::RigidTransform X_WE0 = wbc::FramePose(model, ws, model.FindFrame(end_effector_frame));
+  start.X_WE0 = planner::Pose{X_WE0.translation(), Eigen::Quaterniond(X_WE0.rotation())};
+  for (int w = 0; w < 4; ++w) start.q_wheel0(w) = q(wheel_q_index[static_cast<std::size_t>(w)]);
+  start.posture = nominal_posture;
+  start.wheel_radius_m = wheel_radius_m;
+  start.end_effector_frame = end_effector_frame;
+  planner::Path path;
+  path.drive = scenario.drive;
+  path.p_WB0 = q.head<3>();
+  const planner::Pose ee0_rel{start.X_WE0.p - path.p_WB0, start.X_WE0.R};
+  return std::make_unique<planner::Mission>(model, path, start,
+                                            MakeArmPlan(scenario, path, ee0_rel));
 }
 
 }  // namespace wbcd::sim

@@ -17,6 +17,7 @@
 #include "planner/door_plan.h"
 #include "planner/drive_profile.h"
 #include "planner/end_effector_plan.h"
+#include "planner/mission.h"
 #include "planner/wall_plan.h"
 #include "sim_backend/sensor_model.h"
 #include "sim_backend/sim_world.h"
@@ -96,6 +97,18 @@ void ApplyWorld(const Scenario& scenario, SimWorldParams* world);
 std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& scenario,
                                                       const planner::Path& path,
                                                       const planner::Pose& ee0_rel);
+
+/// The scenario's mission from the robot's configuration `q` (nq: base position, quaternion
+/// x y z w, joints in model order) as it stands now: CoM, end-effector pose and wheel angles
+/// taken there, the arm's plan from MakeArmPlan. What wbcd-planner builds from the daemon's first
+/// robot_state_t. `wheel_q_index` gives the q index of each wheel LF RF LH RH. Throws
+/// wbc::ConfigError.
+std::unique_ptr<planner::Mission> MakeMissionAt(const Scenario& scenario, const wbc::Model& model,
+                                                const Eigen::VectorXd& q,
+                                                const std::array<int, 4>& wheel_q_index,
+                                                const Eigen::VectorXd& nominal_posture,
+                                                double wheel_radius_m,
+                                                const std::string& end_effector_frame);
 
 /// The actuator bandwidth of every joint (na, model order) [Hz]: wheels (`wheel_joints`), arm
 /// (model.arm_bodies()), legs (the rest).

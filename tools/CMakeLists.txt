@@ -23,6 +23,10 @@ list(APPEND WBCD_BENCH_LIBS wbcd::wbc wbcd::config)
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/closed_loop_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::sim_backend)
 
+# The CAN backend's cycle against the rig's nodes (issue 8).
+list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/can_backend_bench.cc)
+list(APPEND WBCD_BENCH_LIBS wbcd::hal_can_backend wbcd::rig_engine)
+
 if(WBCD_BUILD_BENCHMARKS)
   add_executable(wbcd-bench ${WBCD_BENCH_SOURCES})
   wbcd_target_settings(wbcd-bench)

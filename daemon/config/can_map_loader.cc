@@ -121,7 +121,7 @@ hal::CanMap LoadCanMap(const std::string& path, const std::vector<std::string>& 
     hb.Finish();
   }
   map.pdo_timeout_periods = root.OptionalInt("pdo_timeout_periods", 3, 1, 1000);
-  map.tpdo_wait_us = root.OptionalInt("tpdo_wait_us", 0, 0, 100000);
+  map.tpdo_wait_us = root.OptionalInt("tpdo_wait_us", 0, 0, 1000000);
   map.sdo_timeout_ms = root.OptionalInt("sdo_timeout_ms", 200, 1, 10000);
   map.enable_timeout_ms = root.OptionalInt("enable_timeout_ms", 500, 1, 10000);
 

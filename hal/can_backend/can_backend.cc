@@ -447,8 +447,11 @@ bool CanBackend::SensorStale(Node& n, const BusRuntime& bus, std::uint8_t sequen
 }
 
 bool CanBackend::AllAnswered() const noexcept {
+  // Only the nodes that answered the SYNC before are waited for: a node already late (silent,
+  // its bus off) costs the window once, not every tick.
   for (const Node& n : nodes_) {
-    if (n.sync_of_last_rx != buses_[static_cast<std::size_t>(n.bus)].syncs) return false;
+    const std::int64_t syncs = buses_[static_cast<std::size_t>(n.bus)].syncs;
+    if (n.sync_of_last_rx == syncs - 1) return false;
   }
   return true;
 }

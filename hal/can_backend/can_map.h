@@ -78,6 +78,7 @@ struct CanMap {
   int pdo_timeout_periods = 3;     ///< control periods without a node's TPDOs: a timeout
   /// How long Read waits for the TPDOs answering the last SYNC before it uses what it has (CiA
   /// 301's synchronous window, 0x1007) [us]; 0: no wait (their answer has had a whole period).
+  /// Only nodes that answered the SYNC before are waited for.
   int tpdo_wait_us = 0;
   int sdo_timeout_ms = 200;     ///< one SDO transfer at start-up
   int enable_timeout_ms = 500;  ///< the 402 / hydraulic enable sequence

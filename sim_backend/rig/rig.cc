@@ -152,6 +152,9 @@ void Rig::Poll(std::int64_t now_us) {
       Dispatch(static_cast<int>(b), f, now_us);
     }
   }
+  // EMCYs first: a drive sends its EMCY when the fault happens, before the TPDOs of the next
+  // SYNC show it in the statusword (and the daemon's transition can name the code).
+  for (auto& np : nodes_) np->FlushEmcy();
   if (new_round) {
     // Every bus was drained above, so the round's RPDOs on all buses are in. The nodes sample
     // after the step and answer the SYNC with it (below): the daemon reads the world as its

@@ -8,6 +8,8 @@
 
 #include "daemon/rt_loop.h"
 #include "daemon/tick_io.h"
+#include "planner/mission.h"
+#include "sim_backend/scenario.h"
 #include "test/hal/can_backend/rig_fixture.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
@@ -152,16 +154,56 @@ TEST_P(CanRtLoopTest, DriveFaultDampsThenClearFaultAndEnableRecover) {
   EXPECT_EQ(loop_->last_snapshot().last_transition().detail.device, f_->DeviceIndex("lf_wheel"));
   Ticks(1.5);  // damping_duration_s = 1 s, then FAULT (torque off: the rig holds the joints)
   EXPECT_EQ(mode(), Mode::kFault);
+  Ticks(10.0);  // as long as the VM test leaves it there
   // The damping phase let the robot sink (damping torques only, by design: docs/daemon.md);
   // the rig puts it back on its wheels before the next test, as a person would.
   f_->rig_->Apply({0.0, rig::FaultAction::kResetWorld, "", 0, 0.0, "test"}, test::NowUs());
-  Command(Request::kClearFault);
   Ticks(0.5);
+  Command(Request::kClearFault);
+  Ticks(1.5);
   EXPECT_EQ(mode(), Mode::kStandby);
   Command(Request::kEnable);
   Ticks(1.0);
   EXPECT_EQ(mode(), Mode::kActive);
   EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.05);
+}
+
+// The planner's drive mission (as wbcd-planner builds it from the robot's state), the clock in
+// ticks as in the VM test.
+TEST_P(CanRtLoopTest, DrivesThePlannersDriveMission) {
+  Command(Request::kEnable);
+  Ticks(0.5);
+  const wbc::Model& model = f_->robot_->model;
+  const Config& config = f_->robot_->config;
+  const sim::Scenario scenario = sim::LoadScenario(
+      std::string(WBCD_SOURCE_DIR) + "/config/scenarios/drive.yaml", {"drive.speed_m_s=0.3"});
+  const robot_state_t& st = loop_->last_snapshot().state;
+  Eigen::VectorXd q = model.NeutralConfiguration();
+  for (int k = 0; k < 3; ++k) q(k) = st.p_WB[k];
+  for (int k = 0; k < 4; ++k) q(3 + k) = st.quat_WB_xyzw[k];
+  for (int i = 0; i < model.num_joints(); ++i) q(7 + i) = st.q[i];
+  std::array<int, 4> wheels{};
+  for (int w = 0; w < 4; ++w)
+    wheels[static_cast<std::size_t>(w)] = 7 + robot_state_t::WHEEL_OFFSET + w;
+  const std::unique_ptr<planner::Mission> mission =
+      sim::MakeMissionAt(scenario, model, q, wheels, config.robot.nominal_posture,
+                         config.robot.wheel_radius_m, config.robot.end_effector_frame);
+  const double x0 = f_->rig_->state().base_position_W.x();
+  AcceptedReference r;
+  r.ref.posture = config.robot.nominal_posture;
+  r.wheel_modes = {1, 1, 1, 1};
+  const int n = static_cast<int>(4.0 / GetParam());
+  for (int i = 0; i < n; ++i) {
+    mission->Reference(i * GetParam(), &r.ref);
+    r.seq = i + 1;
+    r.accepted_us = timing_.wake_us + period_us_;
+    r.valid_us = 100'000;
+    channels_->references.Write(r);
+    Tick();
+  }
+  const Transition& t = loop_->last_snapshot().last_transition();
+  EXPECT_EQ(mode(), Mode::kActive) << ToString(t.reason) << " at tick " << t.tick;
+  EXPECT_GT(f_->rig_->state().base_position_W.x() - x0, 0.7);
 }
 
 // 1 kHz (the robot) and 50 Hz (the VM). At 25 Hz the controller is unstable (tried: the robot

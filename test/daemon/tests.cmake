@@ -123,4 +123,4 @@ set_tests_properties(door_mission_e2e_test PROPERTIES RUN_SERIAL TRUE)
 # without the VM, at 1 kHz and at the VM's 50 Hz.
 wbcd_add_gtest(can_rt_loop_test
   SOURCES daemon/can_rt_loop_test.cc
-  LIBS wbcd::daemon wbcd::rig_engine)
+  LIBS wbcd::daemon wbcd::rig_engine wbcd::planner)

@@ -7,7 +7,7 @@
 # The VM runs the project's code about 50x slower than the host (README.md, "Measurements"),
 # so the closed loop runs at 50 Hz here (control_period_s 0.02) and the nodes' heartbeat
 # timeout is 400 ms; both are printed in the summary. The daemon waits for the rig's answers to
-# each SYNC for up to 100 ms (tpdo_wait_us, the synchronous window): the rig's world steps once
+# each SYNC for up to 300 ms (tpdo_wait_us, the synchronous window): the rig's world steps once
 # per SYNC, so the loop stays in lockstep when the emulated CPU is late (a stale answer adds a
 # period of delay, which the loop does not tolerate at 50 Hz), and a late tick is no fault here
 # (safety.overrun_streak raised; the summary reports the SYNC rate reached).
@@ -19,13 +19,14 @@
 #     drive enabled (rig), the daemon ACTIVE;
 #  3. candump: SYNC and the PDOs of a node at the configured rate;
 #  4. standing, then driving a short distance with wbcd-planner (the rig's world);
-#  5. a drive put in FAULT: the daemon goes to DAMPING within 3 periods and names the node;
-#     clear-fault and enable bring it back to ACTIVE;
-#  6. a silent node: a fault naming it within the heartbeat timeout; back to ACTIVE;
-#  7. a stuck IMU (its sample counter stops): a fault naming it; back to ACTIVE;
+#  5. a drive put in FAULT while driving: the daemon goes to DAMPING within 3 periods and names
+#     the node; clear-fault and enable bring the drive back;
+#  6. (from STANDBY) a silent node: a fault naming it within the heartbeat timeout;
+#  7. a stuck IMU (its sample counter stops): a fault naming it;
 #  8. an EMCY (the node carries on) and a flood of high-priority frames: no transition;
 #  9. bus-off: the daemon's fault names the bus within 3 periods and it sends nothing there;
-#     after the restart its drives (faulted by the lost heartbeat) recover with clear-fault;
+#     after the restart its drives (faulted by the lost heartbeat) recover with clear-fault and
+#     enable;
 # 10. the daemon killed: the rig's drives fault by heartbeat within the timeout.
 set -u
 OUTDIR=${WBCD_VM_OUT:-/tmp}
@@ -40,7 +41,7 @@ HB_TIMEOUT_MS=400
 # stable at 1 kHz with 20 N m s/rad but not at 20 ms; 2 is (docs/can.md, "The VM test").
 SETS="--set control_period_s=$PERIOD_S --set backend=can --set realtime.enabled=false
   --set safety.overrun_streak=10000 --set safety.joint_damping_nms=2.0"
-CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS --set-can tpdo_wait_us=100000"
+CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS --set-can tpdo_wait_us=300000"
 failures=0
 
 pass() { echo "PASS: $*"; echo "PASS: $*" >>"$SUMMARY"; }
@@ -59,6 +60,15 @@ wait_for() {
 }
 # count FILE PATTERN: matching lines.
 count() { grep -Ec "$2" "$1" 2>/dev/null || true; }
+# wait_for_count FILE PATTERN N SECONDS: until more than N lines match.
+wait_for_count() {
+  i=0
+  while [ "$(count "$1" "$2")" -le "$3" ]; do
+    i=$((i + 1))
+    [ $i -le $(($4 * 5)) ] || return 1
+    sleep 0.2
+  done
+}
 # daemon_t PATTERN: the t of the last daemon transition line matching PATTERN [us].
 daemon_t() { grep -E "$1" "$T/wbcd.log" | tail -n 1 | sed -n 's/.*(t \([0-9]*\) us).*/\1/p'; }
 # rig_t PATTERN: the t of the last rig line matching PATTERN [us].
@@ -80,16 +90,9 @@ back_to_active() {
   cmd clear-fault
   sleep 1.5
   cmd enable
-  i=0
-  while [ "$(count "$T/wbcd.log" "STANDBY -> ACTIVE")" -le "$n_active" ]; do
-    i=$((i + 1))
-    if [ $i -gt 50 ]; then
-      fail "$1: back to ACTIVE after clear-fault and enable"
-      return 1
-    fi
-    sleep 0.2
-  done
-  pass "$1: back to ACTIVE after clear-fault and enable"
+  wait_for_count "$T/wbcd.log" "STANDBY -> ACTIVE" "$n_active" 10 &&
+    pass "$1: back to ACTIVE after clear-fault and enable" ||
+    fail "$1: back to ACTIVE after clear-fault and enable"
 }
 # within LABEL DELTA_US LIMIT_US
 within() {
@@ -127,7 +130,10 @@ mkfifo "$T/rig.in"
 wbcd-rig --config "$CFG" --set control_period_s=$PERIOD_S $CANSETS <"$T/rig.in" 2>"$T/rig.log" &
 RIG=$!
 exec 3>"$T/rig.in"
-wait_for "$T/rig.log" "nodes powered on" 60 || fail "wbcd-rig did not start: $(tail -n 3 "$T/rig.log")"
+if ! wait_for "$T/rig.log" "nodes powered on" 60; then
+  fail "wbcd-rig did not start: $(tail -n 3 "$T/rig.log")"
+  finish
+fi
 wbcd --config "$CFG" $SETS $CANSETS --autostart 2>"$T/wbcd.log" &
 WBCD=$!
 if wait_for "$T/wbcd.log" "STANDBY -> ACTIVE" 120; then
@@ -162,9 +168,9 @@ awk -v period="$PERIOD_S" '
     printf "%d %d %d %.1f\n", n_sync, n_tpdo, n_rpdo, rate
   }' "$T/rate.candump" >"$T/rate.txt"
 read n_sync n_tpdo n_rpdo rate <"$T/rate.txt"
-# One SYNC per tick, never faster than configured; in lockstep with the rig the VM may hold less
-# (the loop waits for the world), at least half of it.
-ok=$(awk -v r="$rate" -v p="$PERIOD_S" 'BEGIN { print (r > 0.5 / p && r < 1.05 / p) ? 1 : 0 }')
+# One SYNC per tick, never faster than configured; in lockstep with the rig the VM holds less
+# (the loop waits for the world; 24 to 50 Hz seen), at least 40 % of it.
+ok=$(awk -v r="$rate" -v p="$PERIOD_S" 'BEGIN { print (r > 0.4 / p && r < 1.05 / p) ? 1 : 0 }')
 [ "$ok" = 1 ] && pass "candump can0: SYNC at $rate Hz (configured $(awk -v p=$PERIOD_S 'BEGIN{print 1/p}') Hz; the rate the VM holds in lockstep), $n_sync SYNC, $n_rpdo RPDO 201, $n_tpdo TPDO 181 in 3 s" ||
   fail "candump can0: SYNC at $rate Hz, $n_sync SYNC"
 d=$((n_sync - n_tpdo))
@@ -178,20 +184,27 @@ sleep 0.5
 z=$(grep "report: cycles" "$T/rig.log" | tail -n 1 | sed -n 's/.*base at ([^,]*, [^,]*, \([^)]*\)) m.*/\1/p')
 ok=$(awk -v z="$z" 'BEGIN { print (z > 0.5 && z < 0.65) ? 1 : 0 }')
 [ "$ok" = 1 ] && pass "standing: base height $z m" || fail "standing: base height '$z' m"
-# Slowly: the planner's mission clock is the daemon's (wall time), the rig's world runs at the
-# pace of the lockstep, a little slower in the VM: the reference runs ahead by that ratio.
+# The mission clock in daemon ticks (--tick-clock): the rig's world steps once per SYNC, slower
+# than the wall clock in the VM; on wall time the reference would run ahead of the robot. Reniced:
+# its start-up (model, scenario) must not starve the daemon and the rig of the two emulated CPUs
+# (a rig answer later than tpdo_wait_us is a stale sample: tried, the loop then falls).
 wbcd-planner --config "$CFG" --mission /work/config/scenarios/drive.yaml --rate 50 \
-  --horizon 0.1 --duration 4 --set drive.speed_m_s=0.15 2>"$T/planner.log"
+  --horizon 0.1 --duration 6 --tick-clock $PERIOD_S --set drive.speed_m_s=0.3 2>"$T/planner.log" &
+PLANNER=$!
+renice -n 19 $PLANNER >/dev/null 2>&1 || info "renice of the planner failed"
+wait $PLANNER
 sleep 1
 rig report
 sleep 0.5
 x=$(grep "report: cycles" "$T/rig.log" | tail -n 1 | sed -n 's/.*base at (\([^,]*\),.*/\1/p')
-ok=$(awk -v x="$x" 'BEGIN { print (x > 0.2) ? 1 : 0 }')
-[ "$ok" = 1 ] && pass "drive: the base moved $x m forward (0.15 m/s for 4 s of wall time)" ||
+ok=$(awk -v x="$x" 'BEGIN { print (x > 0.3) ? 1 : 0 }')
+[ "$ok" = 1 ] && pass "drive: the base moved $x m forward (0.3 m/s for 6 s of wall time)" ||
   fail "drive: base x '$x' m; planner: $(tail -n 2 "$T/planner.log")"
 grep -q "ACTIVE -> DAMPING" "$T/wbcd.log" && fail "a fault while standing or driving: $(grep 'ACTIVE -> DAMPING' "$T/wbcd.log" | head -n 1)"
 
-# 5. A drive in FAULT.
+# 5. A drive in FAULT, while driving: ACTIVE -> DAMPING within 3 periods, the node named. Then
+# the CAN side of the recovery: clear-fault resets the drive (STANDBY), enable re-enables every
+# drive (ACTIVE, and the rig sees them all OPERATION ENABLED).
 rig fault lf_wheel 0x2310
 wait_for "$T/wbcd.log" "drive_fault: node lf_wheel" 10
 within "drive FAULT -> DAMPING (lf_wheel named)" \
@@ -199,22 +212,59 @@ within "drive FAULT -> DAMPING (lf_wheel named)" \
 grep -q "ACTIVE -> DAMPING: drive_fault: node lf_wheel on leg_lf:can0 (error code 0x2310)" "$T/wbcd.log" &&
   pass "the transition names the node, its bus and the EMCY code" || fail "the drive_fault transition text"
 back_to_active "drive fault"
+n_enabled=$(count "$T/rig.log" "lf_wheel: OPERATION ENABLED")
+[ "$n_enabled" -ge 2 ] && pass "lf_wheel OPERATION ENABLED again after its fault reset" ||
+  fail "lf_wheel not enabled again ($n_enabled times in the rig log)"
 
-# 6. A silent node.
+# The next faults hit the daemon in STANDBY (drives torque-free, the bus cycle running: SYNC,
+# heartbeats, PDOs): a fault there goes straight to FAULT, naming the node or bus. A commanded damp
+# ends in STANDBY; the world is reset after its damping phase.
+last_transition() { grep ' -> ' "$T/wbcd.log" | tail -n 1; }
+in_standby() {
+  cmd damp
+  sleep 0.5
+  i=0
+  while ! last_transition | grep -Eq " -> (STANDBY|FAULT)"; do
+    i=$((i + 1))
+    [ $i -le 75 ] || break
+    sleep 0.2
+  done
+  rig reset-world
+  sleep 0.5
+  if last_transition | grep -q " -> FAULT"; then
+    info "the re-enabled controller faulted before the damp: $(last_transition)"
+    cmd clear-fault
+    sleep 1
+  fi
+  last_transition | grep -q " -> STANDBY" && pass "STANDBY for the next faults" ||
+    fail "not in STANDBY: $(last_transition)"
+}
+# clear_to_standby LABEL: clear-fault and STANDBY again.
+clear_to_standby() {
+  n=$(count "$T/wbcd.log" "FAULT -> STANDBY")
+  cmd clear-fault
+  wait_for_count "$T/wbcd.log" "FAULT -> STANDBY" "$n" 10 &&
+    pass "$1: STANDBY after clear-fault" || fail "$1: STANDBY after clear-fault"
+}
+in_standby
+
+# 6. A silent node: its TPDOs stop (a timeout after pdo_timeout_periods SYNCs), and its heartbeat.
 rig silence lf_haa
 wait_for "$T/wbcd.log" "drive_timeout: node lf_haa" 10
-within "silent node -> fault (lf_haa named)" \
+within "silent node -> FAULT (lf_haa named) within the heartbeat timeout" \
   "$(($(daemon_t "drive_timeout: node lf_haa") - $(rig_t "inject silence lf_haa")))" $((HB_TIMEOUT_MS * 1000))
 rig resume lf_haa
-back_to_active "silent node"
+sleep 0.5
+clear_to_standby "silent node"
 
-# 7. A stuck IMU.
+# 7. A stuck IMU (its sample counter stops).
 rig stick imu
 wait_for "$T/wbcd.log" "sensor_timeout: node imu" 10
-within "stuck IMU -> fault (imu named)" \
+within "stuck IMU -> FAULT (imu named)" \
   "$(($(daemon_t "sensor_timeout: node imu") - $(rig_t "inject stick imu")))" $((6 * PERIOD_US))
 rig unstick imu
-back_to_active "stuck IMU"
+sleep 0.5
+clear_to_standby "stuck IMU"
 
 # 8. An EMCY and a flood: the daemon carries on.
 n_before=$(count "$T/wbcd.log" " -> ")
@@ -227,25 +277,35 @@ wait $FLOOD_DUMP 2>/dev/null
 n_flood=$(count "$T/flood.candump" " 001#")
 n_after=$(count "$T/wbcd.log" " -> ")
 [ "$n_flood" -gt 100 ] && pass "flood: $n_flood frames of id 0x001 on can0 in 0.5 s" || fail "flood: $n_flood frames"
-[ "$n_after" -eq "$n_before" ] && pass "EMCY (arm_2 0x4310) and flood: no transition, still ACTIVE" ||
+[ "$n_after" -eq "$n_before" ] && pass "EMCY (arm_2 0x4310) and flood: no transition" ||
   fail "EMCY and flood: $(grep ' -> ' "$T/wbcd.log" | tail -n 1)"
 
-# 9. Bus-off, then the controller's restart.
+# 9. Bus-off, then the controller's restart: the fault names the bus, nothing is sent on it, its
+# drives fault by the lost heartbeat; after the restart clear-fault brings them back (NMT start,
+# fault reset) and enable enables them.
 rig bus-off leg_rh
 wait_for "$T/wbcd.log" "can_bus_off.*leg_rh" 10
-within "bus-off -> fault (leg_rh named)" \
+within "bus-off -> FAULT (leg_rh named)" \
   "$(($(daemon_t "can_bus_off.*leg_rh") - $(rig_t "inject bus-off leg_rh")))" $((3 * PERIOD_US))
-sleep 1
+timeout 1 candump -L can3 >"$T/busoff.candump" 2>/dev/null
+n_busoff=$(grep -c " can3 " "$T/busoff.candump" || true)
+[ "$n_busoff" -eq 0 ] && pass "bus-off: the daemon sends nothing on can3 (1 s of candump)" ||
+  fail "bus-off: $n_busoff frames on can3 (first: $(head -n 1 "$T/busoff.candump"))"
 wait_for "$T/rig.log" "rh_wheel: FAULT.*master heartbeat lost" 5 &&
   pass "bus-off longer than the heartbeat timeout: rh_wheel faulted by the lost heartbeat" ||
   fail "rh_wheel did not fault during the bus-off"
 rig restart leg_rh
 sleep 0.5
-back_to_active "bus-off and restart"
-rig report
-sleep 0.5
-grep "report: node rh_wheel" "$T/rig.log" | tail -n 1 | grep -q "NMT operational, device OPERATION ENABLED" &&
-  pass "after the restart rh_wheel is operational and enabled again" || fail "rh_wheel after the restart: $(grep 'report: node rh_wheel' "$T/rig.log" | tail -n 1)"
+t_restart=$(now_us)
+clear_to_standby "bus-off and restart"
+n_active=$(count "$T/wbcd.log" "STANDBY -> ACTIVE")
+cmd enable
+wait_for_count "$T/wbcd.log" "STANDBY -> ACTIVE" "$n_active" 10 &&
+  pass "after the restart: enable accepted (STANDBY -> ACTIVE)" || fail "after the restart: no ACTIVE"
+t_enabled=$(rig_t "rh_wheel: OPERATION ENABLED")
+[ -n "$t_enabled" ] && [ "$t_enabled" -gt "$t_restart" ] &&
+  pass "after the restart rh_wheel is operational and OPERATION ENABLED again" ||
+  fail "rh_wheel not enabled after the restart"
 
 # 10. The daemon killed.
 kill -9 $WBCD

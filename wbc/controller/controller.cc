@@ -124,6 +124,12 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
 
 Controller::~Controller() = default;
 
+void Controller::Reset() noexcept {
+  have_warm_ = false;
+  last_good_tau_.setZero();
+  consecutive_failures_ = 0;
+}
+
 ControllerState Controller::MakeState() const {
   ControllerState s;
   s.q = model_.NeutralConfiguration();

@@ -57,6 +57,12 @@ class Controller {
   ControllerStatus Update(const ControllerState& state, const ControllerReference& reference,
                           ControllerOutput* out) noexcept;
 
+  /// Forgets what the last ticks left: the QP's warm start, the last good torque (the fallback
+  /// of a failed QP) and the count of consecutive failures. Call when control starts again after
+  /// a pause (the daemon's ENABLE after a fault): a count of 10 failures from before the pause
+  /// would otherwise end the new phase at its first failure. noexcept, no allocation.
+  void Reset() noexcept;
+
   /// Sized inputs and outputs for this model (allocate here, not in the tick).
   ControllerState MakeState() const;
   ControllerReference MakeReference() const;

@@ -36,6 +36,9 @@ constexpr double kHoldDampingRatio = 0.7;
 // period (docs/can.md, "The VM test").
 constexpr double kMaxPhysicsStepS = 0.005;
 
+// SYNC-less periods after which the devices step on their own (the daemon is gone).
+constexpr std::int64_t kFreeRunAfterPeriods = 10;
+
 // Flood frames: id 0x001 outranks every PDO, SYNC and heartbeat of the map.
 constexpr std::uint32_t kFloodId = 0x001;
 constexpr int kFloodFramesPerPoll = 64;
@@ -167,9 +170,10 @@ void Rig::Poll(std::int64_t now_us) {
     cycle_us_max_ = std::max(cycle_us_max_, took);
     ++cycles_;
     last_cycle_us_ = now_us;
-  } else if (now_us - last_cycle_us_ >= 2 * period_us_) {
-    // No SYNC (the daemon is not there): the devices still run on their own clock, so a fault
-    // reaction completes; the world stays frozen (no time passes for it without SYNCs).
+  } else if (now_us - last_cycle_us_ >= kFreeRunAfterPeriods * period_us_) {
+    // No SYNC for a while (the daemon is gone): the devices still run on their own clock, so a
+    // fault reaction completes; the world stays frozen (no time passes for it without SYNCs).
+    // Not sooner: a late SYNC (the VM stalls) must not step the devices without the world.
     last_cycle_us_ = now_us;
     for (auto& np : nodes_) {
       if (!np->is_joint()) continue;

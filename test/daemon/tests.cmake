@@ -121,6 +121,9 @@ set_tests_properties(door_mission_e2e_test PROPERTIES RUN_SERIAL TRUE)
 
 # The RT loop over the CAN backend against the rig (in-memory buses): the VM test's closed loop
 # without the VM, at 1 kHz and at the VM's 50 Hz.
+# Label scenario: closed loops of seconds (15 s of a fault and its recovery at 1 kHz), Release
+# only like the missions.
 wbcd_add_gtest(can_rt_loop_test
   SOURCES daemon/can_rt_loop_test.cc
-  LIBS wbcd::daemon wbcd::rig_engine wbcd::planner)
+  LIBS wbcd::daemon wbcd::rig_engine wbcd::planner
+  LABELS scenario)

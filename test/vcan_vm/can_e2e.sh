@@ -39,8 +39,12 @@ PERIOD_US=20000
 HB_TIMEOUT_MS=400
 # joint_damping_nms: the damping phase's explicit damper on the lightest joint (the wrist) is
 # stable at 1 kHz with 20 N m s/rad but not at 20 ms; 2 is (docs/can.md, "The VM test").
+# qp_time_budget_s: the QP's wall-clock budget (0.4 ms, for the host's 0.1 ms solve) cut the
+# VM's 50x slower solves short, and the truncated torques threw the wrist past its velocity limit
+# (seen: arm_4, arm_6); 15 ms fits the 20 ms period.
 SETS="--set control_period_s=$PERIOD_S --set backend=can --set realtime.enabled=false
-  --set safety.overrun_streak=10000 --set safety.joint_damping_nms=2.0"
+  --set safety.overrun_streak=10000 --set safety.joint_damping_nms=2.0
+  --set controller.qp_time_budget_s=0.015"
 CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS --set-can tpdo_wait_us=300000"
 failures=0
 

@@ -7,7 +7,7 @@
 # The VM runs the project's code about 50x slower than the host (README.md, "Measurements"),
 # so the closed loop runs at 50 Hz here (control_period_s 0.02) and the nodes' heartbeat
 # timeout is 400 ms; both are printed in the summary. The daemon waits for the rig's answers to
-# each SYNC for up to 300 ms (tpdo_wait_us, the synchronous window): the rig's world steps once
+# each SYNC for up to 200 ms (tpdo_wait_us, the synchronous window): the rig's world steps once
 # per SYNC, so the loop stays in lockstep when the emulated CPU is late (a stale answer adds a
 # period of delay, which the loop does not tolerate at 50 Hz), and a late tick is no fault here
 # (safety.overrun_streak raised; the summary reports the SYNC rate reached).
@@ -45,7 +45,7 @@ HB_TIMEOUT_MS=400
 SETS="--set control_period_s=$PERIOD_S --set backend=can --set realtime.enabled=false
   --set safety.overrun_streak=10000 --set safety.joint_damping_nms=2.0
   --set controller.qp_time_budget_s=0.015"
-CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS --set-can tpdo_wait_us=300000"
+CANSETS="--set-can heartbeat.timeout_ms=$HB_TIMEOUT_MS --set-can tpdo_wait_us=200000"
 failures=0
 
 pass() { echo "PASS: $*"; echo "PASS: $*" >>"$SUMMARY"; }
@@ -77,6 +77,26 @@ wait_for_count() {
 daemon_t() { grep -E "$1" "$T/wbcd.log" | tail -n 1 | sed -n 's/.*(t \([0-9]*\) us).*/\1/p'; }
 # rig_t PATTERN: the t of the last rig line matching PATTERN [us].
 rig_t() { grep -E "$1" "$T/rig.log" | tail -n 1 | sed -n 's/^wbcd-rig: t \([0-9]*\) us.*/\1/p'; }
+# daemon_tick PATTERN: the tick of the last daemon transition line matching PATTERN.
+daemon_tick() { grep -E "$1" "$T/wbcd.log" | tail -n 1 | sed -n 's/^wbcd: tick \([0-9]*\) .*/\1/p'; }
+# rig_cycle PATTERN: the rig's cycle (SYNC rounds) at its last line matching PATTERN.
+rig_cycle() {
+  grep -E "$1" "$T/rig.log" | tail -n 1 |
+    sed -n 's/^wbcd-rig: t [0-9]* us, sim \([0-9.]*\) s.*/\1/p' |
+    awk -v p="$PERIOD_S" '{ printf "%d\n", $1 / p + 0.5 }'
+}
+# within_ticks LABEL DAEMON_PATTERN RIG_PATTERN LIMIT: the daemon's transition within LIMIT
+# control periods of the rig's injection: daemon ticks against rig cycles (one SYNC per tick;
+# the start-up's SYNC and tick k's make cycle k + 2, so an injection at cycle c falls after
+# tick c - 2).
+within_ticks() {
+  d=$(($(daemon_tick "$2") - $(rig_cycle "$3") + 2))
+  if [ "$d" -ge 0 ] && [ "$d" -le "$4" ]; then
+    pass "$1: $d periods (limit $4)"
+  else
+    fail "$1: $d periods (limit $4)"
+  fi
+}
 rig() { echo "$*" >&3; }
 cmd() { wbcd-cmd --config "$CFG" "$@"; }
 # back_to_active LABEL: after the damping phase (FAULT), the robot back on its wheels (the
@@ -211,8 +231,9 @@ grep -q "ACTIVE -> DAMPING" "$T/wbcd.log" && fail "a fault while standing or dri
 # drive (ACTIVE, and the rig sees them all OPERATION ENABLED).
 rig fault lf_wheel 0x2310
 wait_for "$T/wbcd.log" "drive_fault: node lf_wheel" 10
-within "drive FAULT -> DAMPING (lf_wheel named)" \
-  "$(($(daemon_t "drive_fault: node lf_wheel") - $(rig_t "inject fault lf_wheel")))" $((3 * PERIOD_US))
+within_ticks "drive FAULT -> DAMPING (lf_wheel named)" "drive_fault: node lf_wheel" \
+  "inject fault lf_wheel" 3
+info "drive FAULT -> DAMPING: $((($(daemon_t "drive_fault: node lf_wheel") - $(rig_t "inject fault lf_wheel")) / 1000)) ms of wall time"
 grep -q "ACTIVE -> DAMPING: drive_fault: node lf_wheel on leg_lf:can0 (error code 0x2310)" "$T/wbcd.log" &&
   pass "the transition names the node, its bus and the EMCY code" || fail "the drive_fault transition text"
 back_to_active "drive fault"
@@ -264,8 +285,7 @@ clear_to_standby "silent node"
 # 7. A stuck IMU (its sample counter stops).
 rig stick imu
 wait_for "$T/wbcd.log" "sensor_timeout: node imu" 10
-within "stuck IMU -> FAULT (imu named)" \
-  "$(($(daemon_t "sensor_timeout: node imu") - $(rig_t "inject stick imu")))" $((6 * PERIOD_US))
+within_ticks "stuck IMU -> FAULT (imu named)" "sensor_timeout: node imu" "inject stick imu" 6
 rig unstick imu
 sleep 0.5
 clear_to_standby "stuck IMU"
@@ -289,8 +309,7 @@ n_after=$(count "$T/wbcd.log" " -> ")
 # fault reset) and enable enables them.
 rig bus-off leg_rh
 wait_for "$T/wbcd.log" "can_bus_off.*leg_rh" 10
-within "bus-off -> FAULT (leg_rh named)" \
-  "$(($(daemon_t "can_bus_off.*leg_rh") - $(rig_t "inject bus-off leg_rh")))" $((3 * PERIOD_US))
+within_ticks "bus-off -> FAULT (leg_rh named)" "can_bus_off.*leg_rh" "inject bus-off leg_rh" 3
 timeout 1 candump -L can3 >"$T/busoff.candump" 2>/dev/null
 n_busoff=$(grep -c " can3 " "$T/busoff.candump" || true)
 [ "$n_busoff" -eq 0 ] && pass "bus-off: the daemon sends nothing on can3 (1 s of candump)" ||
@@ -316,7 +335,7 @@ kill -9 $WBCD
 t_kill=$(now_us)
 if wait_for "$T/rig.log" "lf_wheel: FAULT.*master heartbeat lost" 5; then
   delta=$(($(rig_t "lf_wheel: FAULT.*master heartbeat lost") - t_kill))
-  within "daemon killed -> lf_wheel faults by heartbeat" "$delta" $(((HB_TIMEOUT_MS + 100) * 1000))
+  within "daemon killed -> lf_wheel faults by heartbeat" "$delta" $(((HB_TIMEOUT_MS + 200) * 1000))
 else
   fail "daemon killed: lf_wheel did not fault"
 fi

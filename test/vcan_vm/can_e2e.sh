@@ -325,10 +325,21 @@ n_active=$(count "$T/wbcd.log" "STANDBY -> ACTIVE")
 cmd enable
 wait_for_count "$T/wbcd.log" "STANDBY -> ACTIVE" "$n_active" 10 &&
   pass "after the restart: enable accepted (STANDBY -> ACTIVE)" || fail "after the restart: no ACTIVE"
-t_enabled=$(rig_t "rh_wheel: OPERATION ENABLED")
-[ -n "$t_enabled" ] && [ "$t_enabled" -gt "$t_restart" ] &&
-  pass "after the restart rh_wheel is operational and OPERATION ENABLED again" ||
-  fail "rh_wheel not enabled after the restart"
+# The enable sequence takes a few ticks after ACTIVE: wait for it (up to 5 s).
+i=0
+while :; do
+  t_enabled=$(rig_t "rh_wheel: OPERATION ENABLED")
+  if [ -n "$t_enabled" ] && [ "$t_enabled" -gt "$t_restart" ]; then
+    pass "after the restart rh_wheel is operational and OPERATION ENABLED again"
+    break
+  fi
+  i=$((i + 1))
+  if [ $i -gt 25 ]; then
+    fail "rh_wheel not enabled after the restart"
+    break
+  fi
+  sleep 0.2
+done
 
 # 10. The daemon killed.
 kill -9 $WBCD

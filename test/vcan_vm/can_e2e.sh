@@ -237,9 +237,10 @@ info "drive FAULT -> DAMPING: $((($(daemon_t "drive_fault: node lf_wheel") - $(r
 grep -q "ACTIVE -> DAMPING: drive_fault: node lf_wheel on leg_lf:can0 (error code 0x2310)" "$T/wbcd.log" &&
   pass "the transition names the node, its bus and the EMCY code" || fail "the drive_fault transition text"
 back_to_active "drive fault"
-n_enabled=$(count "$T/rig.log" "lf_wheel: OPERATION ENABLED")
-[ "$n_enabled" -ge 2 ] && pass "lf_wheel OPERATION ENABLED again after its fault reset" ||
-  fail "lf_wheel not enabled again ($n_enabled times in the rig log)"
+# (the enable sequence takes a few ticks after ACTIVE)
+wait_for_count "$T/rig.log" "lf_wheel: OPERATION ENABLED" 1 5 &&
+  pass "lf_wheel OPERATION ENABLED again after its fault reset" ||
+  fail "lf_wheel not enabled again ($(count "$T/rig.log" "lf_wheel: OPERATION ENABLED") times in the rig log)"
 
 # The next faults hit the daemon in STANDBY (drives torque-free, the bus cycle running: SYNC,
 # heartbeats, PDOs): a fault there goes straight to FAULT, naming the node or bus. A commanded damp

@@ -33,7 +33,8 @@ OUTDIR=${WBCD_VM_OUT:-/tmp}
 SUMMARY="$OUTDIR/can-e2e-summary.txt"
 : >"$SUMMARY"
 T=$(mktemp -d)
-CFG=/work/config/wbcd.yaml
+WORK_DIR=${WBCD_VM_WORK:-/work}
+CFG=$WORK_DIR/config/wbcd.yaml
 PERIOD_S=0.02
 PERIOD_US=20000
 HB_TIMEOUT_MS=400
@@ -212,7 +213,7 @@ ok=$(awk -v z="$z" 'BEGIN { print (z > 0.5 && z < 0.65) ? 1 : 0 }')
 # than the wall clock in the VM; on wall time the reference would run ahead of the robot. Reniced:
 # its start-up (model, scenario) must not starve the daemon and the rig of the two emulated CPUs
 # (a rig answer later than tpdo_wait_us is a stale sample: tried, the loop then falls).
-wbcd-planner --config "$CFG" --mission /work/config/scenarios/drive.yaml --rate 50 \
+wbcd-planner --config "$CFG" --mission "$WORK_DIR/config/scenarios/drive.yaml" --rate 50 \
   --horizon 0.1 --duration 6 --tick-clock $PERIOD_S --set drive.speed_m_s=0.3 2>"$T/planner.log" &
 PLANNER=$!
 renice -n 19 $PLANNER >/dev/null 2>&1 || info "renice of the planner failed"

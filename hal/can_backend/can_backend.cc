@@ -609,8 +609,10 @@ IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept 
   for (Node& n : nodes_) {
     BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
     const CanDeviceConfig& d = *n.config;
-    const double tau =
-        command != nullptr ? command->joint_torque(static_cast<Eigen::Index>(d.joint)) : 0.0;
+    // Sensor nodes have no joint (joint -1) and no command.
+    const double tau = command != nullptr && d.joint >= 0
+                           ? command->joint_torque(static_cast<Eigen::Index>(d.joint))
+                           : 0.0;
     const auto status = static_cast<std::uint16_t>(n.image.value(n.in[0]));
     if (d.profile == CanProfile::kCia402Drive) {
       n.drive.set_goal(command != nullptr ? devices::Cia402Goal::kEnabled

@@ -26,8 +26,12 @@ class CanRtLoopTest : public ::testing::TestWithParam<double> {
     std::vector<std::string> overrides = {"control_period_s=" + period, "realtime.enabled=false",
                                           "backend=can"};
     // The VM's settings at 50 Hz (test/vcan_vm/can_e2e.sh): the damping phase's explicit damper
-    // is stable there only with 2 N m s/rad.
-    if (GetParam() > 0.005) overrides.push_back("safety.joint_damping_nms=2.0");
+    // is stable there only with 2 N m s/rad, and the QP's wall-clock budget is the period's
+    // (at -O0 a solve exceeds the host's 0.4 ms and the fallback torque lets the robot fall).
+    if (GetParam() > 0.005) {
+      overrides.push_back("safety.joint_damping_nms=2.0");
+      overrides.push_back("controller.qp_time_budget_s=0.015");
+    }
     f_ = std::make_unique<test::CanRigFixture>(overrides);
     f_->backend_->Configure();
     f_->backend_->Activate();

@@ -6,7 +6,10 @@ wbcd_target_settings(hal_can_map)
 target_include_directories(hal_can_map PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(hal_can_map PUBLIC wbcd::hal_can)
 
-add_library(hal_can_backend can_backend.cc)
+add_library(hal_can_backend
+  can_backend.cc
+  can_backend_startup.cc
+)
 add_library(wbcd::hal_can_backend ALIAS hal_can_backend)
 wbcd_target_settings(hal_can_backend)
 target_include_directories(hal_can_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

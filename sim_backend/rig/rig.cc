@@ -31,9 +31,9 @@ constexpr double kHoldOmegaDt = 0.4;
 constexpr double kHoldOmegaMax = 100.0;  // [rad/s]
 constexpr double kHoldDampingRatio = 0.7;
 
-// The physics step is at most 10 ms: at the VM's 50 Hz the rig steps twice per SYNC (the
-// daemon's torques held), and the emulated CPU (50x slower) has time for no more within the
-// period (docs/can.md, "The VM test").
+// The physics step is at most 5 ms: at the VM's 50 Hz the rig steps four times per SYNC (the
+// daemon's torques held). With 10 or 20 ms the holds and the contacts are unstable (tried;
+// docs/can.md, "The VM test").
 constexpr double kMaxPhysicsStepS = 0.005;
 
 // SYNC-less periods after which the devices step on their own (the daemon is gone).

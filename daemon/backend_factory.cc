@@ -28,7 +28,6 @@ std::unique_ptr<hal::Backend> MakeBackend(const Config& config, const wbc::Model
                    100.0 * o.bus_loads[b], 1.0 / config.control_period_s);
     }
     o.num_joints = model.num_joints();
-    o.period_s = config.control_period_s;
     const Eigen::VectorXd effort = model.JointEffortLimits();
     o.max_torque_nm.assign(effort.data(), effort.data() + effort.size());
     return std::make_unique<hal::CanBackend>(std::move(o));

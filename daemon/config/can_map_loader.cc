@@ -226,10 +226,7 @@ std::vector<double> BusLoads(const hal::CanMap& map, double period_s) {
   for (int b = 0; b < static_cast<int>(map.buses.size()); ++b) {
     const hal::CanBusConfig& bus = map.buses[static_cast<std::size_t>(b)];
     const hal::can::BitTiming timing{bus.bitrate_bps, bus.data_bitrate_bps};
-    std::vector<hal::can::FrameShape> frames;
-    for (const hal::CycleFrame& f : hal::CycleFrames(map, b)) {
-      frames.push_back({f.len, f.fd, false});
-    }
+    const std::vector<hal::can::FrameShape> frames = hal::CycleFrames(map, b);
     double load = hal::can::BusLoad(frames, period_s, timing);
     // Heartbeats (1 byte, classical) of the master and of every node, per period on average.
     int producers = 1;

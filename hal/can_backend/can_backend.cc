@@ -156,13 +156,13 @@ bool CanBackend::AllAnswered() const noexcept {
 
 IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
   const CanMap& map = options_.map;
-  now_us_ = MonotonicUs();
+  std::int64_t now_us = MonotonicUs();
   fault_ = {};
   bool usable = true;
-  for (BusRuntime& bus : buses_) Drain(bus, now_us_);
+  for (BusRuntime& bus : buses_) Drain(bus, now_us);
   // The synchronous window: wait (on the sockets, bounded) for the answers to the last SYNC
   // that are still out, so that a late node costs time, not a period of staleness.
-  const std::int64_t deadline = now_us_ + map.tpdo_wait_us;
+  const std::int64_t deadline = now_us + map.tpdo_wait_us;
   while (map.tpdo_wait_us > 0 && num_poll_fds_ > 0 && !AllAnswered()) {
     const std::int64_t left = deadline - MonotonicUs();
     if (left <= 0) break;
@@ -170,12 +170,12 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
     if (ppoll(poll_fds_.data(), static_cast<nfds_t>(num_poll_fds_), &timeout, nullptr) <= 0) {
       break;
     }
-    now_us_ = MonotonicUs();
-    for (BusRuntime& bus : buses_) Drain(bus, now_us_);
+    now_us = MonotonicUs();
+    for (BusRuntime& bus : buses_) Drain(bus, now_us);
   }
   for (std::size_t b = 0; b < buses_.size(); ++b) {
     BusRuntime& bus = buses_[b];
-    bus.heartbeats.Check(now_us_);
+    bus.heartbeats.Check(now_us);
     if (bus.state == can::BusState::kBusOff || bus.state == can::BusState::kStopped) {
       SetFault(FaultKind::kBusOff, -1, static_cast<int>(b), 0);
       usable = false;
@@ -199,7 +199,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
       SetFault(FaultKind::kDeviceTimeout, static_cast<int>(i), n.bus, 0);
       usable = false;
     }
-    n.report.age_us = n.last_rx_us > 0 ? now_us_ - n.last_rx_us : 0;
+    n.report.age_us = n.last_rx_us > 0 ? now_us - n.last_rx_us : 0;
     bool in_fault = false;
     bool stale = false;
     switch (d.profile) {

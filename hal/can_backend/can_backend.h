@@ -53,7 +53,6 @@ using BusOpener = std::function<std::unique_ptr<can::Bus>(const CanBusConfig& co
 struct CanBackendOptions {
   CanMap map;
   int num_joints = 0;
-  double period_s = 1e-3;             ///< control period [s]
   std::vector<double> max_torque_nm;  ///< per model joint: commands saturate here [N m]
   std::vector<double> bus_loads;      ///< budgeted load of each bus (hal_status_t) [0..1]
   BusOpener open_bus;                 ///< empty: SocketCAN
@@ -141,7 +140,6 @@ class CanBackend final : public Backend {
   int num_poll_fds_ = 0;
   std::vector<Node> nodes_;
   FaultReport fault_{};
-  std::int64_t now_us_ = 0;
   // RequestFaultReset opens a window in which each cycle restarts pre-operational nodes and asks
   // faulted drives for a reset, until they are back [us, CLOCK_MONOTONIC; 0: closed].
   static constexpr std::int64_t kFaultResetWindowUs = 1000000;

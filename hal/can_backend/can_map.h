@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "hal/can/bus_load.h"
+
 namespace hal {
 
 enum class CanProfile : std::uint8_t {
@@ -85,11 +87,7 @@ struct CanMap {
 };
 
 /// Frames per control period that the map puts on bus `bus` (SYNC, every RPDO and TPDO), with
-/// their payload lengths: the input of the bus-load budget.
-struct CycleFrame {
-  std::uint8_t len = 0;
-  bool fd = false;
-};
-std::vector<CycleFrame> CycleFrames(const CanMap& map, int bus);
+/// their payload lengths: the input of the bus-load budget (hal/can/bus_load.h).
+std::vector<can::FrameShape> CycleFrames(const CanMap& map, int bus);
 
 }  // namespace hal

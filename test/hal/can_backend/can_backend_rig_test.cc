@@ -25,6 +25,17 @@ class CanBackendRigTest : public ::testing::Test {
     for (int i = 0; i < n; ++i) s = f_->Cycle(torque_on);
     return s;
   }
+  // A fault command of the rig, now.
+  void Inject(rig::FaultAction action, const std::string& target, std::uint16_t code = 0) {
+    f_->rig_->Apply({0.0, action, target, code, 0.0, "test"}, NowUs());
+  }
+  // Cycles until a read fails, at most 10; returns how many it took (11: none failed).
+  int CyclesUntilReadFails() {
+    for (int cycles = 1; cycles <= 10; ++cycles) {
+      if (Run(1) != hal::IoStatus::kOk) return cycles;
+    }
+    return 11;
+  }
   std::unique_ptr<CanRigFixture> f_;
 };
 
@@ -68,7 +79,7 @@ TEST_F(CanBackendRigTest, TorqueCommandReachesTheJointWithItsDirection) {
 
 TEST_F(CanBackendRigTest, DriveFaultIsReportedWithTheNodeAndCode) {
   Run(15);
-  f_->rig_->Apply({0.0, rig::FaultAction::kDriveFault, "lf_wheel", 0x2310, 0.0, "test"}, NowUs());
+  Inject(rig::FaultAction::kDriveFault, "lf_wheel", 0x2310);
   int cycles = 0;
   while (f_->backend_->fault().kind == hal::FaultKind::kNone && cycles < 10) {
     Run(1);
@@ -90,14 +101,8 @@ TEST_F(CanBackendRigTest, DriveFaultIsReportedWithTheNodeAndCode) {
 
 TEST_F(CanBackendRigTest, SilentNodeIsATimeoutAndTheStateUnusable) {
   Run(15);
-  f_->rig_->Apply({0.0, rig::FaultAction::kSilence, "lf_haa", 0, 0.0, "test"}, NowUs());
-  hal::IoStatus s = hal::IoStatus::kOk;
-  int cycles = 0;
-  while (s == hal::IoStatus::kOk && cycles < 10) {
-    s = Run(1);
-    ++cycles;
-  }
-  EXPECT_EQ(s, hal::IoStatus::kError);
+  Inject(rig::FaultAction::kSilence, "lf_haa");
+  const int cycles = CyclesUntilReadFails();
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);
   EXPECT_EQ(f_->backend_->fault().device, f_->DeviceIndex("lf_haa"));
   EXPECT_LE(cycles, f_->map_.pdo_timeout_periods + 2);
@@ -106,19 +111,21 @@ TEST_F(CanBackendRigTest, SilentNodeIsATimeoutAndTheStateUnusable) {
 TEST_F(CanBackendRigTest, BusOffStopsTheBusAndARestartBringsItBack) {
   Run(15);
   const int bus = f_->BusIndex("leg_rh");
-  f_->rig_->Apply({0.0, rig::FaultAction::kBusOff, "leg_rh", 0, 0.0, "test"}, NowUs());
+  Inject(rig::FaultAction::kBusOff, "leg_rh");
   EXPECT_EQ(Run(1), hal::IoStatus::kError);
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kBusOff);
   EXPECT_EQ(f_->backend_->fault().bus, bus);
-  const std::int64_t tx = f_->networks_[static_cast<std::size_t>(bus)]->sent().size();
-  Run(5);
   hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  const std::int64_t tx = h.buses[static_cast<std::size_t>(bus)].tx_frames;
+  const std::int64_t tx_other = h.buses[0].tx_frames;
+  Run(5);
   f_->backend_->ReadHealth(&h);
   EXPECT_EQ(h.buses[static_cast<std::size_t>(bus)].state,
             static_cast<std::int8_t>(hal::can::BusState::kBusOff));
-  EXPECT_EQ(static_cast<std::int64_t>(f_->networks_[static_cast<std::size_t>(bus)]->sent().size()),
-            tx);  // nothing sent while bus-off (recording is off: both 0, see below)
-  f_->rig_->Apply({0.0, rig::FaultAction::kRestart, "leg_rh", 0, 0.0, "test"}, NowUs());
+  EXPECT_EQ(h.buses[static_cast<std::size_t>(bus)].tx_frames, tx);  // nothing sent while off
+  EXPECT_GT(h.buses[0].tx_frames, tx_other);                        // the other buses go on
+  Inject(rig::FaultAction::kRestart, "leg_rh");
   Run(3);
   f_->backend_->ReadHealth(&h);
   EXPECT_EQ(h.buses[static_cast<std::size_t>(bus)].state,
@@ -127,23 +134,17 @@ TEST_F(CanBackendRigTest, BusOffStopsTheBusAndARestartBringsItBack) {
 
 TEST_F(CanBackendRigTest, StuckSensorNodeIsStale) {
   Run(15);
-  f_->rig_->Apply({0.0, rig::FaultAction::kStick, "imu", 0, 0.0, "test"}, NowUs());
-  hal::IoStatus s = hal::IoStatus::kOk;
-  int cycles = 0;
-  while (s == hal::IoStatus::kOk && cycles < 10) {
-    s = Run(1);
-    ++cycles;
-  }
-  EXPECT_EQ(s, hal::IoStatus::kError);
+  Inject(rig::FaultAction::kStick, "imu");
+  EXPECT_LE(CyclesUntilReadFails(), f_->map_.pdo_timeout_periods + 2);
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kSensorStale);
   EXPECT_EQ(f_->backend_->fault().device, f_->DeviceIndex("imu"));
-  f_->rig_->Apply({0.0, rig::FaultAction::kUnstick, "imu", 0, 0.0, "test"}, NowUs());
+  Inject(rig::FaultAction::kUnstick, "imu");
   EXPECT_EQ(Run(2), hal::IoStatus::kOk);
 }
 
 TEST_F(CanBackendRigTest, LongBusOffFaultsItsDrivesAndAFaultResetRecoversThem) {
   Run(15);
-  f_->rig_->Apply({0.0, rig::FaultAction::kBusOff, "leg_lf", 0, 0.0, "test"}, NowUs());
+  Inject(rig::FaultAction::kBusOff, "leg_lf");
   // Longer than the nodes' heartbeat timeout: they lose the master, fault and drop to
   // pre-operational (CiA 301 0x1029 default).
   const std::int64_t end = NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
@@ -151,7 +152,7 @@ TEST_F(CanBackendRigTest, LongBusOffFaultsItsDrivesAndAFaultResetRecoversThem) {
     Run(1);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  f_->rig_->Apply({0.0, rig::FaultAction::kRestart, "leg_lf", 0, 0.0, "test"}, NowUs());
+  Inject(rig::FaultAction::kRestart, "leg_lf");
   Run(5);
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);  // no PDOs (pre-op)
   // CLEAR_FAULT: NMT start for the pre-operational nodes (once their heartbeat says so), then

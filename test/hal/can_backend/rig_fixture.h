@@ -72,7 +72,6 @@ class CanRigFixture {
     hal::CanBackendOptions bo;
     bo.map = map_;
     bo.num_joints = robot_->model.num_joints();
-    bo.period_s = c.control_period_s;
     bo.bus_loads = BusLoads(map_, c.control_period_s);
     const Eigen::VectorXd effort = robot_->model.JointEffortLimits();
     bo.max_torque_nm.assign(effort.data(), effort.data() + effort.size());

@@ -64,12 +64,6 @@ double Yaw(const Eigen::Matrix3d& R) noexcept { return std::atan2(R(1, 0), R(0, 
 
 }  // namespace
 
-std::int64_t MonotonicUs() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return ToUs(t);
-}
-
 RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* backend,
                DaemonChannels* channels, const RtLoopOptions& options)
     : model_(model),

@@ -33,14 +33,14 @@
 #include "daemon/safety_state_machine.h"
 #include "daemon/tick_io.h"
 #include "hal/backend.h"
+#include "hal/clock.h"
 #include "wbc/controller/controller.h"
 #include "wbc/dynamics/workspace.h"
 #include "wbc/model.h"
 
 namespace wbcd {
 
-/// CLOCK_MONOTONIC [us] (vDSO: no system call).
-std::int64_t MonotonicUs() noexcept;
+using hal::MonotonicUs;
 
 /// The timing of one tick, measured by Run() (or made up by a test).
 struct TickTiming {

@@ -19,10 +19,11 @@ namespace hal {
 using can_backend_internal::kIds;
 using can_backend_internal::kKindEmcy;
 using can_backend_internal::kKindHeartbeat;
-using can_backend_internal::MonotonicUs;
 using canopen::ProcessImage;
 
-CanBackend::CanBackend(CanBackendOptions options) : options_(std::move(options)) {
+CanBackend::CanBackend(CanBackendOptions options)
+    : options_(std::move(options)),
+      clock_(options_.clock != nullptr ? *options_.clock : SystemClock()) {
   if (options_.map.devices.size() > static_cast<std::size_t>(kMaxHealthDevices) ||
       options_.map.buses.size() > static_cast<std::size_t>(kMaxHealthBuses)) {
     throw std::runtime_error(options_.map.source + ": the CAN map has more than " +
@@ -156,7 +157,7 @@ bool CanBackend::AllAnswered() const noexcept {
 
 IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
   const CanMap& map = options_.map;
-  std::int64_t now_us = MonotonicUs();
+  std::int64_t now_us = clock_.NowUs();
   fault_ = {};
   bool usable = true;
   for (BusRuntime& bus : buses_) Drain(bus, now_us);
@@ -164,13 +165,13 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
   // that are still out, so that a late node costs time, not a period of staleness.
   const std::int64_t deadline = now_us + map.tpdo_wait_us;
   while (map.tpdo_wait_us > 0 && num_poll_fds_ > 0 && !AllAnswered()) {
-    const std::int64_t left = deadline - MonotonicUs();
+    const std::int64_t left = deadline - clock_.NowUs();
     if (left <= 0) break;
     const timespec timeout{0, static_cast<long>(left * 1000)};
     if (ppoll(poll_fds_.data(), static_cast<nfds_t>(num_poll_fds_), &timeout, nullptr) <= 0) {
       break;
     }
-    now_us = MonotonicUs();
+    now_us = clock_.NowUs();
     for (BusRuntime& bus : buses_) Drain(bus, now_us);
   }
   for (std::size_t b = 0; b < buses_.size(); ++b) {
@@ -283,7 +284,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
 }
 
 IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept {
-  const std::int64_t now = MonotonicUs();
+  const std::int64_t now = clock_.NowUs();
   if (now < fault_reset_until_us_) {
     // A node whose master heartbeat timed out (a bus-off, a stall) fell back to
     // pre-operational (CiA 301 0x1029 default) and keeps its PDO mapping: NMT start it again
@@ -351,7 +352,7 @@ IoStatus CanBackend::OnWrite(TimeUs time_us, const Command& command) noexcept {
 IoStatus CanBackend::OnIdle(TimeUs time_us) noexcept { return Cycle(time_us, nullptr); }
 
 void CanBackend::RequestFaultReset() noexcept {
-  fault_reset_until_us_ = MonotonicUs() + kFaultResetWindowUs;
+  fault_reset_until_us_ = clock_.NowUs() + kFaultResetWindowUs;
   for (Node& n : nodes_) {
     n.emcy_code = 0;  // a sensor's EMCY is acknowledged; a persisting error sends another
   }

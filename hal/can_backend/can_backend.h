@@ -36,6 +36,7 @@
 #include "hal/can_backend/can_map.h"
 #include "hal/canopen/heartbeat.h"
 #include "hal/canopen/pdo.h"
+#include "hal/clock.h"
 #include "hal/devices/cia402.h"
 #include "hal/devices/hydraulic_joint.h"
 #include "hal/devices/joint_scaling.h"
@@ -58,6 +59,9 @@ struct CanBackendOptions {
   BusOpener open_bus;                 ///< empty: SocketCAN
   /// Called while Configure() waits (for the in-memory tests, which run the nodes in-process).
   std::function<void()> startup_idle;
+  /// The heartbeat, start-up and fault-reset timers' time; nullptr: CLOCK_MONOTONIC. Outlives
+  /// the backend.
+  const Clock* clock = nullptr;
 };
 
 class CanBackend final : public Backend {
@@ -135,13 +139,14 @@ class CanBackend final : public Backend {
   void SetFault(FaultKind kind, int device, int bus, std::uint32_t code) noexcept;
 
   CanBackendOptions options_;
+  const Clock& clock_;
   std::vector<BusRuntime> buses_;
   std::array<pollfd, kMaxHealthBuses> poll_fds_{};  // the buses that have a poll fd
   int num_poll_fds_ = 0;
   std::vector<Node> nodes_;
   FaultReport fault_{};
   // RequestFaultReset opens a window in which each cycle restarts pre-operational nodes and asks
-  // faulted drives for a reset, until they are back [us, CLOCK_MONOTONIC; 0: closed].
+  // faulted drives for a reset, until they are back [us, clock_; 0: closed].
   static constexpr std::int64_t kFaultResetWindowUs = 1000000;
   std::int64_t fault_reset_until_us_ = 0;
 };

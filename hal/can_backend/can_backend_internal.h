@@ -1,8 +1,6 @@
 #pragma once
 // What can_backend.cc (the tick) and can_backend_startup.cc (Configure) share: the message kinds
-// of the per-bus id table and the clock. Internal to hal_can_backend.
-
-#include <time.h>
+// of the per-bus id table. Internal to hal_can_backend.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,11 +12,5 @@ inline constexpr std::int8_t kKindEmcy = 10;
 inline constexpr std::int8_t kKindHeartbeat = 11;
 inline constexpr std::int8_t kKindSdo = 12;
 inline constexpr std::size_t kIds = 2048;  // standard identifiers
-
-inline std::int64_t MonotonicUs() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
-}
 
 }  // namespace hal::can_backend_internal

@@ -21,7 +21,6 @@ using can_backend_internal::kIds;
 using can_backend_internal::kKindEmcy;
 using can_backend_internal::kKindHeartbeat;
 using can_backend_internal::kKindSdo;
-using can_backend_internal::MonotonicUs;
 
 namespace {
 
@@ -182,7 +181,7 @@ void CanBackend::StartNodes() {
       throw std::runtime_error(map.source + ": sending NMT reset communication failed");
     }
   }
-  const std::int64_t deadline = MonotonicUs() + map.enable_timeout_ms * 1000LL;
+  const std::int64_t deadline = clock_.NowUs() + map.enable_timeout_ms * 1000LL;
   std::size_t pending = nodes_.size();
   while (pending > 0) {
     for (BusRuntime& bus : buses_) {
@@ -201,7 +200,7 @@ void CanBackend::StartNodes() {
       }
     }
     if (pending == 0) break;
-    if (MonotonicUs() > deadline) {
+    if (clock_.NowUs() > deadline) {
       std::string missing;
       for (std::size_t i = 0; i < nodes_.size(); ++i) {
         if (!booted[i]) missing += (missing.empty() ? "" : ", ") + NodeName(*nodes_[i].config, map);
@@ -229,6 +228,7 @@ void CanBackend::ConfigureNode(Node& n) {
   canopen::SdoOptions sdo;
   sdo.timeout_ms = map.sdo_timeout_ms;
   sdo.idle = options_.startup_idle;
+  sdo.clock = &clock_;
   const std::string who = map.source + ": " + NodeName(d, map) + ": ";
   try {
     canopen::SdoWriteU16(bus, d.node_id, 0x1017, 0,
@@ -279,12 +279,12 @@ void CanBackend::ConfigureNode(Node& n) {
 
 void CanBackend::FirstCycle() {
   const CanMap& map = options_.map;
-  for (BusRuntime& bus : buses_) bus.heartbeats.Start(MonotonicUs());
+  for (BusRuntime& bus : buses_) bus.heartbeats.Start(clock_.NowUs());
   // One torque-free cycle; every node must answer its SYNC with its TPDOs.
-  const std::int64_t deadline = MonotonicUs() + map.enable_timeout_ms * 1000LL;
-  Cycle(MonotonicUs(), nullptr);
+  const std::int64_t deadline = clock_.NowUs() + map.enable_timeout_ms * 1000LL;
+  Cycle(clock_.NowUs(), nullptr);
   for (;;) {
-    const std::int64_t now = MonotonicUs();
+    const std::int64_t now = clock_.NowUs();
     bool all = true;
     for (BusRuntime& bus : buses_) Drain(bus, now);
     for (const Node& n : nodes_) {
@@ -309,7 +309,7 @@ void CanBackend::FirstCycle() {
 void CanBackend::OnDeactivate() {
   // Torque-free, drives disabled, then the nodes stopped (no PDOs). When the daemon's heartbeat
   // then stops, the drives fault by their heartbeat consumer: they are torque-free already.
-  Cycle(MonotonicUs(), nullptr);
+  Cycle(clock_.NowUs(), nullptr);
   for (BusRuntime& bus : buses_) {
     bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStop, canopen::kBroadcastNodeId));
   }

@@ -255,10 +255,8 @@ SdoError::SdoError(const std::string& what, NodeId node, std::uint16_t index, st
 
 namespace {
 
-std::int64_t SteadyNowUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+std::int64_t NowUs(const SdoOptions& options) {
+  return options.clock != nullptr ? options.clock->NowUs() : hal::MonotonicUs();
 }
 
 std::string Where(const char* op, NodeId node, std::uint16_t index, std::uint8_t sub) {
@@ -277,7 +275,7 @@ void RunTransfer(hal::can::Bus& bus, SdoClient& client, const char* op, const Sd
     Frame f;
     hal::can::ReceiveStatus rs;
     while ((rs = bus.Receive(&f)) == hal::can::ReceiveStatus::kFrame) {
-      if (!client.OnFrame(f, SteadyNowUs()) && options.on_other_frame) options.on_other_frame(f);
+      if (!client.OnFrame(f, NowUs(options)) && options.on_other_frame) options.on_other_frame(f);
       if (client.result() != SdoResult::kInProgress) break;
     }
     if (rs == hal::can::ReceiveStatus::kError) {
@@ -285,7 +283,7 @@ void RunTransfer(hal::can::Bus& bus, SdoClient& client, const char* op, const Sd
       throw SdoError(Where(op, node, client.index(), client.sub()) + ": the bus receive failed",
                      node, client.index(), client.sub(), 0, false);
     }
-    const SdoResult r = client.Poll(SteadyNowUs());
+    const SdoResult r = client.Poll(NowUs(options));
     if (r == SdoResult::kDone) return;
     if (r == SdoResult::kTimedOut) {
       std::string msg = Where(op, node, client.index(), client.sub()) + ": no response within " +
@@ -346,7 +344,7 @@ void SdoWrite(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t
                                 std::to_string(kSdoMaxBytes));
   }
   SdoClient client(&bus, node);
-  client.StartDownload(index, sub, bytes, SteadyNowUs(), options.timeout_ms * 1000);
+  client.StartDownload(index, sub, bytes, NowUs(options), options.timeout_ms * 1000);
   RunTransfer(bus, client, "write", options);
 }
 
@@ -354,7 +352,7 @@ std::vector<std::uint8_t> SdoRead(hal::can::Bus& bus, NodeId node, std::uint16_t
                                   std::uint8_t sub, const SdoOptions& options) {
   CheckNode("read", node, index, sub);
   SdoClient client(&bus, node);
-  client.StartUpload(index, sub, SteadyNowUs(), options.timeout_ms * 1000);
+  client.StartUpload(index, sub, NowUs(options), options.timeout_ms * 1000);
   RunTransfer(bus, client, "read", options);
   return {client.data().begin(), client.data().end()};
 }

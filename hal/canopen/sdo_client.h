@@ -22,6 +22,7 @@
 #include "hal/can/frame.h"
 #include "hal/canopen/cob_id.h"
 #include "hal/canopen/sdo.h"
+#include "hal/clock.h"
 
 namespace hal::canopen {
 
@@ -148,6 +149,8 @@ struct SdoOptions {
   /// Called on every poll before the sleep. An in-process rig (tests) runs its slaves here, as
   /// the memory bus is single-threaded.
   std::function<void()> idle;
+  /// The timeouts' time; nullptr: CLOCK_MONOTONIC. Outlives the transfer.
+  const hal::Clock* clock = nullptr;
 };
 
 /// Writes `bytes` to node:index:sub; blocks until the server confirms. Throws SdoError.

@@ -9,18 +9,13 @@
 
 #include "hal/canopen/cob_id.h"
 #include "hal/canopen/nmt.h"
+#include "hal/clock.h"
 #include "wbc/dynamics/crba.h"
 #include "wbc/dynamics/workspace.h"
 
 namespace rig {
 
 namespace {
-
-std::int64_t MonotonicUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
-}
 
 // The hold of a joint whose actuator applies no torque (closed valves, a brake): a spring-damper
 // about where the hold began, saturated at the joint's effort limit, tuned per joint from its
@@ -163,9 +158,9 @@ void Rig::Poll(std::int64_t now_us) {
     // after the step and answer the SYNC with it (below): the daemon reads the world as its
     // command left it, without the extra period a sample at the SYNC would add (at the VM's
     // 50 Hz that period destabilises the loop; on the robot at 1 kHz it is the drives' way).
-    const std::int64_t t0 = MonotonicUs();
+    const std::int64_t t0 = hal::MonotonicUs();
     Cycle(now_us);
-    const std::int64_t took = MonotonicUs() - t0;
+    const std::int64_t took = hal::MonotonicUs() - t0;
     cycle_us_sum_ += took;
     cycle_us_max_ = std::max(cycle_us_max_, took);
     ++cycles_;

@@ -33,6 +33,7 @@
 #include "daemon/config/config.h"
 #include "hal/can/error_frame.h"
 #include "hal/can/socketcan_bus.h"
+#include "hal/clock.h"
 #include "sim_backend/rig/fault_script.h"
 #include "sim_backend/rig/rig.h"
 #include "sim_backend/standing_robot.h"
@@ -42,12 +43,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
-
-std::int64_t MonotonicUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
-}
 
 constexpr const char* kUsage =
     "usage: wbcd-rig --config FILE [--set key=value ...] [--set-can key=value ...] "
@@ -137,7 +132,7 @@ int Run(int argc, char** argv) {
   fds.push_back({STDIN_FILENO, POLLIN, 0});
   bool stdin_open = true;  // until EOF (a closed or /dev/null stdin ends at once)
 
-  const std::int64_t start = MonotonicUs();
+  const std::int64_t start = hal::MonotonicUs();
   rig.Start(start);
   std::size_t next = 0;
   bool quit = false;
@@ -145,7 +140,7 @@ int Run(int argc, char** argv) {
   while (!g_stop.load() && !quit) {
     fds.back().fd = stdin_open ? STDIN_FILENO : -1;
     poll(fds.data(), fds.size(), 1);  // 1 ms: the heartbeats' resolution
-    const std::int64_t now = MonotonicUs();
+    const std::int64_t now = hal::MonotonicUs();
     if (args.duration_s > 0.0 && now - start >= args.duration_s * 1e6) break;
     if (stdin_open && (fds.back().revents & (POLLIN | POLLHUP)) != 0) {
       char buf[256];

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "daemon/rt_loop.h"
 #include "daemon/tick_io.h"
@@ -42,11 +43,13 @@ class CanRtLoopTest : public ::testing::TestWithParam<double> {
                                      channels_.get());
     period_us_ = static_cast<std::int64_t>(std::llround(GetParam() * 1e6));
   }
+  // One tick on the fixture's clock (the loop's wake-up time is the backend's and the rig's).
   void Tick() {
-    timing_.wake_us += period_us_;
+    f_->AdvancePeriod();
+    timing_.wake_us = f_->NowUs();
     timing_.period_us = static_cast<double>(period_us_);
     loop_->Tick(timing_);
-    f_->rig_->Poll(test::NowUs());
+    f_->rig_->Poll(f_->NowUs());
     TickSnapshot s;
     while (channels_->snapshots.TryPop(&s)) {
     }
@@ -59,6 +62,18 @@ class CanRtLoopTest : public ::testing::TestWithParam<double> {
     channels_->commands.Write(counts_);
   }
   Mode mode() const { return loop_->safety().mode(); }
+  // The last transition, its cause and the device or bus behind it (for a failure message).
+  std::string LastTransition() const {
+    const Transition& t = loop_->last_snapshot().last_transition();
+    const auto name = [](const std::vector<std::string>& names, int i) {
+      return i >= 0 && i < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(i)]
+                                                          : std::string("-");
+    };
+    return std::string(ToString(t.reason)) + " (cause " + ToString(t.cause) + ", device " +
+           name(f_->backend_->device_names(), t.detail.device) + ", bus " +
+           name(f_->backend_->bus_names(), t.detail.bus) + ", code " +
+           std::to_string(t.detail.code) + ") at tick " + std::to_string(t.tick);
+  }
   // A drive reference at time t of a ramp to `speed` [m/s] (0.5 m/s^2) along x from where the
   // robot stands: CoM and end effector move with the base, wheels driven.
   void SendDrive(double t, double speed) {
@@ -114,8 +129,7 @@ TEST_P(CanRtLoopTest, EnablesAndStandsOverCan) {
   EXPECT_EQ(mode(), Mode::kStandby);
   Command(Request::kEnable);
   Ticks(2.0);
-  const Transition& t = loop_->last_snapshot().last_transition();
-  EXPECT_EQ(mode(), Mode::kActive) << ToString(t.reason) << " at tick " << t.tick;
+  EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
   const hal::State& truth = f_->rig_->state();
   EXPECT_NEAR(truth.base_position_W.z(), sim::kStandingBaseHeightM, 0.03);
   EXPECT_LT(truth.base_velocity_W.norm(), 0.05);
@@ -126,8 +140,7 @@ TEST_P(CanRtLoopTest, EnabledFromTheFirstTick) {
   // wbcd --autostart: ENABLE before the drives are enabled (they follow within a few cycles).
   Command(Request::kEnable);
   Ticks(2.0);
-  const Transition& t = loop_->last_snapshot().last_transition();
-  EXPECT_EQ(mode(), Mode::kActive) << ToString(t.reason) << " at tick " << t.tick;
+  EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
   EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.03);
 }
 
@@ -140,8 +153,7 @@ TEST_P(CanRtLoopTest, DrivesAShortDistance) {
     SendDrive(i * GetParam(), 0.3);
     Tick();
   }
-  const Transition& t = loop_->last_snapshot().last_transition();
-  EXPECT_EQ(mode(), Mode::kActive) << ToString(t.reason) << " at tick " << t.tick;
+  EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
   // 0.09 m of ramp and 3.4 s at 0.3 m/s: about 1.1 m.
   EXPECT_NEAR(f_->rig_->state().base_position_W.x() - x0, 1.11, 0.15);
   EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.03);
@@ -151,7 +163,7 @@ TEST_P(CanRtLoopTest, DriveFaultDampsThenClearFaultAndEnableRecover) {
   Command(Request::kEnable);
   Ticks(0.5);
   f_->rig_->Apply({0.0, rig::FaultAction::kDriveFault, "lf_wheel", 0x2310, 0.0, "test"},
-                  test::NowUs());
+                  f_->NowUs());
   Ticks(0.1);
   EXPECT_EQ(mode(), Mode::kDamping);
   EXPECT_EQ(loop_->last_snapshot().last_transition().reason, Reason::kDriveFault);
@@ -161,7 +173,7 @@ TEST_P(CanRtLoopTest, DriveFaultDampsThenClearFaultAndEnableRecover) {
   Ticks(10.0);  // as long as the VM test leaves it there
   // The damping phase let the robot sink (damping torques only, by design: docs/daemon.md);
   // the rig puts it back on its wheels before the next test, as a person would.
-  f_->rig_->Apply({0.0, rig::FaultAction::kResetWorld, "", 0, 0.0, "test"}, test::NowUs());
+  f_->rig_->Apply({0.0, rig::FaultAction::kResetWorld, "", 0, 0.0, "test"}, f_->NowUs());
   Ticks(0.5);
   Command(Request::kClearFault);
   Ticks(1.5);
@@ -205,8 +217,7 @@ TEST_P(CanRtLoopTest, DrivesThePlannersDriveMission) {
     channels_->references.Write(r);
     Tick();
   }
-  const Transition& t = loop_->last_snapshot().last_transition();
-  EXPECT_EQ(mode(), Mode::kActive) << ToString(t.reason) << " at tick " << t.tick;
+  EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
   EXPECT_GT(f_->rig_->state().base_position_W.x() - x0, 0.7);
 }
 

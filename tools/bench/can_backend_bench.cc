@@ -1,7 +1,8 @@
 // BM_CanBackendCycle: the CAN backend's share of a control tick at 1 kHz (Read: drain 8 buses,
 // decode 24 nodes' TPDOs, heartbeats and the state in model order; Write: 22 drive state
 // machines, torque scaling, 22 RPDOs, 8 SYNCs, heartbeats) against wbcd-rig's nodes over the
-// in-memory buses. The rig answers between iterations, outside the timing. The SocketCAN
+// in-memory buses, on the fixture's manual clock. The rig answers between iterations, outside
+// the timing. The SocketCAN
 // system calls are not in it (no CAN on the benchmark machine): docs/benchmarks.md.
 
 #include <benchmark/benchmark.h>
@@ -17,10 +18,11 @@ void BM_CanBackendCycle(benchmark::State& bench) {
   for (int k = 0; k < 50; ++k) f.Cycle(true);  // every drive enabled
   int faults = 0;
   for (auto _ : bench) {
-    f.backend_->Read(wbcd::test::NowUs(), &f.state_);
-    f.backend_->Write(wbcd::test::NowUs(), f.command_);
+    f.backend_->Read(f.NowUs(), &f.state_);
+    f.backend_->Write(f.NowUs(), f.command_);
     bench.PauseTiming();
-    f.rig_->Poll(wbcd::test::NowUs());
+    f.rig_->Poll(f.NowUs());
+    f.AdvancePeriod();
     if (f.backend_->fault().kind != hal::FaultKind::kNone) ++faults;
     bench.ResumeTiming();
   }

@@ -3,8 +3,6 @@
 // reports them (the daemon maps them onto its safety reasons: rt_loop.cc).
 #include <gtest/gtest.h>
 
-#include <thread>
-
 #include "test/hal/can_backend/rig_fixture.h"
 #include "test/support/no_alloc_guard.h"
 
@@ -27,7 +25,7 @@ class CanBackendRigTest : public ::testing::Test {
   }
   // A fault command of the rig, now.
   void Inject(rig::FaultAction action, const std::string& target, std::uint16_t code = 0) {
-    f_->rig_->Apply({0.0, action, target, code, 0.0, "test"}, NowUs());
+    f_->rig_->Apply({0.0, action, target, code, 0.0, "test"}, f_->NowUs());
   }
   // Cycles until a read fails, at most 10; returns how many it took (11: none failed).
   int CyclesUntilReadFails() {
@@ -55,7 +53,7 @@ TEST_F(CanBackendRigTest, StartUpEnablesEveryDriveAndTheStateComesBack) {
   EXPECT_GT(h.buses[0].tx_frames, 0);
   EXPECT_GT(h.buses[0].load, 0.1);
   // The TPDOs answering the last SYNC: the world after the rig's last step.
-  ASSERT_EQ(f_->backend_->Read(NowUs(), &f_->state_), hal::IoStatus::kOk);
+  ASSERT_EQ(f_->backend_->Read(f_->NowUs(), &f_->state_), hal::IoStatus::kOk);
   // The measured state is the rig's world, through counts, per-mille and the map's direction
   // and offset (the right wheels are mirrored, the knees offset by -0.5 rad).
   const hal::State& truth = f_->rig_->state();
@@ -147,22 +145,16 @@ TEST_F(CanBackendRigTest, LongBusOffFaultsItsDrivesAndAFaultResetRecoversThem) {
   Inject(rig::FaultAction::kBusOff, "leg_lf");
   // Longer than the nodes' heartbeat timeout: they lose the master, fault and drop to
   // pre-operational (CiA 301 0x1029 default).
-  const std::int64_t end = NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
-  while (NowUs() < end) {
-    Run(1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  const std::int64_t end = f_->NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
+  while (f_->NowUs() < end) Run(1);
   Inject(rig::FaultAction::kRestart, "leg_lf");
   Run(5);
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);  // no PDOs (pre-op)
   // CLEAR_FAULT: NMT start for the pre-operational nodes (once their heartbeat says so), then
   // the fault reset edges; one request opens the window for both.
   f_->backend_->RequestFaultReset();
-  const std::int64_t until = NowUs() + 200000;
-  while (NowUs() < until && f_->backend_->fault().kind != hal::FaultKind::kNone) {
-    Run(1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  const std::int64_t until = f_->NowUs() + 200000;
+  while (f_->NowUs() < until && f_->backend_->fault().kind != hal::FaultKind::kNone) Run(1);
   Run(5);
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kNone)
       << "device " << f_->backend_->fault().device << "\n"
@@ -176,10 +168,10 @@ TEST_F(CanBackendRigTest, LongBusOffFaultsItsDrivesAndAFaultResetRecoversThem) {
 TEST_F(CanBackendRigTest, DeadMasterFaultsTheDrivesByHeartbeat) {
   Run(15);
   // The daemon stops (no SYNC, no heartbeat); only the rig runs on.
-  const std::int64_t end = NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
-  while (NowUs() < end) {
-    f_->rig_->Poll(NowUs());
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  const std::int64_t end = f_->NowUs() + (f_->map_.heartbeat_timeout_ms + 50) * 1000LL;
+  while (f_->NowUs() < end) {
+    f_->clock_.Advance(2000);
+    f_->rig_->Poll(f_->NowUs());
   }
   bool lost = false;
   for (const std::string& line : f_->log_) {
@@ -213,14 +205,15 @@ TEST_F(CanBackendRigTest, TheTickAllocatesNothing) {
   if (!NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
   Run(15);
   for (int i = 0; i < 50; ++i) {
+    f_->AdvancePeriod();
     std::int64_t allocations = 0;
     {
       NoAllocGuard guard;
-      f_->backend_->Read(NowUs(), &f_->state_);
+      f_->backend_->Read(f_->NowUs(), &f_->state_);
       if (i % 2 == 0) {
-        f_->backend_->Write(NowUs(), f_->command_);
+        f_->backend_->Write(f_->NowUs(), f_->command_);
       } else {
-        f_->backend_->Idle(NowUs());
+        f_->backend_->Idle(f_->NowUs());
       }
       hal::HealthReport h;
       f_->backend_->ReadHealth(&h);
@@ -228,7 +221,7 @@ TEST_F(CanBackendRigTest, TheTickAllocatesNothing) {
       allocations = guard.count();
     }
     ASSERT_EQ(allocations, 0) << "cycle " << i;
-    f_->rig_->Poll(NowUs());  // the rig may allocate: it is not the tick
+    f_->rig_->Poll(f_->NowUs());  // the rig may allocate: it is not the tick
   }
 }
 

@@ -2,9 +2,13 @@
 // The CAN backend and wbcd-rig's engine in one process, joined by in-memory buses (one
 // MemoryBusNetwork per bus of config/can/towrisir.yaml): the whole CAN stack, start-up to
 // faults, without a kernel. The VM test (test/vcan_vm) runs the same two over real vcan.
+//
+// Both run on one manual clock that a cycle advances by one control period: the backend's
+// heartbeat and start-up timers, the rig's heartbeats and the test see the same time. On the
+// wall clock, a test process preempted for longer than the heartbeat timeout (a loaded CI
+// machine) found its nodes silent, although they had been stopped with it.
 
-#include <time.h>
-
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +18,7 @@
 #include "hal/can/error_frame.h"
 #include "hal/can/memory_bus.h"
 #include "hal/can_backend/can_backend.h"
+#include "hal/clock.h"
 #include "sim_backend/rig/rig.h"
 #include "sim_backend/standing_robot.h"
 
@@ -32,12 +37,6 @@ class BorrowedBus final : public hal::can::Bus {
   hal::can::MemoryEndpoint* e_;
 };
 
-inline std::int64_t NowUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
-}
-
 class CanRigFixture {
  public:
   /// `overrides` apply to config/wbcd.yaml, `can_overrides` to the CAN map.
@@ -47,6 +46,7 @@ class CanRigFixture {
     robot_ =
         std::make_unique<LoadedRobot>(LoadConfigAndModel(dir + "wbcd.yaml", nullptr, overrides));
     const Config& c = robot_->config;
+    period_us_ = static_cast<std::int64_t>(std::llround(c.control_period_s * 1e6));
     map_ = LoadCanMap(c.can_map_path, c.robot.joints, can_overrides);
     for (std::size_t b = 0; b < map_.buses.size(); ++b) {
       networks_.push_back(std::make_unique<hal::can::MemoryBusNetwork>());
@@ -83,16 +83,26 @@ class CanRigFixture {
       eo.fd = config.fd;
       return std::unique_ptr<hal::can::Bus>(new BorrowedBus(networks_[b]->AddEndpoint(eo)));
     };
-    bo.startup_idle = [this] { rig_->Poll(NowUs()); };
+    // Configure() polls every 200 us of real time (SDO transfers, boot-ups): the same here.
+    bo.startup_idle = [this] {
+      clock_.Advance(200);
+      rig_->Poll(NowUs());
+    };
+    bo.clock = &clock_;
     backend_ = std::make_unique<hal::CanBackend>(std::move(bo));
     state_ = backend_->MakeState();
     command_ = backend_->MakeCommand();
     rig_->Start(NowUs());
   }
 
-  /// One control cycle: the backend reads, then writes `command_` (torque on) or idles, then
-  /// the rig answers.
+  std::int64_t NowUs() const { return clock_.NowUs(); }
+  /// The clock one control period on (the start of a cycle).
+  void AdvancePeriod() { clock_.Advance(period_us_); }
+
+  /// One control cycle, a period after the last: the backend reads, then writes `command_`
+  /// (torque on) or idles, then the rig answers.
   hal::IoStatus Cycle(bool torque_on) {
+    AdvancePeriod();
     const hal::IoStatus read = backend_->Read(NowUs(), &state_);
     if (torque_on) {
       backend_->Write(NowUs(), command_);
@@ -116,6 +126,8 @@ class CanRigFixture {
     return -1;
   }
 
+  hal::ManualClock clock_;
+  std::int64_t period_us_ = 1000;
   std::unique_ptr<LoadedRobot> robot_;
   hal::CanMap map_;
   std::vector<std::unique_ptr<hal::can::MemoryBusNetwork>> networks_;

@@ -56,6 +56,7 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
   hal_status_.device_timeouts = {0};
   hal_status_.device_emcy_count = {0};
   hal_status_.device_rx_frames = {0};
+  hal_status_.device_bad_frames = {0};
   hal_status_.num_buses = 0;
 }
 
@@ -75,6 +76,7 @@ void LcmBridge::SetBackendNames(std::vector<std::string> devices, std::vector<st
   m.device_timeouts.assign(n, 0);
   m.device_emcy_count.assign(n, 0);
   m.device_rx_frames.assign(n, 0);
+  m.device_bad_frames.assign(n, 0);
   const std::size_t b = bus_names_.size();
   m.num_buses = static_cast<std::int32_t>(b);
   m.bus_name = bus_names_;
@@ -83,7 +85,10 @@ void LcmBridge::SetBackendNames(std::vector<std::string> devices, std::vector<st
   m.bus_tx_frames.assign(b, 0);
   m.bus_error_frames.assign(b, 0);
   m.bus_tx_dropped.assign(b, 0);
+  m.bus_rx_dropped.assign(b, 0);
+  m.bus_bad_frames.assign(b, 0);
   m.bus_load.assign(b, 0.0);
+  frame_warnings_ = FrameWarnings(device_names_, bus_names_);
 }
 
 void LcmBridge::OnReferenceC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
@@ -234,6 +239,7 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
       m.device_timeouts[k] = d.timeouts;
       m.device_emcy_count[k] = d.emcy_count;
       m.device_rx_frames[k] = d.rx_frames;
+      m.device_bad_frames[k] = d.bad_frames;
     }
     for (std::int32_t i = 0; i < m.num_buses && i < h.num_buses; ++i) {
       const hal::BusReport& b = h.buses[static_cast<std::size_t>(i)];
@@ -243,9 +249,14 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
       m.bus_tx_frames[k] = b.tx_frames;
       m.bus_error_frames[k] = b.error_frames;
       m.bus_tx_dropped[k] = b.tx_dropped;
+      m.bus_rx_dropped[k] = b.rx_dropped;
+      m.bus_bad_frames[k] = b.bad_frames;
       m.bus_load[k] = b.load;
     }
     lcm_.publish(config_.lcm.hal_status_channel, &m);
+    for (const std::string& line : frame_warnings_.Update(h, s.monotonic_us)) {
+      std::fprintf(stderr, "wbcd: hal: %s\n", line.c_str());
+    }
     return;
   }
   const bool torque =

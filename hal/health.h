@@ -29,6 +29,11 @@ struct DeviceReport {
   std::int64_t timeouts = 0;    ///< heartbeat or PDO timeouts since start [-]
   std::int64_t emcy_count = 0;  ///< EMCY messages since start [-]
   std::int64_t rx_frames = 0;   ///< frames received from it since start [-]
+  /// Frames from it that did not decode since start (a PDO of the wrong length, a short EMCY
+  /// or heartbeat); dropped, so a persisting one becomes a PDO timeout [-].
+  std::int64_t bad_frames = 0;
+  std::uint32_t last_bad_frame_id = 0;  ///< CAN id of the latest of them [-]
+  std::uint8_t last_bad_frame_len = 0;  ///< its data length [bytes]
 };
 
 struct BusReport {
@@ -37,7 +42,11 @@ struct BusReport {
   std::int64_t tx_frames = 0;
   std::int64_t error_frames = 0;
   std::int64_t tx_dropped = 0;  ///< frames the kernel refused to queue (ENOBUFS)
-  double load = 0.0;            ///< budgeted load at the control rate [0..1]
+  std::int64_t rx_dropped = 0;  ///< frames the kernel dropped for lack of room (SO_RXQ_OVFL)
+  /// Reads that were not a whole frame, and frames the id filters let through that no node of
+  /// the map sends (extended, RTR, an id of no node): 0 unless something is wrong [-].
+  std::int64_t bad_frames = 0;
+  double load = 0.0;  ///< budgeted load at the control rate [0..1]
 };
 
 struct HealthReport {

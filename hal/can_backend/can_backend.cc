@@ -70,9 +70,11 @@ void CanBackend::OnFrame(BusRuntime& bus, const can::Frame& f, std::int64_t now_
   Node& n = nodes_[static_cast<std::size_t>(bus.node_of_id[f.id])];
   const std::int8_t kind = bus.kind_of_id[f.id];
   ++n.report.rx_frames;
+  bool decoded = true;
   if (kind >= 0 && kind < kKindEmcy) {
     Pdo& p = n.tpdos[static_cast<std::size_t>(kind)];
-    if (p.binding.Unpack(f, &n.image)) {
+    decoded = p.binding.Unpack(f, &n.image);
+    if (decoded) {
       n.tpdo_mask |= 1u << kind;
       if (n.tpdo_mask == (1u << n.tpdos.size()) - 1) {
         n.sync_of_last_rx = bus.syncs;  // the node answered the latest SYNC in full
@@ -83,21 +85,25 @@ void CanBackend::OnFrame(BusRuntime& bus, const can::Frame& f, std::int64_t now_
   } else if (kind == kKindEmcy) {
     canopen::NodeId node = 0;
     canopen::EmcyMessage emcy;
-    if (canopen::DecodeEmcy(f, &node, &emcy)) {
+    decoded = canopen::DecodeEmcy(f, &node, &emcy);
+    if (decoded) {
       n.emcy_code = emcy.error_code;
       ++n.report.emcy_count;
       if (emcy.error_code != 0) n.report.error_code = emcy.error_code;
     }
   } else if (kind == kKindHeartbeat) {
-    if (f.stamp_us != 0) {
-      bus.heartbeats.Observe(f);
-    } else {
-      can::Frame stamped = f;  // a bus without receive stamps (the in-memory bus): now
-      stamped.stamp_us = now_us;
-      bus.heartbeats.Observe(stamped);
-    }
+    can::Frame stamped = f;
+    if (stamped.stamp_us == 0) stamped.stamp_us = now_us;  // a bus without receive stamps
+    decoded = bus.heartbeats.Observe(stamped);
   }
   // kKindSdo: a late SDO response after start-up; counted in rx_frames, nothing to do.
+  if (!decoded) {
+    // Dropped: the node's state stays as its last good frame left it, and a node whose PDOs
+    // keep failing times out after pdo_timeout_periods. The daemon warns with the id.
+    ++n.report.bad_frames;
+    n.report.last_bad_frame_id = f.id;
+    n.report.last_bad_frame_len = f.len;
+  }
 }
 
 void CanBackend::Drain(BusRuntime& bus, std::int64_t now_us) noexcept {
@@ -371,6 +377,8 @@ void CanBackend::ReadHealth(HealthReport* report) const noexcept {
     r.tx_frames = c.tx_frames;
     r.error_frames = c.error_frames;
     r.tx_dropped = c.tx_dropped;
+    r.rx_dropped = c.rx_overflow;
+    r.bad_frames = c.rx_malformed + bus.unknown_frames;
     r.load = bus.load;
   }
 }

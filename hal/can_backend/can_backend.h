@@ -60,7 +60,8 @@ struct CanBackendOptions {
   /// Called while Configure() waits (for the in-memory tests, which run the nodes in-process).
   std::function<void()> startup_idle;
   /// The heartbeat, start-up and fault-reset timers' time; nullptr: CLOCK_MONOTONIC. Outlives
-  /// the backend.
+  /// the backend. SocketCAN stamps frames with CLOCK_MONOTONIC: another clock only with buses
+  /// that do not stamp (the in-memory bus).
   const Clock* clock = nullptr;
 };
 

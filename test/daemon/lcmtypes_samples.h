@@ -147,6 +147,7 @@ inline wbcd::hal_status_t MakeHalStatus() {
   m.device_timeouts = {0, 3};
   m.device_emcy_count = {0, 1};
   m.device_rx_frames = {100'000, 99'000};
+  m.device_bad_frames = {0, 7};
   m.num_buses = 1;
   m.bus_name = {"can0"};
   m.bus_state = {wbcd::hal_status_t::BUS_ERROR_PASSIVE};
@@ -154,6 +155,8 @@ inline wbcd::hal_status_t MakeHalStatus() {
   m.bus_tx_frames = {2'000'000};
   m.bus_error_frames = {12};
   m.bus_tx_dropped = {1};
+  m.bus_rx_dropped = {3};
+  m.bus_bad_frames = {4};
   m.bus_load = {0.42};
   return m;
 }

@@ -154,6 +154,9 @@ TEST(LcmTypes, HalStatus) {
   ASSERT_EQ(d.device_name.size(), 2u);
   EXPECT_EQ(d.device_name[1], "lf_hfe");
   EXPECT_EQ(d.device_state[1], wbcd::hal_status_t::DEVICE_FAULT);
+  EXPECT_EQ(d.device_bad_frames[1], 7);
+  EXPECT_EQ(d.bus_rx_dropped[0], 3);
+  EXPECT_EQ(d.bus_bad_frames[0], 4);
   EXPECT_EQ(d.bus_load[0], 0.42);
   ExpectTruncationRejected(m);
   ExpectFingerprintRejected<wbcd::wbc_status_t>(m);

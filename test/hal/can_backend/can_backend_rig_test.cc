@@ -3,6 +3,7 @@
 // reports them (the daemon maps them onto its safety reasons: rt_loop.cc).
 #include <gtest/gtest.h>
 
+#include "hal/canopen/cob_id.h"
 #include "test/hal/can_backend/rig_fixture.h"
 #include "test/support/no_alloc_guard.h"
 
@@ -33,6 +34,15 @@ class CanBackendRigTest : public ::testing::Test {
       if (Run(1) != hal::IoStatus::kOk) return cycles;
     }
     return 11;
+  }
+  // The node's first TPDO, shorter than its mapping (the longest valid frame length that is).
+  hal::can::Frame MalformedTpdo1(const hal::CanDeviceConfig& dev) const {
+    hal::can::Frame f;
+    f.id = hal::canopen::TpdoCobId(dev.tpdos.front().number, dev.node_id);
+    f.fd = f_->map_.buses[static_cast<std::size_t>(dev.bus)].fd;
+    f.len = static_cast<std::uint8_t>(dev.tpdos.front().bytes() - 1);
+    while (!hal::can::IsValidLength(f.len, f.fd)) --f.len;
+    return f;
   }
   std::unique_ptr<CanRigFixture> f_;
 };
@@ -104,6 +114,53 @@ TEST_F(CanBackendRigTest, SilentNodeIsATimeoutAndTheStateUnusable) {
   EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);
   EXPECT_EQ(f_->backend_->fault().device, f_->DeviceIndex("lf_haa"));
   EXPECT_LE(cycles, f_->map_.pdo_timeout_periods + 2);
+}
+
+// A frame on a node's id that does not decode: counted with its id and length, dropped; the
+// node's TPDOs of the same SYNC still count, so one bad frame is no fault.
+TEST_F(CanBackendRigTest, AMalformedFrameIsCountedAndDroppedWithoutAFault) {
+  Run(15);
+  const int d = f_->DeviceIndex("lf_haa");
+  const hal::CanDeviceConfig& dev = f_->map_.devices[static_cast<std::size_t>(d)];
+  hal::can::Frame pdo = MalformedTpdo1(dev);
+  hal::can::Frame emcy;  // an EMCY has 8 bytes
+  emcy.id = hal::canopen::EmcyCobId(dev.node_id);
+  emcy.len = 2;
+  f_->Inject(dev.bus, pdo);
+  f_->Inject(dev.bus, emcy);
+  EXPECT_EQ(Run(1), hal::IoStatus::kOk);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kNone);
+  hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  const hal::DeviceReport& r = h.devices[static_cast<std::size_t>(d)];
+  EXPECT_EQ(r.bad_frames, 2);
+  EXPECT_EQ(r.last_bad_frame_id, emcy.id);
+  EXPECT_EQ(r.last_bad_frame_len, 2);
+  EXPECT_EQ(r.emcy_count, 0);
+  for (int i = 0; i < h.num_devices; ++i) {
+    if (i != d) {
+      EXPECT_EQ(h.devices[static_cast<std::size_t>(i)].bad_frames, 0) << i;
+    }
+  }
+}
+
+// A node whose every TPDO is malformed has not answered: a timeout, as a silent node.
+TEST_F(CanBackendRigTest, ANodeSendingOnlyMalformedPdosTimesOut) {
+  Run(15);
+  const int d = f_->DeviceIndex("lf_haa");
+  const hal::CanDeviceConfig& dev = f_->map_.devices[static_cast<std::size_t>(d)];
+  Inject(rig::FaultAction::kSilence, "lf_haa");
+  int cycles = 1;
+  for (; cycles <= 10; ++cycles) {
+    f_->Inject(dev.bus, MalformedTpdo1(dev));
+    if (Run(1) != hal::IoStatus::kOk) break;
+  }
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceTimeout);
+  EXPECT_EQ(f_->backend_->fault().device, d);
+  EXPECT_LE(cycles, f_->map_.pdo_timeout_periods + 2);
+  hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  EXPECT_EQ(h.devices[static_cast<std::size_t>(d)].bad_frames, cycles);
 }
 
 TEST_F(CanBackendRigTest, BusOffStopsTheBusAndARestartBringsItBack) {

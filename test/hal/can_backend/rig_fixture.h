@@ -113,6 +113,18 @@ class CanRigFixture {
     return read;
   }
 
+  /// Sends `frame` on bus `bus` from an endpoint of its own, as a foreign node would.
+  void Inject(int bus, const hal::can::Frame& frame) {
+    auto b = static_cast<std::size_t>(bus);
+    if (injectors_.size() <= b) injectors_.resize(b + 1, nullptr);
+    if (injectors_[b] == nullptr) {
+      hal::can::MemoryEndpointOptions eo;
+      eo.fd = map_.buses[b].fd;
+      injectors_[b] = networks_[b]->AddEndpoint(eo);
+    }
+    injectors_[b]->Send(frame);
+  }
+
   int DeviceIndex(const std::string& name) const {
     for (std::size_t i = 0; i < map_.devices.size(); ++i) {
       if (map_.devices[i].name == name) return static_cast<int>(i);
@@ -136,6 +148,7 @@ class CanRigFixture {
   hal::State state_;
   hal::Command command_;
   std::vector<std::string> log_;
+  std::vector<hal::can::MemoryEndpoint*> injectors_;  // by bus; owned by the networks
 };
 
 }  // namespace wbcd::test

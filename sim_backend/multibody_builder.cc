@@ -3,23 +3,12 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "sim_backend/bullet_convert.h"
 #include "wbc/errors.h"
 
 namespace wbcd::sim {
 
 namespace {
-
-btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
-
-btQuaternion ToBt(const Eigen::Matrix3d& R) {
-  const Eigen::Quaterniond q(R);
-  return btQuaternion(q.x(), q.y(), q.z(), q.w());
-}
-
-Eigen::Matrix3d FromBt(const btQuaternion& q) {
-  return Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-}
 
 BulletLinkFrame LinkFrameOf(const wbc::Body& body) {
   // Principal axes of the inertia about the CoM, as a proper rotation (det +1).

@@ -8,14 +8,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim_backend/bullet_convert.h"
 #include "sim_backend/door.h"
 #include "wbc/errors.h"
 
 namespace wbcd::sim {
 
 namespace {
-
-btVector3 ToBt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 
 // Pose of a shape given in the body frame B, as a child of the link frame L (the collider's
 // frame: Bullet's link frames sit at the CoM on principal axes).

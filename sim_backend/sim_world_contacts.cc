@@ -7,14 +7,13 @@
 #include <array>
 #include <cmath>
 
+#include "sim_backend/bullet_convert.h"
 #include "sim_backend/door.h"
 #include "sim_backend/sim_world.h"
 
 namespace wbcd::sim {
 
 namespace {
-
-Eigen::Vector3d FromBt(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
 // A manifold keeps points up to the breaking threshold (a few cm): only touching ones or ones
 // that carried impulse count.

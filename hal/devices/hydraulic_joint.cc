@@ -14,11 +14,6 @@ double DecodePressure(std::uint16_t value) noexcept { return value * kPressureMp
 
 }  // namespace hydraulic
 
-using hydraulic::kCmdActive;
-using hydraulic::kCmdDisable;
-using hydraulic::kCmdFaultReset;
-using hydraulic::kCmdHold;
-
 const char* ToString(HydraulicState state) noexcept {
   switch (state) {
     case HydraulicState::kInit:
@@ -93,24 +88,24 @@ std::uint16_t HydraulicJointMaster::Update(std::uint16_t status_word) noexcept {
     // Reset edge on bit 3: one cycle low, then high until the node leaves FAULT (or time-out).
     switch (reset_phase_) {
       case ResetPhase::kIdle:
-        control_word_ = kCmdDisable;
+        control_word_ = hydraulic::kCmdDisable;
         break;
       case ResetPhase::kRequested:
         reset_phase_ = ResetPhase::kLow;
-        control_word_ = kCmdDisable;
+        control_word_ = hydraulic::kCmdDisable;
         break;
       case ResetPhase::kLow:
         reset_phase_ = ResetPhase::kHigh;
         reset_wait_cycles_ = 0;
-        control_word_ = kCmdFaultReset;
+        control_word_ = hydraulic::kCmdFaultReset;
         break;
       case ResetPhase::kHigh:
         if (++reset_wait_cycles_ > kFaultResetTimeoutCycles) {
           reset_phase_ = ResetPhase::kIdle;
           reset_failed_ = true;
-          control_word_ = kCmdDisable;
+          control_word_ = hydraulic::kCmdDisable;
         } else {
-          control_word_ = kCmdFaultReset;
+          control_word_ = hydraulic::kCmdFaultReset;
         }
         break;
     }
@@ -123,18 +118,19 @@ std::uint16_t HydraulicJointMaster::Update(std::uint16_t status_word) noexcept {
   switch (state_) {
     case HydraulicState::kDisabled:
       // Leave DISABLED only for a node that says it is ready.
-      control_word_ = (goal_ != HydraulicGoal::kDisabled && ready) ? kCmdHold : kCmdDisable;
+      control_word_ = (goal_ != HydraulicGoal::kDisabled && ready) ? hydraulic::kCmdHold
+                                                                   : hydraulic::kCmdDisable;
       break;
     case HydraulicState::kHold:
     case HydraulicState::kActive:
-      control_word_ = goal_ == HydraulicGoal::kActive ? kCmdActive
-                      : goal_ == HydraulicGoal::kHold ? kCmdHold
-                                                      : kCmdDisable;
+      control_word_ = goal_ == HydraulicGoal::kActive ? hydraulic::kCmdActive
+                      : goal_ == HydraulicGoal::kHold ? hydraulic::kCmdHold
+                                                      : hydraulic::kCmdDisable;
       break;
     default:
       // INIT (the node moves on by itself) or a corrupt status word: the command that locks the
       // joint in every state.
-      control_word_ = kCmdDisable;
+      control_word_ = hydraulic::kCmdDisable;
       break;
   }
   return control_word_;

@@ -19,7 +19,6 @@ using testing::kControllerDims;
 using testing::MakeControllerQp;
 using testing::MakeRandomQp;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kKktTol = 1e-8;
 
 static_assert(noexcept(std::declval<ActiveSetSolver&>().Solve(std::declval<const QpProblem&>(),

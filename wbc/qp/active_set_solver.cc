@@ -9,7 +9,6 @@
 namespace wbc::qp {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Cholesky pivots below this fraction of max|H_jj| mean H is not (numerically) positive definite.
 constexpr double kPdTol = 1e-12;
 // A redundant equality (skipped as linearly dependent) must hold to this relative accuracy,

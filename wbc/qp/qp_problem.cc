@@ -7,7 +7,6 @@
 namespace wbc::qp {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Relative symmetry tolerance on H: loose enough for H = A W A' assembled in floating point.
 constexpr double kSymmetryTol = 1e-9;
 

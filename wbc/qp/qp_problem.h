@@ -10,11 +10,15 @@
 // afterwards, so a problem can be refilled in the tick without allocating.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
 
 namespace wbc::qp {
+
+/// An absent bound: a row with lower -kInf (upper +kInf) has no lower (upper) side.
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Sizes of a QP: variables, equality rows, two-sided inequality rows.
 struct QpDimensions {

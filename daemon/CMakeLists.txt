@@ -5,6 +5,7 @@ add_library(wbcd_config
   config/config_loader.cc
   config/yaml_overrides.cc
   config/can_map_loader.cc
+  config/command_line.cc
 )
 add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)

@@ -14,7 +14,6 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <future>
 #include <memory>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "daemon/backend_factory.h"
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_bridge.h"
 #include "daemon/rt_loop.h"
@@ -38,41 +38,22 @@ constexpr const char* kUsage =
 // How often the main thread looks at signals, the heartbeat and the clock [ms].
 constexpr long kMainPollMs = 10;
 
-struct Args {
-  std::string config;
-  std::vector<std::string> overrides;
-  std::vector<std::string> can_overrides;  // --set-can: keys of the CAN map file
-  double duration_s = 0.0;                 // 0: until a signal
+struct Args : wbcd::SharedOptions {
   bool autostart = false;
-  std::string sim_world;  // a scenario file whose world the sim backend builds ("" = flat)
 };
 
 Args Parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (arg == "--config" && has_value) {
-      a.config = argv[++i];
-    } else if (arg == "--set" && has_value) {
-      a.overrides.emplace_back(argv[++i]);
-    } else if (arg == "--set-can" && has_value) {
-      a.can_overrides.emplace_back(argv[++i]);
-    } else if (arg == "--duration" && has_value) {
-      char* end = nullptr;
-      a.duration_s = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(a.duration_s > 0.0)) {
-        throw wbc::ConfigError(std::string("--duration needs seconds > 0, not ") + argv[i]);
-      }
-    } else if (arg == "--sim-world" && has_value) {
-      a.sim_world = argv[++i];
-    } else if (arg == "--autostart") {
+    if (wbcd::ParseSharedOption(argc, argv, &i, kUsage, &a)) continue;
+    if (arg == "--autostart") {
       a.autostart = true;
     } else {
       throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
     }
   }
-  if (a.config.empty()) throw wbc::ConfigError(kUsage);
+  wbcd::RequireConfig(a, kUsage);
   return a;
 }
 

@@ -21,7 +21,6 @@
 
 #include <atomic>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <iostream>
@@ -30,6 +29,7 @@
 #include <vector>
 
 #include "daemon/config/can_map_loader.h"
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "hal/can/error_frame.h"
 #include "hal/can/socketcan_bus.h"
@@ -49,38 +49,22 @@ constexpr const char* kUsage =
     "[--sim-world SCENARIO.yaml] "
     "[--faults SCRIPT] [--duration S]";
 
-struct Args {
-  std::string config;
-  std::vector<std::string> overrides;  // --set: keys of the daemon's configuration
-  std::vector<std::string> can_overrides;
-  std::string sim_world;
-  std::string faults;
-  double duration_s = 0.0;
+struct Args : wbcd::SharedOptions {
+  std::string faults;  // --faults SCRIPT
 };
 
 Args Parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (arg == "--config" && has_value) {
-      a.config = argv[++i];
-    } else if (arg == "--set" && has_value) {
-      a.overrides.emplace_back(argv[++i]);
-    } else if (arg == "--set-can" && has_value) {
-      a.can_overrides.emplace_back(argv[++i]);
-    } else if (arg == "--sim-world" && has_value) {
-      a.sim_world = argv[++i];
-    } else if (arg == "--faults" && has_value) {
+    if (wbcd::ParseSharedOption(argc, argv, &i, kUsage, &a)) continue;
+    if (arg == "--faults" && i + 1 < argc) {
       a.faults = argv[++i];
-    } else if (arg == "--duration" && has_value) {
-      a.duration_s = std::strtod(argv[++i], nullptr);
-      if (!(a.duration_s > 0.0)) throw wbc::ConfigError("--duration needs seconds > 0");
     } else {
       throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
     }
   }
-  if (a.config.empty()) throw wbc::ConfigError(kUsage);
+  wbcd::RequireConfig(a, kUsage);
   return a;
 }
 

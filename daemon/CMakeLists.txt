@@ -25,7 +25,7 @@ target_compile_features(wbcd_rt INTERFACE cxx_std_20)
 add_library(wbcd_daemon_core
   safety_state_machine.cc
   reference_validator.cc
-  frame_warnings.cc
+  hal_warnings.cc
 )
 wbcd_target_settings(wbcd_daemon_core)
 target_include_directories(wbcd_daemon_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -57,6 +57,7 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
   hal_status_.device_emcy_count = {0};
   hal_status_.device_rx_frames = {0};
   hal_status_.device_bad_frames = {0};
+  hal_status_.device_resets = {0};
   hal_status_.num_buses = 0;
 }
 
@@ -77,6 +78,7 @@ void LcmBridge::SetBackendNames(std::vector<std::string> devices, std::vector<st
   m.device_emcy_count.assign(n, 0);
   m.device_rx_frames.assign(n, 0);
   m.device_bad_frames.assign(n, 0);
+  m.device_resets.assign(n, 0);
   const std::size_t b = bus_names_.size();
   m.num_buses = static_cast<std::int32_t>(b);
   m.bus_name = bus_names_;
@@ -88,7 +90,7 @@ void LcmBridge::SetBackendNames(std::vector<std::string> devices, std::vector<st
   m.bus_rx_dropped.assign(b, 0);
   m.bus_bad_frames.assign(b, 0);
   m.bus_load.assign(b, 0.0);
-  frame_warnings_ = FrameWarnings(device_names_, bus_names_);
+  hal_warnings_ = HalWarnings(device_names_, bus_names_);
 }
 
 void LcmBridge::OnReferenceC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
@@ -240,6 +242,7 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
       m.device_emcy_count[k] = d.emcy_count;
       m.device_rx_frames[k] = d.rx_frames;
       m.device_bad_frames[k] = d.bad_frames;
+      m.device_resets[k] = d.resets;
     }
     for (std::int32_t i = 0; i < m.num_buses && i < h.num_buses; ++i) {
       const hal::BusReport& b = h.buses[static_cast<std::size_t>(i)];
@@ -254,7 +257,7 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
       m.bus_load[k] = b.load;
     }
     lcm_.publish(config_.lcm.hal_status_channel, &m);
-    for (const std::string& line : frame_warnings_.Update(h, s.monotonic_us)) {
+    for (const std::string& line : hal_warnings_.Update(h, s.monotonic_us)) {
       std::fprintf(stderr, "wbcd: hal: %s\n", line.c_str());
     }
     return;

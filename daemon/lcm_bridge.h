@@ -8,7 +8,7 @@
 //   - drains the snapshot ring: one robot_state_t per tick on lcm.channels.state, wbc_status_t
 //     at lcm.status_rate_hz and at once whenever the transition counter moved, hal_status_t at
 //     lcm.status_rate_hz; every transition is also printed on stderr (the journal), and so are
-//     the CAN frames the backend could not use (FrameWarnings).
+//     what the backend counted that is wrong: bad frames, node resets (HalWarnings).
 // A malformed message is counted and dropped; nothing on this thread can reach the RT thread
 // except through the mailboxes.
 
@@ -24,7 +24,7 @@
 #include <wbcd/wbc_status_t.hpp>
 
 #include "daemon/config/config.h"
-#include "daemon/frame_warnings.h"
+#include "daemon/hal_warnings.h"
 #include "daemon/reference_validator.h"
 #include "daemon/tick_io.h"
 
@@ -94,7 +94,7 @@ class LcmBridge {
   hal_status_t hal_status_;
   std::vector<std::string> device_names_;
   std::vector<std::string> bus_names_;
-  FrameWarnings frame_warnings_;
+  HalWarnings hal_warnings_;
   // Window (since the last wbc_status_t) figures [us].
   double tick_time_max_us_ = 0.0;
   double period_min_us_ = 0.0;

@@ -30,6 +30,8 @@ Reason ToReason(hal::FaultKind kind) noexcept {
       return Reason::kCanErrorPassive;
     case hal::FaultKind::kSensorStale:
       return Reason::kSensorTimeout;
+    case hal::FaultKind::kDeviceReset:
+      return Reason::kDriveFault;  // the journal's line says reset (HalWarnings)
   }
   return Reason::kBackendReadFailed;
 }

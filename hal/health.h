@@ -34,6 +34,7 @@ struct DeviceReport {
   std::int64_t bad_frames = 0;
   std::uint32_t last_bad_frame_id = 0;  ///< CAN id of the latest of them [-]
   std::uint8_t last_bad_frame_len = 0;  ///< its data length [bytes]
+  std::int64_t resets = 0;  ///< boot-ups after operational since start (kDeviceReset) [-]
 };
 
 struct BusReport {
@@ -64,6 +65,9 @@ enum class FaultKind : std::uint8_t {
   kBusOff,           ///< a bus went bus-off (or its interface went down)
   kBusErrorPassive,  ///< a bus went error-passive
   kSensorStale,      ///< a sensor node repeats an old sample (its sequence counter is stuck)
+  /// A node reset (boot-up after operational): its PDO mapping and mode are its defaults, so
+  /// it stays pre-operational until the daemon configures it again (a restart).
+  kDeviceReset,
 };
 
 struct FaultReport {

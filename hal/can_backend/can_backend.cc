@@ -95,6 +95,14 @@ void CanBackend::OnFrame(BusRuntime& bus, const can::Frame& f, std::int64_t now_
     can::Frame stamped = f;
     if (stamped.stamp_us == 0) stamped.stamp_us = now_us;  // a bus without receive stamps
     decoded = bus.heartbeats.Observe(stamped);
+    if (decoded && (f.data[0] & 0x7F) == static_cast<std::uint8_t>(canopen::NmtState::kBootUp)) {
+      // A boot-up after the start-up configured the node (power loss, watchdog, someone else's
+      // NMT reset): it has its default PDO mapping (a drive its default mode). Started as it
+      // is, it would read the RPDOs with another layout: it stays pre-operational (no NMT
+      // start, not even in the fault-reset window) until the daemon's next start configures it.
+      n.lost_configuration = true;
+      ++n.report.resets;
+    }
   }
   // kKindSdo: a late SDO response after start-up; counted in rx_frames, nothing to do.
   if (!decoded) {
@@ -126,6 +134,7 @@ void CanBackend::SetFault(FaultKind kind, int device, int bus, std::uint32_t cod
       case FaultKind::kBusOff:
         return 4;
       case FaultKind::kDeviceFault:
+      case FaultKind::kDeviceReset:
         return 3;
       case FaultKind::kDeviceTimeout:
       case FaultKind::kSensorStale:
@@ -206,6 +215,10 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
       SetFault(FaultKind::kDeviceTimeout, static_cast<int>(i), n.bus, 0);
       usable = false;
     }
+    if (n.lost_configuration) {
+      SetFault(FaultKind::kDeviceReset, static_cast<int>(i), n.bus, 0);
+      usable = false;
+    }
     n.report.age_us = n.last_rx_us > 0 ? now_us - n.last_rx_us : 0;
     bool in_fault = false;
     bool stale = false;
@@ -278,6 +291,7 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
       }
     }
     if (pdo_late || silent) n.report.state = DeviceHealth::kOffline;
+    if (n.lost_configuration) n.report.state = DeviceHealth::kPreoperational;
     if (stale && !pdo_late && !silent) {
       SetFault(FaultKind::kSensorStale, static_cast<int>(i), n.bus, 0);
       usable = false;
@@ -300,7 +314,7 @@ IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept 
       BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
       const canopen::NodeHeartbeat* hb = bus.heartbeats.Find(n.config->node_id);
       if (hb != nullptr && hb->state == canopen::NmtState::kPreOperational &&
-          bus.state != can::BusState::kBusOff &&
+          !n.lost_configuration && bus.state != can::BusState::kBusOff &&
           now - n.nmt_start_sent_us > options_.map.node_heartbeat_ms * 1000LL) {
         n.nmt_start_sent_us = now;
         bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart, n.config->node_id));

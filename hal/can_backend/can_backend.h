@@ -108,6 +108,7 @@ class CanBackend final : public Backend {
     std::int64_t sync_of_last_rx = 0;  // bus SYNC count when the node's TPDOs last arrived
     std::int64_t last_rx_us = 0;
     bool pdo_timed_out = false;
+    bool lost_configuration = false;      // it reset after operational (kDeviceReset), latched
     std::uint16_t emcy_code = 0;          // last EMCY error code (0: none / reset)
     std::uint8_t sequence = 0;            // sensor nodes: last new-sample counter
     std::int64_t sync_of_new_sample = 0;  // sensor nodes: bus SYNC count when it last changed

@@ -1,6 +1,6 @@
 // LcmBridge on LCM's in-process memq provider (no network): the journal line for the
 // backend's frames that did not decode, from the snapshot's health report (the wording and the
-// rate limit: bad_frame_warnings_test). The LCM traffic itself is tested end to end
+// rate limit: hal_warnings_test). The LCM traffic itself is tested end to end
 // (daemon_e2e_test, over udpm in a private network namespace).
 #include <gtest/gtest.h>
 

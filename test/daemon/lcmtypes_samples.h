@@ -148,6 +148,7 @@ inline wbcd::hal_status_t MakeHalStatus() {
   m.device_emcy_count = {0, 1};
   m.device_rx_frames = {100'000, 99'000};
   m.device_bad_frames = {0, 7};
+  m.device_resets = {1, 0};
   m.num_buses = 1;
   m.bus_name = {"can0"};
   m.bus_state = {wbcd::hal_status_t::BUS_ERROR_PASSIVE};

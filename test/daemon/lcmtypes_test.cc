@@ -155,6 +155,7 @@ TEST(LcmTypes, HalStatus) {
   EXPECT_EQ(d.device_name[1], "lf_hfe");
   EXPECT_EQ(d.device_state[1], wbcd::hal_status_t::DEVICE_FAULT);
   EXPECT_EQ(d.device_bad_frames[1], 7);
+  EXPECT_EQ(d.device_resets[0], 1);
   EXPECT_EQ(d.bus_rx_dropped[0], 3);
   EXPECT_EQ(d.bus_bad_frames[0], 4);
   EXPECT_EQ(d.bus_load[0], 0.42);

@@ -87,15 +87,15 @@ wbcd_add_gtest(daemon_rt_loop_test
 wbcd_add_gtest(daemon_latency_histogram_test
   SOURCES daemon/latency_histogram_test.cc
   LIBS wbcd_daemon_test_support)
-wbcd_add_gtest(daemon_frame_warnings_test
-  SOURCES daemon/frame_warnings_test.cc
+wbcd_add_gtest(daemon_hal_warnings_test
+  SOURCES daemon/hal_warnings_test.cc
   LIBS wbcd_daemon_core)
 wbcd_add_gtest(daemon_lcm_bridge_test
   SOURCES daemon/lcm_bridge_test.cc
   LIBS wbcd::daemon)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
   daemon_reference_validator_test daemon_rt_loop_test daemon_latency_histogram_test
-  daemon_frame_warnings_test daemon_lcm_bridge_test)
+  daemon_hal_warnings_test daemon_lcm_bridge_test)
 
 # End to end over LCM udpm inside a private network namespace (scripts/lcm-netns; exit 77, a
 # skip, where none can be made): wbcd + wbcd-planner on loopback.

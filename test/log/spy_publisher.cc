@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   hal.device_emcy_count = {0};
   hal.device_rx_frames = {0};
   hal.device_bad_frames = {0};
+  hal.device_resets = {0};
   hal.num_buses = 0;
 
   const long n = static_cast<long>(seconds * 50.0);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "hal/canopen/cob_id.h"
+#include "hal/canopen/nmt.h"
 #include "test/hal/can_backend/rig_fixture.h"
 #include "test/support/no_alloc_guard.h"
 
@@ -163,6 +164,33 @@ TEST_F(CanBackendRigTest, ANodeSendingOnlyMalformedPdosTimesOut) {
   EXPECT_EQ(h.devices[static_cast<std::size_t>(d)].bad_frames, cycles);
 }
 
+// A node that resets after operational (here by an NMT reset communication from elsewhere on
+// the bus) has its default PDO mapping: the backend must not start it again as it is, even in
+// the fault-reset window, or it would read the RPDOs with another layout.
+TEST_F(CanBackendRigTest, ANodeThatResetsStaysPreoperationalAndFaulted) {
+  Run(15);
+  const int d = f_->DeviceIndex("lf_wheel");
+  const hal::CanDeviceConfig& dev = f_->map_.devices[static_cast<std::size_t>(d)];
+  f_->Inject(dev.bus, hal::canopen::MakeNmtCommand(hal::canopen::NmtCommand::kResetCommunication,
+                                                   dev.node_id));
+  EXPECT_LE(CyclesUntilReadFails(), 2);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceReset);
+  EXPECT_EQ(f_->backend_->fault().device, d);
+  f_->backend_->RequestFaultReset();
+  const std::int64_t until = f_->NowUs() + 1'500'000;  // past the 1 s window
+  while (f_->NowUs() < until) Run(1);
+  EXPECT_EQ(f_->backend_->fault().kind, hal::FaultKind::kDeviceReset);
+  hal::HealthReport h;
+  f_->backend_->ReadHealth(&h);
+  EXPECT_EQ(h.devices[static_cast<std::size_t>(d)].state, hal::DeviceHealth::kPreoperational);
+  EXPECT_EQ(h.devices[static_cast<std::size_t>(d)].resets, 1);
+  bool preoperational = false;
+  for (const std::string& line : f_->rig_->Report()) {
+    preoperational = preoperational || line.rfind("node lf_wheel: NMT pre-operational", 0) == 0;
+  }
+  EXPECT_TRUE(preoperational) << ::testing::PrintToString(f_->rig_->Report());
+}
+
 TEST_F(CanBackendRigTest, BusOffStopsTheBusAndARestartBringsItBack) {
   Run(15);
   const int bus = f_->BusIndex("leg_rh");
@@ -234,7 +262,7 @@ TEST_F(CanBackendRigTest, DeadMasterFaultsTheDrivesByHeartbeat) {
   for (const std::string& line : f_->log_) {
     lost = lost || line.find("lf_wheel: FAULT, master heartbeat lost") != std::string::npos;
   }
-  EXPECT_TRUE(lost) << ::testing::PrintToString(f_->log_);
+  EXPECT_TRUE(lost);
 }
 
 // Torque off (the daemon's STANDBY and FAULT): the drives disabled with their brakes, the

@@ -1,4 +1,4 @@
-#include "daemon/frame_warnings.h"
+#include "daemon/hal_warnings.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -23,17 +23,17 @@ std::size_t Rows(std::size_t names, std::int32_t reported) {
 
 }  // namespace
 
-FrameWarnings::FrameWarnings(std::vector<std::string> device_names,
-                             std::vector<std::string> bus_names, std::int64_t period_us)
+HalWarnings::HalWarnings(std::vector<std::string> device_names, std::vector<std::string> bus_names,
+                         std::int64_t period_us)
     : devices_(std::move(device_names)),
       buses_(std::move(bus_names)),
       device_bad_(devices_.size(), 0),
+      device_resets_(devices_.size(), 0),
       bus_dropped_(buses_.size(), 0),
       bus_bad_(buses_.size(), 0),
       period_us_(period_us) {}
 
-std::vector<std::string> FrameWarnings::Update(const hal::HealthReport& report,
-                                               std::int64_t now_us) {
+std::vector<std::string> HalWarnings::Update(const hal::HealthReport& report, std::int64_t now_us) {
   std::vector<std::string> lines;
   if (now_us < next_us_) return lines;
   for (std::size_t k = 0; k < Rows(devices_.size(), report.num_devices); ++k) {
@@ -48,6 +48,10 @@ std::vector<std::string> FrameWarnings::Update(const hal::HealthReport& report,
                     static_cast<unsigned>(d.last_bad_frame_len));
       lines.back() += latest;
     }
+    Count(devices_[k], d.resets,
+          "reset(s) after operational: its configuration is lost, it stays pre-operational "
+          "until wbcd is restarted",
+          &device_resets_[k], &lines);
   }
   for (std::size_t k = 0; k < Rows(buses_.size(), report.num_buses); ++k) {
     const hal::BusReport& b = report.buses[k];

@@ -1,6 +1,6 @@
-// FrameWarnings: the journal lines for CAN frames the backend could not use, named by device
-// or bus (and for a device the latest id), at most once a period.
-#include "daemon/frame_warnings.h"
+// HalWarnings: the journal lines for CAN frames the backend could not use and for node resets,
+// named by device or bus (and for bad frames the latest id), at most once a period.
+#include "daemon/hal_warnings.h"
 
 #include <gtest/gtest.h>
 
@@ -17,8 +17,8 @@ hal::HealthReport Report(std::int64_t bad_of_device_1) {
   return r;
 }
 
-TEST(FrameWarnings, NamesTheDeviceTheCountAndTheLatestId) {
-  FrameWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"});
+TEST(HalWarnings, NamesTheDeviceTheCountAndTheLatestId) {
+  HalWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"});
   EXPECT_TRUE(w.Update(Report(0), 0).empty());
   const std::vector<std::string> lines = w.Update(Report(3), 1000);
   ASSERT_EQ(lines.size(), 1u);
@@ -27,8 +27,20 @@ TEST(FrameWarnings, NamesTheDeviceTheCountAndTheLatestId) {
             "0x182, 3 bytes");
 }
 
-TEST(FrameWarnings, NamesTheBusOfKernelDropsAndUnusableReads) {
-  FrameWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"});
+TEST(HalWarnings, SaysANodeResetNeedsARestart) {
+  HalWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"});
+  hal::HealthReport r = Report(0);
+  r.devices[0].resets = 1;
+  const std::vector<std::string> lines = w.Update(r, 0);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0],
+            "lf_wheel: 1 reset(s) after operational: its configuration is lost, it stays "
+            "pre-operational until wbcd is restarted, 1 since start");
+  EXPECT_TRUE(w.Update(r, 2'000'000).empty());  // told once
+}
+
+TEST(HalWarnings, NamesTheBusOfKernelDropsAndUnusableReads) {
+  HalWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"});
   hal::HealthReport r = Report(0);
   r.buses[0].rx_dropped = 5;
   r.buses[0].bad_frames = 2;
@@ -41,8 +53,8 @@ TEST(FrameWarnings, NamesTheBusOfKernelDropsAndUnusableReads) {
             "leg_lf:can0: 2 read(s) that were not a frame of any node (dropped), 2 since start");
 }
 
-TEST(FrameWarnings, AtMostOncePerPeriodWithTheCountInBetween) {
-  FrameWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"}, 1'000'000);
+TEST(HalWarnings, AtMostOncePerPeriodWithTheCountInBetween) {
+  HalWarnings w({"lf_wheel", "lf_haa"}, {"leg_lf:can0"}, 1'000'000);
   std::vector<std::string> all;
   // A node sending a bad frame every 1 ms tick for 1.5 s.
   for (int k = 0; k < 1500; ++k) {
@@ -55,8 +67,8 @@ TEST(FrameWarnings, AtMostOncePerPeriodWithTheCountInBetween) {
       << all[1];
 }
 
-TEST(FrameWarnings, NothingForRowsWithoutANameOrBeyondTheReport) {
-  FrameWarnings w({"lf_wheel"});
+TEST(HalWarnings, NothingForRowsWithoutANameOrBeyondTheReport) {
+  HalWarnings w({"lf_wheel"});
   EXPECT_TRUE(w.Update(Report(5), 0).empty());  // device 1 has no name, bus 0 none either
   hal::HealthReport r = Report(0);
   r.num_devices = 0;

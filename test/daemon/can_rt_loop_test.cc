@@ -9,6 +9,7 @@
 
 #include "daemon/rt_loop.h"
 #include "daemon/tick_io.h"
+#include "hal/canopen/nmt.h"
 #include "planner/mission.h"
 #include "sim_backend/scenario.h"
 #include "test/hal/can_backend/rig_fixture.h"
@@ -182,6 +183,25 @@ TEST_P(CanRtLoopTest, DriveFaultDampsThenClearFaultAndEnableRecover) {
   Ticks(1.0);
   EXPECT_EQ(mode(), Mode::kActive);
   EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.05);
+}
+
+// A node that resets while ACTIVE (here by another master's NMT reset communication) lost its
+// PDO mapping: FAULT, and CLEAR_FAULT cannot leave it (docs/can.md, "Faults").
+TEST_P(CanRtLoopTest, ANodeResetFaultsAndClearFaultCannotLeaveIt) {
+  Command(Request::kEnable);
+  Ticks(0.5);
+  const int d = f_->DeviceIndex("lf_wheel");
+  const hal::CanDeviceConfig& dev = f_->map_.devices[static_cast<std::size_t>(d)];
+  f_->Inject(dev.bus, hal::canopen::MakeNmtCommand(hal::canopen::NmtCommand::kResetCommunication,
+                                                   dev.node_id));
+  Ticks(2.0);
+  EXPECT_EQ(mode(), Mode::kFault) << LastTransition();
+  const Transition& t = loop_->last_snapshot().last_transition();
+  EXPECT_EQ(t.cause, Reason::kDriveFault) << LastTransition();
+  EXPECT_EQ(t.detail.device, d) << LastTransition();
+  Command(Request::kClearFault);
+  Ticks(2.0);
+  EXPECT_EQ(mode(), Mode::kFault) << LastTransition();
 }
 
 // The planner's drive mission (as wbcd-planner builds it from the robot's state), the clock in

@@ -6,14 +6,21 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # Release is -O2 without -march=native: the robot PC is not the build machine.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
+# WBCD_KEEP_ASSERTS (the ci preset) keeps assert and eigen_assert in it: the test build runs at
+# release speed with Eigen's bounds, size and (WBCD_CHECK_RUNTIME_MALLOC) heap checks live.
+option(WBCD_KEEP_ASSERTS "Release without -DNDEBUG (asserts on)" OFF)
+if(WBCD_KEEP_ASSERTS)
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "" FORCE)
+else()
+  set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
+endif()
 
 option(WBCD_BUILD_TESTS "Build the gtest suites" ON)
 option(WBCD_BUILD_BENCHMARKS "Build wbcd-bench (Google Benchmark)" ON)
 option(WBCD_WERROR "Treat warnings as errors (on in CI)" OFF)
 # EIGEN_RUNTIME_NO_MALLOC on every target that uses wbc (one definition for all translation
 # units: no ODR mix). Its checks are asserts, so it proves something only without NDEBUG: the
-# debug preset turns it on and scripts/test runs that build too.
+# ci preset (WBCD_KEEP_ASSERTS) and the debug preset turn it on; scripts/test runs the first.
 option(WBCD_CHECK_RUNTIME_MALLOC "Compile with EIGEN_RUNTIME_NO_MALLOC (Eigen asserts on heap use)"
        OFF)
 

@@ -25,10 +25,10 @@ namespace {
 
 constexpr std::int64_t kPeriodUs = 1000;
 
-// Under the sanitizers and at -O0 (no NDEBUG: the debug pass) a tick is many times slower: the
-// QP's wall-time budget (0.4 ms) would cut solves short and fail them. The loop logic under test
-// does not depend on the budget.
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+// Under the sanitizers and at -O0 (the debug preset: no __OPTIMIZE__) a tick is many times slower:
+// the QP's wall-time budget (0.4 ms) would cut solves short and fail them. The loop logic under
+// test does not depend on the budget.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__) || !defined(__OPTIMIZE__)
 const std::vector<std::string> kOverrides = {"realtime.enabled=false",
                                              "controller.qp_time_budget_s=0.05"};
 #else
@@ -164,11 +164,11 @@ TEST_F(RtLoopTest, EnableWithoutReferenceHoldsTheRobotStanding) {
 }
 
 TEST_F(RtLoopTest, FollowsAFreshReferenceAndHoldsAndBrakesWhenItGoesStale) {
-#ifndef NDEBUG
+#ifndef __OPTIMIZE__
   // Known and open: at -O0 the controller's QP fails (safety.qp_failure_ticks in a row, tick 210)
   // on this test's reference, which drives the wheels at 3 rad/s while the CoM reference stays
-  // where it is; the Release and sanitizer (-O2) builds solve it. The test stays in those
-  // builds; the closing note of session 2 hands the robustness question on.
+  // where it is; the optimised builds (release, ci, the sanitizers) solve it. The test stays in
+  // those builds; the closing note of session 2 hands the robustness question on.
   GTEST_SKIP() << "QP failure on an inconsistent reference at -O0: open (see the comment)";
 #endif
   Tick();

@@ -109,7 +109,7 @@ add_dependencies(daemon_e2e_test wbcd wbcd-planner)
 add_test(NAME daemon_e2e_test
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/lcm-netns $<TARGET_FILE:daemon_e2e_test>)
 # Label realtime: the processes run against the wall clock, which an -O0 build cannot keep up
-# with (scripts/test leaves it out of the debug pass; the sanitizer passes run it, relaxed).
+# with (leave it out of a debug-preset run: -LE realtime; the sanitizer passes run it, relaxed).
 set_tests_properties(daemon_e2e_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS realtime)
 add_dependencies(wbcd_daemon_tests daemon_e2e_test)
 

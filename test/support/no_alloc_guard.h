@@ -34,9 +34,10 @@ class NoAllocGuard {
 };
 
 /// Eigen's own runtime check (EIGEN_RUNTIME_NO_MALLOC, on in builds configured with
-/// WBCD_CHECK_RUNTIME_MALLOC=ON, the `debug` preset): with `allowed` false, any heap allocation
-/// by Eigen asserts. Asserts need a build without NDEBUG, so scripts/test runs the suite in the
-/// debug preset too. Elsewhere this does nothing and NoAllocGuard alone proves the point.
+/// WBCD_CHECK_RUNTIME_MALLOC=ON: the `ci` and `debug` presets): with `allowed` false, any heap
+/// allocation by Eigen asserts. Asserts need a build without NDEBUG: the `ci` preset keeps them
+/// at -O2 (WBCD_KEEP_ASSERTS), and scripts/test runs the suite there. Elsewhere this does
+/// nothing and NoAllocGuard alone proves the point.
 inline void SetEigenMallocAllowed(bool allowed) {
 #ifdef EIGEN_RUNTIME_NO_MALLOC
   Eigen::internal::set_is_malloc_allowed(allowed);

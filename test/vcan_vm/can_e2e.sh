@@ -99,17 +99,22 @@ within_ticks() {
   fi
 }
 rig() { echo "$*" >&3; }
+last_transition() { grep ' -> ' "$T/wbcd.log" | tail -n 1; }
+# wait_for_last_transition ERE: until the daemon's latest transition matches (at most 15 s).
+wait_for_last_transition() {
+  i=0
+  while ! last_transition | grep -Eq "$1"; do
+    i=$((i + 1))
+    [ $i -le 75 ] || break
+    sleep 0.2
+  done
+}
 cmd() { wbcd-cmd --config "$CFG" "$@"; }
 # back_to_active LABEL: after the damping phase (FAULT), the robot back on its wheels (the
 # damping phase lets it sink, by design), clear-fault, enable, and wait for ACTIVE.
 back_to_active() {
   n_active=$(count "$T/wbcd.log" "STANDBY -> ACTIVE")
-  i=0
-  while ! grep ' -> ' "$T/wbcd.log" | tail -n 1 | grep -q "DAMPING -> FAULT"; do
-    i=$((i + 1))
-    [ $i -le 75 ] || break
-    sleep 0.2
-  done
+  wait_for_last_transition "DAMPING -> FAULT"
   rig reset-world
   sleep 0.3
   cmd clear-fault
@@ -246,16 +251,10 @@ wait_for_count "$T/rig.log" "lf_wheel: OPERATION ENABLED" 1 5 &&
 # The next faults hit the daemon in STANDBY (drives torque-free, the bus cycle running: SYNC,
 # heartbeats, PDOs): a fault there goes straight to FAULT, naming the node or bus. A commanded damp
 # ends in STANDBY; the world is reset after its damping phase.
-last_transition() { grep ' -> ' "$T/wbcd.log" | tail -n 1; }
 in_standby() {
   cmd damp
   sleep 0.5
-  i=0
-  while ! last_transition | grep -Eq " -> (STANDBY|FAULT)"; do
-    i=$((i + 1))
-    [ $i -le 75 ] || break
-    sleep 0.2
-  done
+  wait_for_last_transition " -> (STANDBY|FAULT)"
   rig reset-world
   sleep 0.5
   if last_transition | grep -q " -> FAULT"; then

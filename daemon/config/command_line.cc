@@ -30,7 +30,7 @@ bool ParseSharedOption(int argc, char** argv, int* i, const char* usage, SharedO
   } else {
     char* end = nullptr;
     out->duration_s = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !(out->duration_s > 0.0)) {
+    if (*end != '\0' || !(out->duration_s > 0.0)) {  // "" parses as 0
       throw wbc::ConfigError("--duration needs seconds > 0, not '" + value + "'");
     }
   }

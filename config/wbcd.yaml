@@ -48,6 +48,8 @@ safety:
   damping_duration_s: 1.0
   joint_damping_nms: 20.0
   sensor_timeout_s: 0.005
+  command_dwell_s: 0.5            # ENABLE, CLEAR_FAULT, RELEASE_ESTOP refused this long after a mode change [s]
+  command_max_age_s: 1.0          # a command (E-stop aside) with utime further from its receipt is stale [s]
   # A reference_t outside these is rejected and counted (docs/daemon.md, reference validation).
   reference_limits:
     com_z_min_m: 0.2              # CoM height band [m]
@@ -66,6 +68,30 @@ safety:
     max_com_rate_m_s: 3.0
     max_ee_rate_m_s: 3.0
     jump_tolerance_m: 0.01
+    resume_tolerance_m: 0.05      # a stream (re)starts only within this of the measured CoM and hand [m]
+  # The RT thread's limits on the reference in use, relative to the measured robot
+  # (docs/daemon.md, reference governor). A reference inside them passes unchanged.
+  governor:
+    com_max_error_xy_m: 0.02      # CoM reference from the measured CoM, horizontal [m]
+    com_max_error_z_m: 0.02       # and vertical [m]
+    com_height_min_m: 0.40        # CoM height above the wheels' mean contact height [m]
+    com_height_max_m: 0.52
+    max_speed_m_s: 2.0            # CoM speed; wheel rates / r [m/s]
+    max_accel_m_s2: 2.0           # CoM acceleration and speed slew; wheels / r [m/s^2]
+    max_tilt_rad: 0.1             # base roll/pitch reference from level [rad]
+    max_yaw_error_rad: 0.3        # base heading reference from the measured heading [rad]
+    max_angular_rate_rad_s: 1.0   # base and quadruped angular rates [rad/s]
+    max_wheel_angle_error_rad: 0.5  # a held wheel's angle from its measured angle [rad]
+    ee_max_error_m: 0.10          # hand reference from the measured hand [m]
+    ee_max_reach_m: 0.80          # hand reference from the arm root joint [m]
+    ee_max_rotation_error_rad: 0.3
+    ee_max_speed_m_s: 1.5
+    ee_max_accel_m_s2: 5.0
+    ee_max_angular_rate_rad_s: 2.0
+    ee_max_angular_accel_rad_s2: 20.0
+    posture_limit_margin_rad: 0.1   # arm posture kept inside the joint limits [rad]
+    max_suspension_offset_m: 0.05   # suspension_x_B from its value at ENABLE [m]
+    max_suspension_rate_m_s: 0.2
 
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"

@@ -25,6 +25,7 @@ target_compile_features(wbcd_rt INTERFACE cxx_std_20)
 add_library(wbcd_daemon_core
   safety_state_machine.cc
   reference_validator.cc
+  command_gate.cc
   hal_warnings.cc
 )
 wbcd_target_settings(wbcd_daemon_core)
@@ -36,6 +37,7 @@ add_library(wbcd_daemon
   reference_convert.cc
   estimator.cc
   rt_loop.cc
+  reference_governor.cc
   rt_setup.cc
   sd_notify.cc
   lcm_bridge.cc

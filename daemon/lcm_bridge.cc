@@ -33,7 +33,10 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
       validator_(config.safety.reference_limits,
                  std::llround(config.safety.reference_timeout_s * 1e6)),
       status_period_us_(std::llround(1e6 / config.lcm.status_rate_hz)),
-      accepted_(Prototype(config)) {
+      accepted_(Prototype(config)),
+      gate_(std::llround(config.safety.command_max_age_s * 1e6)),
+      reference_rejections_(config.lcm.reference_channel, "reference"),
+      command_rejections_(config.lcm.command_channel, "command") {
   if (!lcm_.good()) {
     throw std::runtime_error("LCM at " + config.lcm.url +
                              " is not usable (udpm needs a multicast route on lo: run inside "
@@ -101,10 +104,16 @@ void LcmBridge::OnCommandC(const lcm_recv_buf_t* rbuf, const char*, void* self) 
   static_cast<LcmBridge*>(self)->OnCommand(rbuf->data, rbuf->data_size);
 }
 
-void LcmBridge::OnReference(const void* data, std::uint32_t size) {
+void LcmBridge::OnReference(const void* data, std::uint32_t size) noexcept {
   const std::int64_t now = MonotonicUs();
-  if (validator_.CheckEncoded(data, static_cast<int>(size), now, &reference_msg_) !=
-      ReferenceVerdict::kAccepted) {
+  const ReferenceVerdict verdict =
+      validator_.CheckEncoded(data, static_cast<int>(size), now, &reference_msg_);
+  if (verdict != ReferenceVerdict::kAccepted) {
+    try {
+      reference_rejections_.Note(now, ToString(verdict));
+    } catch (const std::exception&) {
+      ++callback_exceptions_;  // the journal line only (an allocation); the count stands
+    }
     return;
   }
   FromLcm(reference_msg_, config_.robot.nominal_posture, &accepted_.ref, &accepted_.wheel_modes);
@@ -115,22 +124,32 @@ void LcmBridge::OnReference(const void* data, std::uint32_t size) {
   ch_->references.Write(accepted_);
 }
 
-void LcmBridge::OnCommand(const void* data, std::uint32_t size) {
-  command_t cmd;
-  if (cmd.decode(data, 0, static_cast<int>(size)) < 0 || cmd.request < command_t::REQUEST_NONE ||
-      cmd.request > command_t::REQUEST_CLEAR_FAULT) {
-    ++commands_rejected_;
+void LcmBridge::OnCommand(const void* data, std::uint32_t size) noexcept {
+  // LCM calls this from C: an exception escaping it would end the daemon. The gate throws none
+  // by design (decode is hardened, lcmtypes/harden_decoders.cmake); this is the last line.
+  try {
+    HandleCommand(data, size);
+  } catch (const std::exception& e) {
+    ++callback_exceptions_;
+    std::fprintf(stderr, "wbcd: lcm: %s: a command raised %s (dropped)\n",
+                 config_.lcm.command_channel.c_str(), e.what());
+  }
+}
+
+void LcmBridge::HandleCommand(const void* data, std::uint32_t size) {
+  const std::int64_t now = MonotonicUs();
+  const CommandVerdict verdict =
+      gate_.CheckEncoded(data, static_cast<int>(size), now, &command_msg_);
+  if (verdict != CommandVerdict::kAccepted) {
+    std::string why = ToString(verdict);
+    if (verdict != CommandVerdict::kDecode) {
+      why += " from '" + Printable(command_msg_.source, CommandGate::kMaxSourceChars) + "'";
+    }
+    command_rejections_.Note(now, why);
     return;
   }
-  const auto it = command_seq_.find(cmd.source);
-  if (it != command_seq_.end() && cmd.seq <= it->second) {
-    ++commands_rejected_;  // replay
-    return;
-  }
-  command_seq_[cmd.source] = cmd.seq;
-  ++commands_accepted_;
-  if (cmd.request == command_t::REQUEST_NONE) return;  // a heartbeat: nothing to hand over
-  ++command_counts_.count[static_cast<std::size_t>(cmd.request)];
+  if (command_msg_.request == command_t::REQUEST_NONE) return;  // a heartbeat: nothing to hand over
+  ++command_counts_.count[static_cast<std::size_t>(command_msg_.request)];
   ch_->commands.Write(command_counts_);
 }
 
@@ -213,9 +232,18 @@ void LcmBridge::PublishStatus(const TickSnapshot& s, const Transition& t,
   m.references_rejected_range = rc.rejected_range;
   m.references_rejected_rate = rc.rejected_rate;
   m.references_rejected_seq = rc.rejected_seq;
+  m.references_rejected_resume = rc.rejected_resume;
   m.reference_age_us = s.reference_age_us;
-  m.commands_accepted = commands_accepted_;
-  m.commands_rejected = commands_rejected_;
+  m.governor_limited_ticks = s.governor_limited_ticks;
+  const CommandCounts& cc = gate_.counts();
+  m.commands_accepted = cc.accepted;
+  m.commands_rejected = cc.rejected();
+  m.commands_rejected_decode = cc.rejected_decode;
+  m.commands_rejected_request = cc.rejected_request;
+  m.commands_rejected_stale = cc.rejected_stale;
+  m.commands_rejected_replay = cc.rejected_replay;
+  m.requests_refused = s.requests_refused;
+  m.requests_debounced = s.requests_debounced;
   m.state_ring_dropped = static_cast<std::int64_t>(ch_->snapshots.dropped());
   m.reference_mailbox_overwritten = static_cast<std::int64_t>(ch_->references.overwritten());
   lcm_.publish(config_.lcm.status_channel, &m);
@@ -274,6 +302,14 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
 void LcmBridge::Drain(std::int64_t now_us) {
   while (ch_->snapshots.TryPop(&snapshot_)) {
     have_snapshot_ = true;
+    if (snapshot_.measured_valid) {
+      double p_WG[3], p_WE[3];
+      for (int k = 0; k < 3; ++k) {
+        p_WG[k] = snapshot_.measured_p_WG[static_cast<std::size_t>(k)];
+        p_WE[k] = snapshot_.measured_p_WE[static_cast<std::size_t>(k)];
+      }
+      validator_.SetMeasured(p_WG, p_WE, snapshot_.monotonic_us);
+    }
     lcm_.publish(config_.lcm.state_channel, &snapshot_.state);
     ++states_published_;
     if (window_empty_) {
@@ -312,7 +348,10 @@ void LcmBridge::Run() {
     const bool done = ch_->loop_done.load(std::memory_order_acquire);
     fd.revents = 0;
     if (poll(&fd, 1, kPollMs) > 0 && (fd.revents & POLLIN) != 0) lcm_.handle();
-    Drain(MonotonicUs());
+    const std::int64_t now = MonotonicUs();
+    Drain(now);
+    reference_rejections_.Flush(now);
+    command_rejections_.Flush(now);
     if (done) break;  // the loop had ended before this last drain: nothing more will come
   }
   if (have_snapshot_) {

@@ -2,20 +2,23 @@
 // LcmBridge: the daemon's LCM thread (not real-time). It
 //   - receives reference_t on lcm.channels.reference, validates it (ReferenceValidator) and
 //     writes the accepted ones, converted, into the reference mailbox;
-//   - receives command_t on lcm.channels.command, rejects undecodable ones, unknown requests
-//     and replays (seq not above the last accepted one of the same source), and counts the
-//     accepted requests into the command mailbox (tick_io.h says why counts);
+//   - receives command_t on lcm.channels.command, filters it (CommandGate: undecodable, unknown
+//     request, stale, replayed; the E-stop always passes) and counts the accepted requests into
+//     the command mailbox (tick_io.h says why counts);
+//   - hands the measured CoM and hand of each snapshot to the validator (a stream that resumes
+//     after a gap must start there);
 //   - drains the snapshot ring: one robot_state_t per tick on lcm.channels.state, wbc_status_t
 //     at lcm.status_rate_hz and at once whenever the transition counter moved, hal_status_t at
 //     lcm.status_rate_hz; every transition is also printed on stderr (the journal), and so are
 //     what the backend counted that is wrong: bad frames, node resets (HalWarnings).
-// A malformed message is counted and dropped; nothing on this thread can reach the RT thread
+// A malformed message is counted (wbc_status_t, per channel and reason), named in the journal at
+// most once a second per channel (RejectionLog) and dropped; no callback lets an exception out
+// (LCM's C dispatcher would end the process). Nothing on this thread can reach the RT thread
 // except through the mailboxes.
 
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,9 +26,11 @@
 #include <wbcd/hal_status_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
+#include "daemon/command_gate.h"
 #include "daemon/config/config.h"
 #include "daemon/hal_warnings.h"
 #include "daemon/reference_validator.h"
+#include "daemon/rejection_log.h"
 #include "daemon/tick_io.h"
 
 namespace wbcd {
@@ -51,8 +56,9 @@ class LcmBridge {
 
   /// For tests and the final log line.
   const ReferenceCounters& reference_counters() const { return validator_.counters(); }
-  std::int64_t commands_accepted() const { return commands_accepted_; }
-  std::int64_t commands_rejected() const { return commands_rejected_; }
+  const CommandCounts& command_counts() const { return gate_.counts(); }
+  std::int64_t commands_accepted() const { return gate_.counts().accepted; }
+  std::int64_t commands_rejected() const { return gate_.counts().rejected(); }
   std::int64_t states_published() const { return states_published_; }
 
  private:
@@ -60,8 +66,9 @@ class LcmBridge {
   // templates cast user data to polymorphic types, which UBSan reports inside LCM's header.
   static void OnReferenceC(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
   static void OnCommandC(const lcm_recv_buf_t* rbuf, const char* channel, void* self);
-  void OnReference(const void* data, std::uint32_t size);
-  void OnCommand(const void* data, std::uint32_t size);
+  void OnReference(const void* data, std::uint32_t size) noexcept;
+  void OnCommand(const void* data, std::uint32_t size) noexcept;
+  void HandleCommand(const void* data, std::uint32_t size);
   void Drain(std::int64_t now_us);
   /// wbc_status_t for snapshot `s`, reporting its latest transition.
   void PublishStatus(const TickSnapshot& s);
@@ -81,10 +88,12 @@ class LcmBridge {
 
   reference_t reference_msg_;
   AcceptedReference accepted_;
+  CommandGate gate_;
+  command_t command_msg_;
   CommandCounters command_counts_;
-  std::map<std::string, std::int64_t> command_seq_;  // last accepted seq per source
-  std::int64_t commands_accepted_ = 0;
-  std::int64_t commands_rejected_ = 0;
+  RejectionLog reference_rejections_;
+  RejectionLog command_rejections_;
+  std::int64_t callback_exceptions_ = 0;  // caught in a callback: a bug, counted and journaled
 
   TickSnapshot snapshot_;
   bool have_snapshot_ = false;

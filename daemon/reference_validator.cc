@@ -92,6 +92,8 @@ const char* ToString(ReferenceVerdict verdict) noexcept {
       return "sequence";
     case ReferenceVerdict::kRate:
       return "rate";
+    case ReferenceVerdict::kResume:
+      return "resume";
   }
   return "?";
 }
@@ -103,6 +105,8 @@ ReferenceVerdict ReferenceValidator::CheckEncoded(const void* data, int size, st
                                                   reference_t* out) noexcept {
   // decode() checks the fingerprint (a reference_t of another version, or another type on the
   // channel) and every length; it returns < 0 on any mismatch and never reads past `size`.
+  // reference_t has no string or variable array: its decoder allocates nothing and cannot
+  // throw, so this function can stay noexcept.
   if (data == nullptr || size <= 0 || out->decode(data, 0, size) < 0) {
     Count(ReferenceVerdict::kDecode);
     return ReferenceVerdict::kDecode;
@@ -110,20 +114,39 @@ ReferenceVerdict ReferenceValidator::CheckEncoded(const void* data, int size, st
   return Check(*out, now_us);
 }
 
+void ReferenceValidator::SetMeasured(const double (&p_WG)[3], const double (&p_WE)[3],
+                                     std::int64_t at_us) noexcept {
+  std::copy(p_WG, p_WG + 3, measured_p_WG_);
+  std::copy(p_WE, p_WE + 3, measured_p_WE_);
+  measured_us_ = at_us;
+  have_measured_ = true;
+}
+
 ReferenceVerdict ReferenceValidator::Classify(const reference_t& r,
                                               std::int64_t now_us) const noexcept {
   if (!Finite(r)) return ReferenceVerdict::kNan;
   if (!InRange(r, limits_)) return ReferenceVerdict::kRange;
-  if (have_last_ && r.seq <= last_seq_) return ReferenceVerdict::kSequence;
-  if (have_last_ && now_us - last_accepted_us_ <= gap_timeout_us_) {
-    // The planner's own clock spacing, at least 1 ms: two references stamped in the same
-    // microsecond may still differ by the tolerance.
-    const double dt_s = std::max(1e-3, static_cast<double>(r.utime - last_utime_) * 1e-6);
+  // Both times are this process's CLOCK_MONOTONIC: no overflow, no trust in the sender.
+  const std::int64_t since_last_us = now_us - last_accepted_us_;
+  const bool live = have_last_ && since_last_us >= 0 && since_last_us <= gap_timeout_us_;
+  if (live) {
+    if (r.seq <= last_seq_) return ReferenceVerdict::kSequence;
+    // At least 1 ms: two references received in the same millisecond (a burst after a
+    // scheduling delay) may still differ by the tolerance.
+    const double dt_s = std::max(1e-3, static_cast<double>(since_last_us) * 1e-6);
     if (Distance3(r.p_WG, last_p_WG_) >
             limits_.max_com_rate_m_s * dt_s + limits_.jump_tolerance_m ||
         Distance3(r.p_WE, last_p_WE_) > limits_.max_ee_rate_m_s * dt_s + limits_.jump_tolerance_m) {
       return ReferenceVerdict::kRate;
     }
+    return ReferenceVerdict::kAccepted;
+  }
+  // A new stream: it must start where the robot is.
+  const std::int64_t measured_age_us = now_us - measured_us_;
+  if (have_measured_ && measured_age_us >= 0 && measured_age_us <= gap_timeout_us_ &&
+      (Distance3(r.p_WG, measured_p_WG_) > limits_.resume_tolerance_m ||
+       Distance3(r.p_WE, measured_p_WE_) > limits_.resume_tolerance_m)) {
+    return ReferenceVerdict::kResume;
   }
   return ReferenceVerdict::kAccepted;
 }
@@ -135,7 +158,6 @@ ReferenceVerdict ReferenceValidator::Check(const reference_t& r, std::int64_t no
     have_last_ = true;
     last_seq_ = r.seq;
     last_accepted_us_ = now_us;
-    last_utime_ = r.utime;
     std::copy(r.p_WG, r.p_WG + 3, last_p_WG_);
     std::copy(r.p_WE, r.p_WE + 3, last_p_WE_);
   }
@@ -161,6 +183,9 @@ void ReferenceValidator::Count(ReferenceVerdict verdict) noexcept {
       break;
     case ReferenceVerdict::kRate:
       ++counters_.rejected_rate;
+      break;
+    case ReferenceVerdict::kResume:
+      ++counters_.rejected_resume;
       break;
   }
 }

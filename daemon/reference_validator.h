@@ -1,18 +1,25 @@
 #pragma once
-// ReferenceValidator: the daemon's gate for reference_t (issue 7, deliverable 3). Runs on the
-// LCM thread, before anything reaches the RT thread's mailbox. A reference is rejected and
-// counted, by the first check it fails, when it
+// ReferenceValidator: the daemon's gate for reference_t (docs/daemon.md, "Reference
+// validation"). Runs on the LCM thread, before anything reaches the RT thread's mailbox. A
+// reference is rejected and counted, by the first check it fails, when it
 //   - does not decode (wrong fingerprint, truncated, garbage): kDecode;
 //   - holds a NaN or an infinity anywhere: kNan;
 //   - has a value outside config safety.reference_limits (CoM height band, speeds,
 //     accelerations, angular rates, wheel rates, end-effector distance from the CoM, a
 //     non-unit quaternion, an unknown wheel mode, a validity horizon <= 0 or too long): kRange;
-//   - does not increase the sequence number over the last accepted one (a replay, a stale
-//     duplicate, a planner restarted with a smaller seq): kSequence;
-//   - jumps from the last accepted reference further than the rate limits allow over the
-//     utime difference (CoM and end-effector position): kRate. Only against a reference accepted
-//     within safety.reference_timeout_s: after a gap the next one is judged on its own (the RT
-//     thread holds meanwhile, so there is no trajectory left to jump from).
+//   - continues a live stream (the last acceptance within safety.reference_timeout_s) and
+//     does not increase its sequence number (a replay, a stale duplicate): kSequence;
+//   - continues a live stream and jumps from the last accepted reference further than the
+//     rate limits allow over the time between their receipts (CoM and end-effector position):
+//     kRate. The time is the daemon's own receive clock (CLOCK_MONOTONIC), never the sender's
+//     utime, and at most the stream timeout: a sender can neither buy a larger jump with a
+//     future utime nor overflow the arithmetic with an extreme one;
+//   - starts a stream (the first reference, or the first after a gap) further than
+//     reference_limits.resume_tolerance_m from the measured CoM or hand (SetMeasured, from the
+//     RT thread's snapshots): kResume. A stream resumes where the robot is, never with a jump.
+// After a gap the sequence number is forgotten: a new planner run, or one that was stopped,
+// starts afresh, and no single message (seq = INT64_MAX) can lock the planner out for longer
+// than the stream timeout.
 // Not thread-safe: one LCM thread owns it. Allocation-free.
 
 #include <cstdint>
@@ -23,7 +30,15 @@
 
 namespace wbcd {
 
-enum class ReferenceVerdict : std::uint8_t { kAccepted, kDecode, kNan, kRange, kSequence, kRate };
+enum class ReferenceVerdict : std::uint8_t {
+  kAccepted,
+  kDecode,
+  kNan,
+  kRange,
+  kSequence,
+  kRate,
+  kResume
+};
 
 const char* ToString(ReferenceVerdict verdict) noexcept;
 
@@ -34,13 +49,14 @@ struct ReferenceCounters {
   std::int64_t rejected_range = 0;
   std::int64_t rejected_rate = 0;
   std::int64_t rejected_seq = 0;
+  std::int64_t rejected_resume = 0;
 };
 
 class ReferenceValidator {
  public:
   /// \param limits          the bounds and rate limits (safety.reference_limits)
-  /// \param gap_timeout_us  a previous reference older than this is no base for the rate check
-  ///                        (safety.reference_timeout_s) [us]
+  /// \param gap_timeout_us  a previous reference accepted longer ago than this ends the stream:
+  ///                        the next one starts a new one (safety.reference_timeout_s) [us]
   ReferenceValidator(const ReferenceLimits& limits, std::int64_t gap_timeout_us);
 
   /// Decodes `size` bytes (an LCM message body) into `*out` and checks it. `now_us` is the
@@ -50,6 +66,11 @@ class ReferenceValidator {
   /// Checks a decoded reference. Counts the verdict; an accepted one becomes the base of the
   /// next sequence and rate checks.
   ReferenceVerdict Check(const reference_t& ref, std::int64_t now_us) noexcept;
+
+  /// The measured quadruped CoM and hand position (W) [m] at `at_us` (CLOCK_MONOTONIC) [us]:
+  /// the base of the resume check. Without a measurement within the stream timeout, a stream
+  /// starts unchecked against the robot (the RT thread's governor still limits it).
+  void SetMeasured(const double (&p_WG)[3], const double (&p_WE)[3], std::int64_t at_us) noexcept;
 
   const ReferenceCounters& counters() const noexcept { return counters_; }
   /// The limits (for messages).
@@ -65,9 +86,12 @@ class ReferenceValidator {
   bool have_last_ = false;
   std::int64_t last_seq_ = 0;
   std::int64_t last_accepted_us_ = 0;
-  std::int64_t last_utime_ = 0;
   double last_p_WG_[3] = {0.0, 0.0, 0.0};
   double last_p_WE_[3] = {0.0, 0.0, 0.0};
+  bool have_measured_ = false;
+  std::int64_t measured_us_ = 0;
+  double measured_p_WG_[3] = {0.0, 0.0, 0.0};
+  double measured_p_WE_[3] = {0.0, 0.0, 0.0};
 };
 
 }  // namespace wbcd

@@ -38,7 +38,7 @@ Reason ToReason(hal::FaultKind kind) noexcept {
 
 double MonotonicSeconds() noexcept { return static_cast<double>(MonotonicUs()) * 1e-6; }
 
-wbc::ControllerSetup MakeControllerSetup(const Config& c) {
+wbc::ControllerSetup MakeControllerSetup(const Config& c, bool host_clock) {
   wbc::ControllerSetup s;
   s.config = c.controller;
   s.wheel_radius_m = c.robot.wheel_radius_m;
@@ -46,7 +46,7 @@ wbc::ControllerSetup MakeControllerSetup(const Config& c) {
   s.control_period_s = c.control_period_s;
   s.damping_nms = c.safety.joint_damping_nms;
   // The QP's time budget needs a clock; CLOCK_MONOTONIC through the vDSO costs no system call.
-  s.clock = &MonotonicSeconds;
+  s.clock = host_clock ? &MonotonicSeconds : nullptr;
   return s;
 }
 
@@ -75,9 +75,12 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
       safety_config_(config.safety),
       period_ns_(std::llround(config.control_period_s * 1e9)),
       nominal_posture_(config.robot.nominal_posture),
-      controller_(model, MakeControllerSetup(config)),
+      controller_(model, MakeControllerSetup(config, options.host_clock)),
       estimator_(model, EstimatorLimits{}),
-      safety_(std::llround(config.safety.damping_duration_s * 1e6)),
+      safety_(std::llround(config.safety.damping_duration_s * 1e6),
+              std::llround(config.safety.command_dwell_s * 1e6)),
+      governor_(config.safety.governor, model.JointLowerLimits(), model.JointUpperLimits(),
+                config.robot.wheel_radius_m, kArmOffset, config.control_period_s),
       ws_(model) {
   if (model.num_joints() != robot_state_t::NUM_JOINTS) {
     throw wbc::ConfigError("wbcd: the model has " + std::to_string(model.num_joints()) +
@@ -96,7 +99,13 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
     const int body = model.FindJoint(wheels[i]);
     if (body < 0) throw wbc::ConfigError("wbcd: no wheel joint " + wheels[i]);
     wheel_joint_[i] = model.bodies()[static_cast<std::size_t>(body)].v_index - 6;
+    wheel_body_[i] = body;
   }
+  arm_root_body_ = model.FindJoint(config.robot.arm_root_joint);
+  if (arm_root_body_ < 0) {
+    throw wbc::ConfigError("wbcd: no arm root joint " + config.robot.arm_root_joint);
+  }
+  wheel_radius_m_ = config.robot.wheel_radius_m;
   sensors_ = backend->MakeState();
   cmd_ = backend->MakeCommand();
   state_ = controller_.MakeState();
@@ -114,13 +123,12 @@ void RtLoop::ApplyCommands(bool healthy, std::int64_t now_us) noexcept {
   if (!ch_->commands.ReadLatest(&commands_now_)) return;
   // E-STOP first: of several requests in one tick the safest wins the first word.
   constexpr Request kOrder[] = {Request::kEstop, Request::kDamp, Request::kClearFault,
-                                Request::kEnable};
+                                Request::kReleaseEstop, Request::kEnable};
   for (const Request r : kOrder) {
     const std::size_t k = static_cast<std::size_t>(r);
     if (commands_now_.count[k] != commands_seen_.count[k]) {
       commands_seen_.count[k] = commands_now_.count[k];
-      if (r == Request::kClearFault &&
-          (safety_.mode() == Mode::kFault || safety_.mode() == Mode::kEstop)) {
+      if (r == Request::kClearFault && safety_.mode() == Mode::kFault) {
         // The drives' own faults first (a CiA 402 fault reset): they clear over the next cycles,
         // so an unhealthy clear is retried until they are back or the window closes.
         backend_->RequestFaultReset();
@@ -164,8 +172,29 @@ void RtLoop::MakeHoldReference() noexcept {
   hold_.posture.segment<6>(kArmOffset) = q.segment<6>(7 + kArmOffset);
 }
 
+void RtLoop::Measure() noexcept {
+  const Eigen::VectorXd& q = state_.q;
+  wbc::ForwardKinematics(model_, q, &ws_);
+  GovernorMeasurement& m = measured_;
+  m.p_WG = wbc::CenterOfMassAtPlacements(model_, ws_, wbc::BodySubset::kQuadruped);
+  m.R_WB = Eigen::Quaterniond(q(6), q(3), q(4), q(5)).normalized();
+  const wbc::RigidTransform X_WE = wbc::FramePose(model_, ws_, ee_frame_);
+  m.p_WE = X_WE.translation();
+  m.R_WE = Eigen::Quaterniond(X_WE.rotation());
+  m.p_WA = ws_.X_WB[static_cast<std::size_t>(arm_root_body_)].translation();
+  double z = 0.0;
+  for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    m.q_wheel(k) = q(7 + wheel_joint_[i]);
+    m.qd_wheel(k) = state_.v(6 + wheel_joint_[i]);
+    z += ws_.X_WB[static_cast<std::size_t>(wheel_body_[i])].translation().z();
+  }
+  m.ground_z = 0.25 * z - wheel_radius_m_;
+  // The base's linear velocity in W (v holds it in base coordinates), for the CoM slew start.
+  m.v_WG = m.R_WB * state_.v.segment<3>(3);
+}
+
 void RtLoop::RunController() noexcept {
-  const wbc::ControllerReference* reference = &hold_;
   if (fresh_) {
     holding_ = false;
     in_use_ = ref_.ref;
@@ -175,7 +204,6 @@ void RtLoop::RunController() noexcept {
         in_use_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(7 + wheel_joint_[i]);
       }
     }
-    reference = &in_use_;
   } else {
     if (!holding_) {
       MakeHoldReference();
@@ -186,8 +214,12 @@ void RtLoop::RunController() noexcept {
       // Braking: rate 0, and the angle held where the wheel is (kp of the wheels task).
       hold_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(7 + wheel_joint_[i]);
     }
+    in_use_ = hold_;
   }
-  controller_.Update(state_, *reference, &out_);
+  // The governor: whatever the reference, nothing beyond what the robot can follow.
+  if (!controlled_last_tick_) governor_.Reset(measured_, in_use_);
+  if (governor_.Apply(measured_, &in_use_)) ++governor_limited_ticks_;
+  controller_.Update(state_, in_use_, &out_);
   controller_ran_ = true;
   if (out_.consecutive_failures >= safety_config_.qp_failure_ticks) {
     safety_.Fault(Reason::kQpFailure, tick_, snap_.monotonic_us);
@@ -226,9 +258,13 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     state_fault = ToReason(hal_fault_.kind);
   }
   healthy_ = state_fault == Reason::kNone;
+  // The measured CoM and hand: for the governor, and (in the snapshot) for the validator's
+  // check of a stream that resumes after a gap.
+  measured_valid_ = state_ok_;
+  if (state_ok_) Measure();
   if (safety_.mode() == Mode::kInit && healthy_) {
     safety_.StartupDone(tick_, now);
-    if (options_.autostart) safety_.Apply(Request::kEnable, true, tick_, now);
+    if (options_.autostart) safety_.Autostart(tick_, now);
   }
   if (!healthy_) {
     safety_.Fault(state_fault, tick_, now,
@@ -348,6 +384,14 @@ void RtLoop::FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) 
   snap_.reference_seq = have_ref_ ? ref_.seq : -1;
   snap_.reference_age_us = have_ref_ ? timing.wake_us - ref_.accepted_us : -1;
   snap_.read_failures = read_failures_;
+  snap_.governor_limited_ticks = governor_limited_ticks_;
+  snap_.requests_refused = safety_.refused();
+  snap_.requests_debounced = safety_.debounced();
+  for (int k = 0; k < 3; ++k) {
+    snap_.measured_p_WG[k] = measured_.p_WG(k);
+    snap_.measured_p_WE[k] = measured_.p_WE(k);
+  }
+  snap_.measured_valid = measured_valid_;
   snap_.write_failures = write_failures_;
 }
 

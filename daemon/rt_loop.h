@@ -30,6 +30,7 @@
 #include "daemon/config/config.h"
 #include "daemon/estimator.h"
 #include "daemon/latency_histogram.h"
+#include "daemon/reference_governor.h"
 #include "daemon/safety_state_machine.h"
 #include "daemon/tick_io.h"
 #include "hal/backend.h"
@@ -53,6 +54,10 @@ struct TickTiming {
 
 struct RtLoopOptions {
   bool autostart = false;  ///< ENABLE right after start-up (the demo; no command needed)
+  /// The QP's time budget and the stage times on CLOCK_MONOTONIC (the daemon). Off: no clock,
+  /// the QP bounded by its iterations only, every stage time 0: a test that ticks the loop on
+  /// its own clock in lockstep is then deterministic.
+  bool host_clock = true;
 };
 
 class RtLoop {
@@ -82,6 +87,8 @@ class RtLoop {
  private:
   void ApplyCommands(bool healthy, std::int64_t now_us) noexcept;
   void MakeHoldReference() noexcept;
+  /// The governor's measurement from state_ (forward kinematics into ws_).
+  void Measure() noexcept;
   void RunController() noexcept;
   void FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) noexcept;
 
@@ -96,9 +103,16 @@ class RtLoop {
   wbc::Controller controller_;
   Estimator estimator_;
   SafetyStateMachine safety_;
-  wbc::Workspace ws_;  // for the hold reference (CoM, end-effector pose)
+  ReferenceGovernor governor_;
+  GovernorMeasurement measured_;
+  std::int64_t governor_limited_ticks_ = 0;
+  bool measured_valid_ = false;  // measured_ is of this tick's state
+  double wheel_radius_m_ = 0.0;
+  wbc::Workspace ws_;  // for the hold reference and the governor (CoM, end-effector pose)
   int ee_frame_ = -1;
+  int arm_root_body_ = -1;
   std::array<int, 4> wheel_joint_{};  // joint index of each wheel (na order)
+  std::array<int, 4> wheel_body_{};   // body of each wheel
 
   hal::State sensors_;
   hal::Command cmd_;
@@ -113,11 +127,10 @@ class RtLoop {
   bool have_ref_ = false;
   bool fresh_ = false;
   bool holding_ = false;
-  bool healthy_ = false;  // state usable and no device or bus fault
-  bool state_ok_ = false;
+  bool healthy_ = false;               // state usable and no device or bus fault
+  bool state_ok_ = false;              // the measurements are usable (damping can use them)
   bool controlled_last_tick_ = false;  // the controller ran in the previous tick
-  int limit_joint_ = -1;               // the joint of the last kJointLimit  // the
-                                       // measurements are usable (damping can use them)
+  int limit_joint_ = -1;               // the joint of the last kJointLimit
   hal::FaultReport hal_fault_{};
   // A CLEAR_FAULT that waits for the drives' fault reset (0: none) [us, CLOCK_MONOTONIC].
   static constexpr std::int64_t kClearFaultWindowUs = 1500000;  // > the CAN backend's 1 s

@@ -19,10 +19,14 @@ static_assert(static_cast<int>(Reason::kBackendReadFailed) ==
               wbc_status_t::REASON_BACKEND_READ_FAILED);
 static_assert(static_cast<int>(Reason::kStaleReference) == wbc_status_t::REASON_STALE_REFERENCE);
 static_assert(static_cast<int>(Reason::kOverrunStreak) == wbc_status_t::REASON_OVERRUN_STREAK);
+static_assert(static_cast<int>(Reason::kCommandReleaseEstop) ==
+              wbc_status_t::REASON_COMMAND_RELEASE_ESTOP);
 static_assert(static_cast<int>(Request::kEnable) == command_t::REQUEST_ENABLE);
 static_assert(static_cast<int>(Request::kDamp) == command_t::REQUEST_DAMP);
 static_assert(static_cast<int>(Request::kEstop) == command_t::REQUEST_ESTOP);
 static_assert(static_cast<int>(Request::kClearFault) == command_t::REQUEST_CLEAR_FAULT);
+static_assert(static_cast<int>(Request::kReleaseEstop) == command_t::REQUEST_RELEASE_ESTOP);
+static_assert(kNumRequests == command_t::REQUEST_RELEASE_ESTOP + 1);
 
 const char* ToString(Mode mode) noexcept {
   switch (mode) {
@@ -86,17 +90,24 @@ const char* ToString(Reason reason) noexcept {
       return "torque_limit";
     case Reason::kOverrunStreak:
       return "overrun_streak";
+    case Reason::kCommandReleaseEstop:
+      return "command_release_estop";
   }
   return "?";
 }
 
-SafetyStateMachine::SafetyStateMachine(std::int64_t damping_duration_us) noexcept
-    : damping_duration_us_(damping_duration_us) {}
+SafetyStateMachine::SafetyStateMachine(std::int64_t damping_duration_us,
+                                       std::int64_t dwell_us) noexcept
+    : damping_duration_us_(damping_duration_us), dwell_us_(dwell_us) {}
 
 void SafetyStateMachine::Enter(Mode to, Reason reason, Reason cause, std::int64_t tick,
                                std::int64_t now_us) noexcept {
   recent_[Slot(transitions_)] = Transition{mode_, to, reason, cause, tick, now_us, detail_};
   detail_ = {};
+  if (to != mode_ && reason != Reason::kStartupDone) {
+    mode_changed_ = true;
+    last_change_us_ = now_us;
+  }
   mode_ = to;
   ++transitions_;
 }
@@ -115,8 +126,29 @@ bool SafetyStateMachine::StartupDone(std::int64_t tick, std::int64_t now_us) noe
   return true;
 }
 
+bool SafetyStateMachine::Enable(std::int64_t tick, std::int64_t now_us) noexcept {
+  if (shutdown_) return false;
+  if (mode_ == Mode::kStandby || (mode_ == Mode::kDamping && fault_cause_ == Reason::kNone)) {
+    Enter(Mode::kActive, Reason::kCommandEnable, Reason::kCommandEnable, tick, now_us);
+    return true;
+  }
+  return false;
+}
+
+bool SafetyStateMachine::Autostart(std::int64_t tick, std::int64_t now_us) noexcept {
+  return Enable(tick, now_us);
+}
+
 bool SafetyStateMachine::Apply(Request request, bool healthy, std::int64_t tick,
                                std::int64_t now_us) noexcept {
+  // Requests towards more torque wait for the dwell time after a mode change.
+  const bool raises = request == Request::kEnable || request == Request::kClearFault ||
+                      request == Request::kReleaseEstop;
+  if (raises && Debounced(now_us)) {
+    ++debounced_;
+    ++refused_;
+    return false;
+  }
   switch (request) {
     case Request::kNone:
       return false;
@@ -128,11 +160,7 @@ bool SafetyStateMachine::Apply(Request request, bool healthy, std::int64_t tick,
       Enter(Mode::kEstop, Reason::kCommandEstop, Reason::kCommandEstop, tick, now_us);
       return true;
     case Request::kEnable:
-      if (shutdown_) break;
-      if (mode_ == Mode::kStandby || (mode_ == Mode::kDamping && fault_cause_ == Reason::kNone)) {
-        Enter(Mode::kActive, Reason::kCommandEnable, Reason::kCommandEnable, tick, now_us);
-        return true;
-      }
+      if (Enable(tick, now_us)) return true;
       break;
     case Request::kDamp:
       if (mode_ == Mode::kActive) {
@@ -141,11 +169,18 @@ bool SafetyStateMachine::Apply(Request request, bool healthy, std::int64_t tick,
       }
       break;
     case Request::kClearFault:
-      // Only once torque is off, and only if what faulted works again.
-      if (healthy && !shutdown_ &&
-          (mode_ == Mode::kFault || (mode_ == Mode::kEstop && !estop_damping_))) {
+      // Only once torque is off, and only if what faulted works again. Not out of ESTOP.
+      if (healthy && !shutdown_ && mode_ == Mode::kFault) {
         fault_cause_ = Reason::kNone;
         Enter(Mode::kStandby, Reason::kCommandClearFault, Reason::kCommandClearFault, tick, now_us);
+        return true;
+      }
+      break;
+    case Request::kReleaseEstop:
+      if (healthy && !shutdown_ && mode_ == Mode::kEstop && !estop_damping_) {
+        fault_cause_ = Reason::kNone;
+        Enter(Mode::kStandby, Reason::kCommandReleaseEstop, Reason::kCommandReleaseEstop, tick,
+              now_us);
         return true;
       }
       break;

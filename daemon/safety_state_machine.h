@@ -3,9 +3,16 @@
 // "Safety state machine"; docs/daemon.md has the table):
 //
 //   INIT --startup--> STANDBY --enable--> ACTIVE <--enable / damp--> DAMPING --done--> FAULT
-//                        ^                                      (commanded: --done--> STANDBY)
-//                        +------------- clear fault ------------ FAULT, ESTOP (torque off)
-//   ESTOP from anywhere: a damping phase if torque was on, then torque off, latched.
+//                        ^ ^                                    (commanded: --done--> STANDBY)
+//                        | +------------- clear fault ---------- FAULT
+//                        +--------------- release estop -------- ESTOP (torque off)
+//   ESTOP from anywhere: a damping phase if torque was on, then torque off, latched. Only
+//   RELEASE_ESTOP leaves it (CLEAR_FAULT does not: a fault-clearing loop must not undo an E-stop).
+//
+// Debounce: ENABLE, CLEAR_FAULT and RELEASE_ESTOP are refused within safety.command_dwell_s of
+// the latest mode change (start-up aside), so a storm of requests makes at most one
+// torque-raising transition per dwell time; DAMP and ESTOP (towards less torque) are never
+// delayed.
 //
 // A fault in ACTIVE starts a damping phase (safety.damping_duration_s) that ends in FAULT; a
 // fault in INIT or STANDBY (no torque on) goes to FAULT at once. A commanded damp ends in
@@ -50,10 +57,14 @@ enum class Reason : std::int16_t {
   kJointLimit = 18,
   kTorqueLimit = 19,
   kOverrunStreak = 20,
+  kCommandReleaseEstop = 21,
 };
 
 /// Requests of command_t.REQUEST_*.
-enum class Request : std::int8_t { kNone = 0, kEnable, kDamp, kEstop, kClearFault };
+enum class Request : std::int8_t { kNone = 0, kEnable, kDamp, kEstop, kClearFault, kReleaseEstop };
+
+/// Number of Request values (the size of the command counts).
+inline constexpr std::size_t kNumRequests = 6;
 
 const char* ToString(Mode mode) noexcept;
 const char* ToString(Reason reason) noexcept;
@@ -83,13 +94,19 @@ struct Transition {
 class SafetyStateMachine {
  public:
   /// \param damping_duration_us  length of every damping phase [us] (safety.damping_duration_s)
-  explicit SafetyStateMachine(std::int64_t damping_duration_us) noexcept;
+  /// \param dwell_us  ENABLE, CLEAR_FAULT, RELEASE_ESTOP refused this long after a mode change
+  ///                  [us] (safety.command_dwell_s)
+  explicit SafetyStateMachine(std::int64_t damping_duration_us, std::int64_t dwell_us = 0) noexcept;
 
   /// INIT -> STANDBY (the backend is up and the first read was good).
   bool StartupDone(std::int64_t tick, std::int64_t now_us) noexcept;
-  /// A command. `healthy`: the backend reads and the state is valid now (CLEAR_FAULT needs it).
-  /// Returns true if it caused a transition; a refused request is counted in refused().
+  /// A command. `healthy`: the backend reads and the state is valid now (CLEAR_FAULT and
+  /// RELEASE_ESTOP need it). Returns true if it caused a transition; a refused request is
+  /// counted in refused() (debounced ones also in debounced()).
   bool Apply(Request request, bool healthy, std::int64_t tick, std::int64_t now_us) noexcept;
+  /// The autostart's ENABLE right after start-up (the demo): not an operator request, so not
+  /// debounced.
+  bool Autostart(std::int64_t tick, std::int64_t now_us) noexcept;
   /// A fault (one of the fault reasons). Returns true if it caused a transition.
   bool Fault(Reason reason, std::int64_t tick, std::int64_t now_us,
              FaultDetail detail = {}) noexcept;
@@ -127,19 +144,30 @@ class SafetyStateMachine {
   std::int32_t transitions() const noexcept { return transitions_; }
   /// Requests refused in the current mode so far [-].
   std::int64_t refused() const noexcept { return refused_; }
+  /// Of those, refused for coming within the dwell time of a mode change [-].
+  std::int64_t debounced() const noexcept { return debounced_; }
 
  private:
   void Enter(Mode to, Reason reason, Reason cause, std::int64_t tick, std::int64_t now_us) noexcept;
   void StartDamping(Reason reason, Reason cause, std::int64_t tick, std::int64_t now_us) noexcept;
 
+  bool Enable(std::int64_t tick, std::int64_t now_us) noexcept;
+  bool Debounced(std::int64_t now_us) const noexcept {
+    return mode_changed_ && now_us - last_change_us_ < dwell_us_;
+  }
+
   std::int64_t damping_duration_us_;
+  std::int64_t dwell_us_;
   Mode mode_ = Mode::kInit;
+  bool mode_changed_ = false;        // a mode change other than start-up happened
+  std::int64_t last_change_us_ = 0;  // of the latest one [us]
   static std::size_t Slot(std::int32_t n) noexcept {
     return static_cast<std::size_t>((n < 0 ? 0 : n) % kRecent);
   }
   std::array<Transition, kRecent> recent_{};
   std::int32_t transitions_ = 0;
   std::int64_t refused_ = 0;
+  std::int64_t debounced_ = 0;
   std::int64_t damping_end_us_ = 0;
   bool estop_damping_ = false;          // ESTOP still in its damping phase
   Reason fault_cause_ = Reason::kNone;  // the fault of the current damping phase, if any

@@ -37,7 +37,7 @@ struct AcceptedReference {
 /// the RT thread looked; counts cannot lose one: the RT thread applies every request whose count
 /// grew, E-STOP first.
 struct CommandCounters {
-  std::array<std::uint64_t, 5> count{};  ///< indexed by Request
+  std::array<std::uint64_t, kNumRequests> count{};  ///< indexed by Request
 };
 
 /// Most tasks a snapshot carries errors for (the stack has 4).
@@ -76,6 +76,16 @@ struct TickSnapshot {
   std::int64_t reference_age_us = -1;  ///< since its acceptance, -1 for none
   std::int64_t read_failures = 0;
   std::int64_t write_failures = 0;
+  // Safety: ticks the governor limited the reference, requests the state machine refused (and
+  // of those, debounced) [-].
+  std::int64_t governor_limited_ticks = 0;
+  std::int64_t requests_refused = 0;
+  std::int64_t requests_debounced = 0;
+  /// The measured quadruped CoM and hand position, W [m], when measured_valid (the validator
+  /// checks a stream that resumes after a gap against them).
+  std::array<double, 3> measured_p_WG{};
+  std::array<double, 3> measured_p_WE{};
+  bool measured_valid = false;
   hal::FaultReport hal_fault{};  ///< the backend's fault of this tick
   hal::HealthReport health{};    ///< the backend's devices and buses (hal_status_t)
 };

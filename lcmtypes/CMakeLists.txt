@@ -25,7 +25,10 @@ endforeach()
 add_custom_command(
   OUTPUT ${cpp_headers}
   COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${WBCD_LCM_GEN_DIR}/cpp ${lcm_files}
-  DEPENDS ${lcm_files}
+  # The length checks the generated decoders lack (harden_decoders.cmake says which and why).
+  COMMAND ${CMAKE_COMMAND} "-DHEADERS=${cpp_headers}" -P
+          ${CMAKE_CURRENT_SOURCE_DIR}/harden_decoders.cmake
+  DEPENDS ${lcm_files} ${CMAKE_CURRENT_SOURCE_DIR}/harden_decoders.cmake
   COMMENT "lcm-gen --cpp: wbcd LCM types"
   VERBATIM)
 add_custom_target(wbcd_lcmtypes_cpp_gen DEPENDS ${cpp_headers})

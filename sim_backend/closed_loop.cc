@@ -18,9 +18,14 @@ double HostSeconds() noexcept {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// The setup with a host clock for the controller's stage times, unless one was given.
+// The setup with a host clock for the controller's QP budget and stage times only when asked
+// for (host_timing): a lockstep run reads no host clock, so the same scenario gives the same
+// numbers on any machine under any load (docs/simulation.md, "Determinism"). Without a clock the
+// QP is bounded by its iteration limit alone.
 ClosedLoopSetup WithClock(ClosedLoopSetup setup) {
-  if (setup.controller.clock == nullptr) setup.controller.clock = &HostSeconds;
+  if (setup.host_timing && setup.controller.clock == nullptr) {
+    setup.controller.clock = &HostSeconds;
+  }
   return setup;
 }
 

@@ -36,6 +36,9 @@ struct ClosedLoopSetup {
   /// Sample the plan with the arm IK before starting and refuse an unreachable one
   /// (wbc::ConfigError naming the time); the horizon [s], 0 = no check.
   double reach_check_s = 0.0;
+  /// Time the controller on the host clock (QP budget, stage times, qp_time_s): the run then
+  /// depends on the machine's load. Off: deterministic, every stage time 0.
+  bool host_timing = false;
 };
 
 /// What one tick did, for logs and summaries. Truth from the simulator.
@@ -71,7 +74,7 @@ struct TickRecord {
   wbc::ControllerStatus status = wbc::ControllerStatus::kOk;
   wbc::qp::QpStatus qp_status = wbc::qp::QpStatus::kOptimal;
   int qp_iterations = 0;
-  double qp_time_s = 0.0;  ///< controller's QP stage, host time [s]
+  double qp_time_s = 0.0;  ///< controller's QP stage, host time [s] (0 without host_timing)
   double tick_s = 0.0;     ///< host time of read + controller + write (physics) [s]
 };
 

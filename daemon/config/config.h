@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/config/governor_limits.h"
 #include "daemon/config/reference_limits.h"
 #include "wbc/controller/controller_params.h"
 #include "wbc/model.h"
@@ -31,6 +32,11 @@ using wbc::ControllerConfig;
 using wbc::Formulation;
 using wbc::TaskConfig;
 
+/// Longest damping phase the loader accepts [s]. systemd/wbcd.service's TimeoutStopSec (10 s)
+/// must cover a shutdown's damping phase and the final status, or systemd kills the daemon
+/// mid-damping; test/daemon/systemd_stop_timeout_test.cc checks the unit against this.
+inline constexpr double kMaxDampingDurationS = 5.0;
+
 struct SafetyConfig {
   int qp_failure_ticks = 10;         ///< consecutive QP failures before FAULT
   double reference_timeout_s = 0.1;  ///< no valid reference for longer: hold and brake
@@ -38,7 +44,12 @@ struct SafetyConfig {
   double damping_duration_s = 1.0;   ///< DAMPING phase before torque off [s]
   double joint_damping_nms = 20.0;   ///< DAMPING torque gain [N m s/rad]
   double sensor_timeout_s = 0.005;   ///< a device silent for longer is a fault [s]
+  /// ENABLE, CLEAR_FAULT and RELEASE_ESTOP are refused this long after a mode change [s]
+  double command_dwell_s = 0.5;
+  /// A command (E-stop aside) whose utime is further than this from its receive time is stale [s]
+  double command_max_age_s = 1.0;
   ReferenceLimits reference_limits;
+  GovernorLimits governor;
 };
 
 struct LcmConfig {

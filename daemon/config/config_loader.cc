@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "daemon/config/config.h"
@@ -141,8 +142,41 @@ ReferenceLimits ReadReferenceLimits(YamlReader r) {
   l.max_com_rate_m_s = r.OptionalDouble("max_com_rate_m_s", l.max_com_rate_m_s, 0.0, 100.0);
   l.max_ee_rate_m_s = r.OptionalDouble("max_ee_rate_m_s", l.max_ee_rate_m_s, 0.0, 100.0);
   l.jump_tolerance_m = r.OptionalDouble("jump_tolerance_m", l.jump_tolerance_m, 0.0, 10.0);
+  l.resume_tolerance_m = r.OptionalDouble("resume_tolerance_m", l.resume_tolerance_m, 0.0, 10.0);
   r.Finish();
   return l;
+}
+
+GovernorLimits ReadGovernorLimits(YamlReader r) {
+  GovernorLimits g;
+  auto read = [&r](const char* key, double* value, double min, double max) {
+    *value = r.OptionalDouble(key, *value, min, max);
+  };
+  read("com_max_error_xy_m", &g.com_max_error_xy_m, 0.0, 1.0);
+  read("com_max_error_z_m", &g.com_max_error_z_m, 0.0, 1.0);
+  read("com_height_min_m", &g.com_height_min_m, 0.0, 2.0);
+  read("com_height_max_m", &g.com_height_max_m, 0.0, 2.0);
+  read("max_speed_m_s", &g.max_speed_m_s, 0.0, 10.0);
+  read("max_accel_m_s2", &g.max_accel_m_s2, 0.0, 50.0);
+  read("max_tilt_rad", &g.max_tilt_rad, 0.0, 1.5);
+  read("max_yaw_error_rad", &g.max_yaw_error_rad, 0.0, 3.2);
+  read("max_angular_rate_rad_s", &g.max_angular_rate_rad_s, 0.0, 20.0);
+  read("max_wheel_angle_error_rad", &g.max_wheel_angle_error_rad, 0.0, 10.0);
+  read("ee_max_error_m", &g.ee_max_error_m, 0.0, 2.0);
+  read("ee_max_reach_m", &g.ee_max_reach_m, 0.0, 3.0);
+  read("ee_max_rotation_error_rad", &g.ee_max_rotation_error_rad, 0.0, 3.2);
+  read("ee_max_speed_m_s", &g.ee_max_speed_m_s, 0.0, 10.0);
+  read("ee_max_accel_m_s2", &g.ee_max_accel_m_s2, 0.0, 100.0);
+  read("ee_max_angular_rate_rad_s", &g.ee_max_angular_rate_rad_s, 0.0, 50.0);
+  read("ee_max_angular_accel_rad_s2", &g.ee_max_angular_accel_rad_s2, 0.0, 1000.0);
+  read("posture_limit_margin_rad", &g.posture_limit_margin_rad, 0.0, 1.0);
+  read("max_suspension_offset_m", &g.max_suspension_offset_m, 0.0, 1.0);
+  read("max_suspension_rate_m_s", &g.max_suspension_rate_m_s, 0.0, 10.0);
+  if (g.com_height_min_m > g.com_height_max_m) {
+    r.Fail("com_height_min_m", "must not exceed com_height_max_m");
+  }
+  r.Finish();
+  return g;
 }
 
 SafetyConfig ReadSafety(YamlReader r) {
@@ -150,9 +184,13 @@ SafetyConfig ReadSafety(YamlReader r) {
   s.qp_failure_ticks = r.OptionalInt("qp_failure_ticks", 10, 1, 10000);
   s.reference_timeout_s = r.OptionalDouble("reference_timeout_s", 0.1, 1e-3, 10.0);
   s.overrun_streak = r.OptionalInt("overrun_streak", 5, 1, 10000);
-  s.damping_duration_s = r.OptionalDouble("damping_duration_s", 1.0, 0.0, 60.0);
+  // Bounded by the unit's stop timeout (kMaxDampingDurationS, config.h says why).
+  s.damping_duration_s = r.OptionalDouble("damping_duration_s", 1.0, 0.0, kMaxDampingDurationS);
   s.joint_damping_nms = r.OptionalDouble("joint_damping_nms", 20.0, 0.0, 1e4);
   s.sensor_timeout_s = r.OptionalDouble("sensor_timeout_s", 0.005, 1e-4, 10.0);
+  s.command_dwell_s = r.OptionalDouble("command_dwell_s", s.command_dwell_s, 0.0, 10.0);
+  s.command_max_age_s = r.OptionalDouble("command_max_age_s", s.command_max_age_s, 0.01, 60.0);
+  if (r.Has("governor")) s.governor = ReadGovernorLimits(r.RequiredMap("governor"));
   // Optional as a whole: without the section every limit has its default.
   if (r.Has("reference_limits"))
     s.reference_limits = ReadReferenceLimits(r.RequiredMap("reference_limits"));
@@ -226,6 +264,20 @@ Config LoadConfig(const std::string& path, std::vector<std::string>* defaults,
   return config;
 }
 
+namespace {
+
+// robot.arm_root_joint names no movable joint of `urdf`: the error is the YAML file's, at the
+// key's line. Config keeps no line for this key, so the file is read again (an override replaces
+// the value of a key the file has, so the line is the file's in every case).
+[[noreturn]] void FailArmRootJoint(const Config& config, const std::string& urdf) {
+  const int line =
+      YamlReader::FromFile(config.source, nullptr).RequiredMap("robot").LineOf("arm_root_joint");
+  throw ConfigError(config.source + ":" + std::to_string(line) + ": robot.arm_root_joint: '" +
+                    config.robot.arm_root_joint + "' is not a movable joint of " + urdf);
+}
+
+}  // namespace
+
 void CheckAgainstModel(const Config& config, const wbc::Model& model) {
   const RobotConfig& robot = config.robot;
   const std::vector<std::string> urdf_joints = model.JointNames();
@@ -253,10 +305,7 @@ void CheckAgainstModel(const Config& config, const wbc::Model& model) {
                         "' there (the joint order is the URDF's declaration order)");
     }
   }
-  if (model.FindJoint(robot.arm_root_joint) < 0) {
-    throw ConfigError(config.source + ": robot.arm_root_joint: '" + robot.arm_root_joint +
-                      "' is not a joint of " + model.source());
-  }
+  if (model.FindJoint(robot.arm_root_joint) < 0) FailArmRootJoint(config, model.source());
   if (model.FindFrame(robot.end_effector_frame) < 0 &&
       model.FindBody(robot.end_effector_frame) < 0) {
     throw ConfigError(config.source + ": robot.end_effector_frame: '" + robot.end_effector_frame +
@@ -279,9 +328,22 @@ void CheckAgainstModel(const Config& config, const wbc::Model& model) {
 LoadedRobot LoadConfigAndModel(const std::string& config_path, std::vector<std::string>* defaults,
                                const std::vector<std::string>& overrides) {
   Config config = LoadConfig(config_path, defaults, overrides);
-  wbc::Model model = wbc::Model::FromUrdfFile(config.robot.urdf_path, config.robot.arm_root_joint);
-  CheckAgainstModel(config, model);
-  return LoadedRobot{std::move(config), std::move(model)};
+  const std::string& urdf = config.robot.urdf_path;
+  std::optional<wbc::Model> model;
+  try {
+    model.emplace(wbc::Model::FromUrdfFile(urdf, config.robot.arm_root_joint));
+  } catch (const ConfigError&) {
+    // The model loader groups the bodies under the arm root, so a bad robot.arm_root_joint
+    // fails there, naming the URDF. Only on this error path: the URDF is loaded again without
+    // the arm group; if that loads and lacks the joint, the error is the YAML file's, else the
+    // URDF's own error stands.
+    if (wbc::Model::FromUrdfFile(urdf, "").FindJoint(config.robot.arm_root_joint) < 0) {
+      FailArmRootJoint(config, urdf);
+    }
+    throw;
+  }
+  CheckAgainstModel(config, *model);
+  return LoadedRobot{std::move(config), std::move(*model)};
 }
 
 const char* ToString(BackendType backend) { return backend == BackendType::kSim ? "sim" : "can"; }

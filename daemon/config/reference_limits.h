@@ -19,11 +19,15 @@ struct ReferenceLimits {
   double max_ee_distance_m = 2.0;           ///< |p_WE - p_WG|: the arm's reach and then some [m]
   double max_suspension_x_m = 1.0;          ///< |suspension_x_B| [m]
   double max_validity_s = 10.0;             ///< validity_us above this is out of range [s]
-  /// Jump limits between consecutive accepted references: |delta p| <= rate * delta utime +
-  /// jump_tolerance_m (delta utime at least 1 ms).
+  /// Jump limits between consecutive accepted references: |delta p| <= rate * dt +
+  /// jump_tolerance_m, dt the time between their receipts (at least 1 ms, at most the stream
+  /// timeout).
   double max_com_rate_m_s = 3.0;   ///< CoM position p_WG [m/s]
   double max_ee_rate_m_s = 3.0;    ///< end-effector position p_WE [m/s]
   double jump_tolerance_m = 0.01;  ///< [m]
+  /// A stream that starts (first reference, or first after a gap) must have its CoM and hand
+  /// within this of the measured ones [m].
+  double resume_tolerance_m = 0.05;
 };
 
 }  // namespace wbcd

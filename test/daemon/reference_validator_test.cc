@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -119,10 +121,74 @@ TEST_F(ReferenceValidatorTest, RejectsASequenceThatDoesNotIncrease) {
   EXPECT_EQ(v_.Check(Valid(10, 1000), 1000), ReferenceVerdict::kSequence);  // duplicate
   EXPECT_EQ(v_.Check(Valid(9, 2000), 2000), ReferenceVerdict::kSequence);   // backwards
   EXPECT_EQ(v_.Check(Valid(11, 3000), 3000), ReferenceVerdict::kAccepted);
-  // A replay of an old reference long after: still a replay.
-  EXPECT_EQ(v_.Check(Valid(5, 0), 10'000'000), ReferenceVerdict::kSequence);
+  EXPECT_EQ(v_.Check(Valid(11, 4000), 4000), ReferenceVerdict::kSequence);  // duplicate
   EXPECT_EQ(v_.counters().rejected_seq, 3);
   EXPECT_EQ(v_.counters().accepted, 2);
+}
+
+TEST_F(ReferenceValidatorTest, OnePoisonedSequenceNumberLocksNobodyOutBeyondTheGap) {
+  EXPECT_EQ(v_.Check(Valid(100, 0), 0), ReferenceVerdict::kAccepted);
+  // Someone on the host injects seq = INT64_MAX: the planner's next ones are rejected ...
+  EXPECT_EQ(v_.Check(Valid(INT64_MAX, 1000), 1000), ReferenceVerdict::kAccepted);
+  EXPECT_EQ(v_.Check(Valid(101, 10'000), 10'000), ReferenceVerdict::kSequence);
+  EXPECT_EQ(v_.Check(Valid(102, 20'000), 20'000), ReferenceVerdict::kSequence);
+  // ... only until the stream has been silent for the gap timeout: then it starts afresh (a
+  // restarted planner with small numbers too).
+  EXPECT_EQ(v_.Check(Valid(103, 1000 + kGapUs + 1), 1000 + kGapUs + 1),
+            ReferenceVerdict::kAccepted);
+  EXPECT_EQ(v_.Check(Valid(104, 1000 + kGapUs + 2000), 1000 + kGapUs + 2000),
+            ReferenceVerdict::kAccepted);
+}
+
+TEST_F(ReferenceValidatorTest, TheRateCheckUsesTheReceiveClockNotTheSendersUtime) {
+  EXPECT_EQ(v_.Check(Valid(1, 0), 0), ReferenceVerdict::kAccepted);
+  // 2 m ahead, 10 ms after the last one: a sender's utime 1000 s ahead buys nothing.
+  reference_t ahead = Valid(2, 1'000'000'000);
+  ahead.p_WG[0] = 2.0;
+  EXPECT_EQ(v_.Check(ahead, 10'000), ReferenceVerdict::kRate);
+  // The extremes of utime neither overflow (UBSan watches this test) nor change the verdict.
+  ahead.utime = INT64_MIN;
+  EXPECT_EQ(v_.Check(ahead, 20'000), ReferenceVerdict::kRate);
+  ahead.utime = INT64_MAX;
+  EXPECT_EQ(v_.Check(ahead, 30'000), ReferenceVerdict::kRate);
+  ahead.p_WG[0] = 50.0;
+  ahead.p_WE[0] = 50.5;  // the hand with it (a hand 50 m from the CoM is out of range)
+  ahead.utime = INT64_MIN;
+  EXPECT_EQ(v_.Check(ahead, 40'000), ReferenceVerdict::kRate);
+  // A live stream allows at most the stream timeout's worth of motion between two receipts.
+  reference_t slow = Valid(3, 0);
+  slow.p_WG[0] = 3.0 * 0.09 + 0.009;  // 90 ms after the last accepted (at 0): allowed
+  EXPECT_EQ(v_.Check(slow, 90'000), ReferenceVerdict::kAccepted);
+}
+
+TEST_F(ReferenceValidatorTest, AStreamResumesOnlyNearTheMeasuredRobot) {
+  const double p_WG[3] = {1.0, 0.0, 0.4735};
+  const double p_WE[3] = {1.5, 0.0, 0.8};
+  v_.SetMeasured(p_WG, p_WE, 0);
+  // The first reference of a stream 1.34 m ahead of the robot (a planner that caught up after
+  // a stall): refused, and so are the ones after it while they stay far.
+  reference_t far = Valid(1, 0);
+  far.p_WG[0] = 1.0 + 1.34;
+  far.p_WE[0] = 1.5 + 1.34;
+  EXPECT_EQ(v_.Check(far, 1000), ReferenceVerdict::kResume);
+  far.seq = 2;
+  EXPECT_EQ(v_.Check(far, 2000), ReferenceVerdict::kResume);
+  // Near the robot (within resume_tolerance_m = 5 cm): accepted, and the stream is live.
+  reference_t near = Valid(3, 0);
+  near.p_WG[0] = 1.03;
+  near.p_WE[0] = 1.52;
+  EXPECT_EQ(v_.Check(near, 3000), ReferenceVerdict::kAccepted);
+  // The hand alone far away is refused too.
+  v_.SetMeasured(p_WG, p_WE, 500'000);
+  reference_t hand = Valid(4, 0);
+  hand.p_WG[0] = 1.0;
+  hand.p_WE[0] = 1.5;
+  hand.p_WE[2] = 1.2;
+  EXPECT_EQ(v_.Check(hand, 500'000), ReferenceVerdict::kResume);
+  EXPECT_EQ(v_.counters().rejected_resume, 3);
+  // A measurement older than the gap timeout is no base: the stream starts unchecked (the RT
+  // thread's governor still limits it).
+  EXPECT_EQ(v_.Check(far, 500'000 + kGapUs + 1), ReferenceVerdict::kAccepted);
 }
 
 TEST_F(ReferenceValidatorTest, RejectsAJumpBeyondTheRateLimits) {
@@ -158,7 +224,7 @@ TEST_F(ReferenceValidatorTest, CountsAddUp) {
   v_.Check(Valid(1, 0), 0);
   const ReferenceCounters& c = v_.counters();
   EXPECT_EQ(c.accepted + c.rejected_decode + c.rejected_nan + c.rejected_range + c.rejected_rate +
-                c.rejected_seq,
+                c.rejected_seq + c.rejected_resume,
             3);
 }
 

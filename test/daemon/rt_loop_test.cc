@@ -61,8 +61,11 @@ class FlakyBackend final : public hal::Backend {
 class RtLoopTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    robot_ = std::make_unique<LoadedRobot>(LoadConfigAndModel(WBCD_SOURCE_DIR "/config/wbcd.yaml",
-                                                              nullptr, {"realtime.enabled=false"}));
+    // No dwell: these tests step through the modes faster than an operator would (the dwell
+    // has its own tests: safety_state_machine_test, and the storm below).
+    robot_ = std::make_unique<LoadedRobot>(
+        LoadConfigAndModel(WBCD_SOURCE_DIR "/config/wbcd.yaml", nullptr,
+                           {"realtime.enabled=false", "safety.command_dwell_s=0"}));
     backend_ = std::make_unique<FlakyBackend>(MakeBackend(robot_->config, robot_->model));
     backend_->Configure();
     backend_->Activate();

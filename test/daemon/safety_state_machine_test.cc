@@ -154,14 +154,67 @@ TEST_F(SafetyStateMachineTest, EstopFromEveryMode) {
   }
 }
 
-TEST_F(SafetyStateMachineTest, EstopClearsOnlyAfterItsDampingPhase) {
+TEST_F(SafetyStateMachineTest, EstopIsReleasedOnlyByItsOwnRequestAfterItsDampingPhase) {
   Reach(Mode::kActive);
   sm_.Apply(Request::kEstop, true, tick_, 100);
-  EXPECT_FALSE(sm_.Apply(Request::kClearFault, true, tick_, 101));
+  EXPECT_FALSE(sm_.Apply(Request::kReleaseEstop, true, tick_, 101));  // still damping
   EXPECT_EQ(sm_.mode(), Mode::kEstop);
   sm_.Advance(tick_, 100 + kDampUs);
-  EXPECT_TRUE(sm_.Apply(Request::kClearFault, true, tick_, 102 + kDampUs));
-  ExpectLast(Mode::kEstop, Mode::kStandby, Reason::kCommandClearFault);
+  // A CLEAR_FAULT (a fault-clearing loop, a storm) never leaves ESTOP.
+  EXPECT_FALSE(sm_.Apply(Request::kClearFault, true, tick_, 102 + kDampUs));
+  EXPECT_EQ(sm_.mode(), Mode::kEstop);
+  // Nor does a release while something is unhealthy.
+  EXPECT_FALSE(sm_.Apply(Request::kReleaseEstop, false, tick_, 103 + kDampUs));
+  EXPECT_TRUE(sm_.Apply(Request::kReleaseEstop, true, tick_, 104 + kDampUs));
+  ExpectLast(Mode::kEstop, Mode::kStandby, Reason::kCommandReleaseEstop);
+}
+
+TEST_F(SafetyStateMachineTest, ReleaseEstopDoesNothingOutsideEstop) {
+  for (const Mode from : {Mode::kStandby, Mode::kActive, Mode::kDamping, Mode::kFault}) {
+    Harness fresh;
+    fresh.Reach(from);
+    EXPECT_FALSE(fresh.sm_.Apply(Request::kReleaseEstop, true, 50, 500)) << ToString(from);
+    EXPECT_EQ(fresh.sm_.mode(), from);
+  }
+}
+
+// A storm of ENABLE and DAMP (2 kHz): with a dwell time, at most one torque-raising transition
+// per dwell; DAMP and ESTOP are never delayed.
+TEST(SafetyStateMachineDwellTest, AStormOfRequestsMakesAtMostOneEnablePerDwell) {
+  constexpr std::int64_t kDwellUs = 500'000;
+  SafetyStateMachine sm(1'000'000, kDwellUs);
+  sm.StartupDone(0, 0);
+  // Right after start-up ENABLE is not delayed (start-up is no operator transition).
+  EXPECT_TRUE(sm.Apply(Request::kEnable, true, 1, 10));
+  int enables = 0;
+  int damps = 0;
+  for (std::int64_t t = 20; t < 2'000'020; t += 500) {  // 2 s at 2 kHz, alternating
+    const Request r = (t / 500) % 2 == 0 ? Request::kEnable : Request::kDamp;
+    if (sm.Apply(r, true, t, t)) (r == Request::kEnable ? enables : damps) += 1;
+    sm.Advance(t, t);
+  }
+  EXPECT_LE(enables, 4);  // 2 s / 0.5 s
+  EXPECT_GE(enables, 2);
+  EXPECT_LE(damps, enables + 1);
+  EXPECT_GT(sm.debounced(), 1000);
+  // The E-stop is never delayed, whatever came just before.
+  EXPECT_TRUE(sm.Apply(Request::kEstop, true, 2'000'100, 2'000'100));
+  EXPECT_EQ(sm.mode(), Mode::kEstop);
+}
+
+TEST(SafetyStateMachineDwellTest, ClearFaultAndReleaseEstopWaitForTheDwell) {
+  constexpr std::int64_t kDwellUs = 500'000;
+  SafetyStateMachine sm(0, kDwellUs);
+  sm.StartupDone(0, 0);
+  sm.Fault(Reason::kSensorTimeout, 1, 1000);
+  EXPECT_FALSE(sm.Apply(Request::kClearFault, true, 2, 1000 + kDwellUs - 1));
+  EXPECT_EQ(sm.debounced(), 1);
+  EXPECT_TRUE(sm.Apply(Request::kClearFault, true, 3, 1000 + kDwellUs));
+  sm.Apply(Request::kEstop, true, 4, 2'000'000);
+  sm.Advance(4, 2'000'000);  // no damping phase (duration 0)
+  EXPECT_FALSE(sm.Apply(Request::kReleaseEstop, true, 5, 2'000'000 + kDwellUs - 1));
+  EXPECT_TRUE(sm.Apply(Request::kReleaseEstop, true, 6, 2'000'000 + kDwellUs));
+  EXPECT_EQ(sm.mode(), Mode::kStandby);
 }
 
 TEST_F(SafetyStateMachineTest, FaultsAreIgnoredInEstop) {

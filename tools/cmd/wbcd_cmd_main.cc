@@ -1,14 +1,17 @@
 // wbcd-cmd [--config config/wbcd.yaml] [--source NAME] REQUEST...
 //
 // Sends operator requests to the daemon over LCM (command_t on lcm.channels.command), one after
-// the other with a 50 ms gap: enable, damp, estop, clear-fault. The sequence numbers are this
-// process's CLOCK_MONOTONIC in microseconds, so a later run continues above an earlier one (the
-// daemon rejects a number that is not larger than the last it accepted from the same source).
+// the other with a 50 ms gap: enable, damp, estop, clear-fault, release-estop (the only way out
+// of an E-stop). Each run is a session of its own: a random session number (getrandom) and
+// sequence numbers 1, 2, ... within it, stamped with CLOCK_MONOTONIC, so that nothing an earlier
+// run or another sender published can make these look like replays (docs/daemon.md, "Commands
+// and the threat model").
 // It does not wait for the daemon's answer: watch wbc_status_t (wbcd-spy, or the daemon's log).
 // LCM only inside a private network namespace in tests (scripts/lcm-netns).
 // Exit 0 when every request was published, 1 for a bad command line or configuration, 2 when
 // LCM is not usable.
 
+#include <sys/random.h>
 #include <time.h>
 
 #include <lcm/lcm-cpp.hpp>
@@ -34,7 +37,7 @@ std::int64_t MonotonicUs() {
 int Usage() {
   std::fprintf(stderr,
                "usage: wbcd-cmd [--config FILE] [--source NAME] "
-               "enable|damp|estop|clear-fault ...\n");
+               "enable|damp|estop|clear-fault|release-estop ...\n");
   return 1;
 }
 
@@ -46,6 +49,7 @@ int main(int argc, char** argv) {
       {"damp", wbcd::command_t::REQUEST_DAMP},
       {"estop", wbcd::command_t::REQUEST_ESTOP},
       {"clear-fault", wbcd::command_t::REQUEST_CLEAR_FAULT},
+      {"release-estop", wbcd::command_t::REQUEST_RELEASE_ESTOP},
   };
   std::string config_path = "config/wbcd.yaml";
   std::string source = "wbcd-cmd";
@@ -77,6 +81,12 @@ int main(int argc, char** argv) {
                  config.lcm.url.c_str());
     return 2;
   }
+  // The session: random, so that no earlier message (a spoofed seq = INT64_MAX among them) can
+  // fall into it. Without entropy, the clock (still unlike any earlier run's).
+  std::int64_t session = 0;
+  if (getrandom(&session, sizeof(session), 0) != static_cast<ssize_t>(sizeof(session))) {
+    session = MonotonicUs();
+  }
   for (std::size_t k = 0; k < requests.size(); ++k) {
     if (k > 0) {
       const timespec gap{0, 50 * 1000 * 1000};
@@ -84,7 +94,8 @@ int main(int argc, char** argv) {
     }
     wbcd::command_t cmd;
     cmd.utime = MonotonicUs();
-    cmd.seq = cmd.utime;
+    cmd.session = session;
+    cmd.seq = static_cast<std::int64_t>(k) + 1;
     cmd.request = requests[k];
     cmd.source = source;
     if (lcm.publish(config.lcm.command_channel, &cmd) != 0) {

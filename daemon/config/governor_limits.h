@@ -1,0 +1,41 @@
+#pragma once
+// safety.governor of config/wbcd.yaml (docs/configuration.md; docs/daemon.md "Reference
+// governor" says what each limit protects against and how the defaults were chosen): plain
+// data, apart from config.h so that the governor and its tests need nothing else.
+
+namespace wbcd {
+
+/// Limits the RT thread applies to the reference in use, relative to the measured robot, every
+/// ACTIVE tick. A reference inside them passes unchanged.
+struct GovernorLimits {
+  // CoM (eq. 26), world frame W.
+  double com_max_error_xy_m = 0.02;  ///< |p_WG - measured CoM| horizontally [m]
+  double com_max_error_z_m = 0.02;   ///< |p_WG.z - measured CoM z| [m]
+  /// CoM height reference above the wheels' mean contact height: lowest, highest [m]
+  /// (nominal standing 0.4735; relative to the ground under the wheels, so bumps and slopes
+  /// keep the band).
+  double com_height_min_m = 0.40;
+  double com_height_max_m = 0.52;
+  double max_speed_m_s = 2.0;   ///< |v_WG| [m/s]; wheels: |qd_wheel| * r
+  double max_accel_m_s2 = 2.0;  ///< |a_WG| and the slew of v_WG [m/s^2]; wheels / r
+  // Base orientation (eq. 30).
+  double max_tilt_rad = 0.1;               ///< roll/pitch of R_WB from level [rad]
+  double max_yaw_error_rad = 0.3;          ///< heading of R_WB from the measured heading [rad]
+  double max_angular_rate_rad_s = 1.0;     ///< |w_WB_W|, |w_G| [rad/s]
+  double max_wheel_angle_error_rad = 0.5;  ///< a held wheel's angle from its measured angle [rad]
+  // End effector (eq. 29), W.
+  double ee_max_error_m = 0.10;  ///< |p_WE - measured hand position| [m]
+  double ee_max_reach_m = 0.80;  ///< |p_WE - arm root joint origin| [m]
+  double ee_max_rotation_error_rad =
+      0.3;                         ///< angle of R_WE from the measured hand orientation [rad]
+  double ee_max_speed_m_s = 1.5;   ///< |v_WE| [m/s]
+  double ee_max_accel_m_s2 = 5.0;  ///< |a_WE| and the slew of v_WE [m/s^2]
+  double ee_max_angular_rate_rad_s = 2.0;     ///< |w_WE| [rad/s]
+  double ee_max_angular_accel_rad_s2 = 20.0;  ///< |dw_WE| [rad/s^2]
+  // Posture (lowest priority) and suspension (eq. 31).
+  double posture_limit_margin_rad = 0.1;  ///< arm posture kept this far inside the joint limits
+  double max_suspension_offset_m = 0.05;  ///< suspension_x_B from its value at ENABLE [m]
+  double max_suspension_rate_m_s = 0.2;   ///< its slew [m/s]
+};
+
+}  // namespace wbcd

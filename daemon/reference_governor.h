@@ -1,0 +1,67 @@
+#pragma once
+// ReferenceGovernor: the RT thread's last word on the reference (docs/daemon.md, "Reference
+// governor"). The validator (LCM thread) only knows the message; the governor knows the robot.
+// Every ACTIVE tick, before the controller, it limits the reference in use relative to the
+// measured state, so that no reference the validator lets through can demand more than the
+// robot can follow: the CoM near the measured CoM and inside a height band, speeds and
+// accelerations bounded and slew-limited, the base level within a tilt, the hand near where it
+// is, inside the arm's reach, the arm posture inside the joint limits, the suspension near its
+// value at ENABLE. A reference inside every limit passes unchanged (bit for bit): the nominal
+// missions do not see the governor.
+// Tick-side: noexcept, allocation-free after construction.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "daemon/config/governor_limits.h"
+#include "wbc/controller/controller_io.h"
+
+namespace wbcd {
+
+/// The measured robot the governor compares with: world frame W [m, rad/s].
+struct GovernorMeasurement {
+  Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();            ///< quadruped CoM
+  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();  ///< base orientation
+  Eigen::Vector3d p_WE = Eigen::Vector3d::Zero();            ///< hand position
+  Eigen::Quaterniond R_WE = Eigen::Quaterniond::Identity();  ///< hand orientation
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();      ///< arm root joint origin (reach centre)
+  Eigen::Vector4d q_wheel = Eigen::Vector4d::Zero();   ///< wheel angles [rad]
+  Eigen::Vector4d qd_wheel = Eigen::Vector4d::Zero();  ///< wheel rates [rad/s]
+  Eigen::Vector3d v_WG = Eigen::Vector3d::Zero();      ///< CoM velocity [m/s] (slew start)
+  double ground_z = 0.0;  ///< mean height of the wheels' lowest points [m]
+};
+
+class ReferenceGovernor {
+ public:
+  /// \param posture_lower, posture_upper  joint position limits, velocity order [rad]
+  /// \param wheel_radius_m  rolling radius: the wheel-rate limits are the CoM's / r [m]
+  /// \param arm_offset  index of the first arm joint in the posture vector
+  /// \param period_s  control period: the slew limits' time step [s]
+  ReferenceGovernor(const GovernorLimits& limits, const Eigen::VectorXd& posture_lower,
+                    const Eigen::VectorXd& posture_upper, double wheel_radius_m, int arm_offset,
+                    double period_s);
+
+  /// A new control phase: the slew limits start from the measured rates and the suspension's
+  /// reference point is the current reference's.
+  void Reset(const GovernorMeasurement& m, const wbc::ControllerReference& ref) noexcept;
+  /// Limits `*ref` in place against `m`. Returns true if anything was changed.
+  bool Apply(const GovernorMeasurement& m, wbc::ControllerReference* ref) noexcept;
+
+  const GovernorLimits& limits() const noexcept { return l_; }
+
+ private:
+  GovernorLimits l_;
+  Eigen::VectorXd arm_lower_;  // arm posture limits with the margin [rad]
+  Eigen::VectorXd arm_upper_;
+  double r_;
+  int arm_offset_;
+  double dt_;
+  bool started_ = false;
+  Eigen::Vector3d v_WG_ = Eigen::Vector3d::Zero();  // governed rates of the previous tick
+  Eigen::Vector3d v_WE_ = Eigen::Vector3d::Zero();
+  Eigen::Vector4d qd_wheel_ = Eigen::Vector4d::Zero();
+  Eigen::Vector4d suspension0_ = Eigen::Vector4d::Zero();
+  Eigen::Vector4d suspension_ = Eigen::Vector4d::Zero();
+};
+
+}  // namespace wbcd

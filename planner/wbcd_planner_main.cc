@@ -40,6 +40,7 @@
 
 #include "daemon/config/config.h"
 #include "daemon/reference_convert.h"
+#include "lcmtypes/decode.h"
 #include "planner/door_plan.h"
 #include "planner/mission.h"
 #include "planner/wall_plan.h"
@@ -115,11 +116,13 @@ Args Parse(int argc, char** argv) {
 // reports inside LCM's header.
 class StateListener {
  public:
-  static void OnStateC(const lcm_recv_buf_t* rbuf, const char*, void* self) {
+  static void OnStateC(const lcm_recv_buf_t* rbuf, const char*, void* self) noexcept {
     static_cast<StateListener*>(self)->OnState(rbuf->data, rbuf->data_size);
   }
-  void OnState(const void* data, std::uint32_t size) {
-    if (decoded_.decode(data, 0, static_cast<int>(size)) < 0) {
+  // noexcept: it runs inside LCM's C callback, which no exception may cross. A message that
+  // does not decode (or makes the decoder throw) is counted; `state` keeps the last good one.
+  void OnState(const void* data, std::uint32_t size) noexcept {
+    if (!wbcd::DecodeLcm(data, size, &decoded_)) {
       ++malformed;
       return;
     }

@@ -4,30 +4,41 @@
 // tick, the reference_t in use, the robot_state_t the daemon would publish and a wbc_status_t
 // (plus 5 STANDBY ticks before the mission and a hal_status_t on a channel wbcd-log does not
 // read). wbcd-log must reproduce the CSV and the metrics; a corrupted event, a tick gap, a log
-// cut mid-event and a missing file must be reported as such.
+// cut mid-event and a missing file must be reported as such; malformed messages on every wbcd
+// channel (bad string and array lengths, truncation, wrong fingerprint, empty) are counted per
+// channel and change nothing else. DecodeLcm (lcmtypes/decode.h) turns a throwing decoder into
+// a failure.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <wbcd/command_t.hpp>
 #include <wbcd/hal_status_t.hpp>
 #include <wbcd/reference_t.hpp>
 #include <wbcd/robot_state_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
 #include "daemon/config/config.h"
+#include "lcmtypes/decode.h"
 #include "sim_backend/closed_loop.h"
 #include "test/support/run_tool.h"
 #include "tools/sim/sim_report.h"
@@ -368,6 +379,246 @@ TEST(WbcdLogTool, CorruptedEventsAreCountedAndSkipped) {
   // Without --scenario: one phase, mission unknown.
   EXPECT_EQ(l["mission"], "unknown");
   EXPECT_TRUE(l["phases"].contains("run"));
+}
+
+// --- Malformed messages on every channel -------------------------------------------------------
+
+template <typename T>
+std::vector<std::uint8_t> Bytes(const T& msg) {
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(msg.getEncodedSize()));
+  msg.encode(b.data(), 0, static_cast<int>(b.size()));
+  return b;
+}
+
+// The first byte where two encodings differ: found this way, the offsets below follow the
+// .lcm files instead of repeating their layout.
+std::size_t FirstDifference(const std::vector<std::uint8_t>& a,
+                            const std::vector<std::uint8_t>& b) {
+  std::size_t i = 0;
+  while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+  return i;
+}
+
+void PutInt32(std::vector<std::uint8_t>* b, std::size_t at, std::int32_t v) {
+  const auto u = static_cast<std::uint32_t>(v);
+  for (int k = 0; k < 4; ++k) (*b)[at + static_cast<std::size_t>(k)] = (u >> (24 - 8 * k)) & 0xFF;
+}
+
+// `valid` with the length prefix of its string that starts at `text_at` set to `length` (LCM
+// counts the terminating NUL: a well-formed prefix is >= 1).
+std::vector<std::uint8_t> WithStringLength(std::vector<std::uint8_t> valid, std::size_t text_at,
+                                           std::int32_t length) {
+  PutInt32(&valid, text_at - 4, length);
+  return valid;
+}
+
+struct Malformed {
+  std::string channel;
+  std::string what;
+  std::vector<std::uint8_t> data;
+};
+
+// Every kind of malformed message on every channel wbcd-log decodes: an empty event, a wrong
+// fingerprint and a truncated message on each; a string length of 0 and of -1 in command_t
+// (source), wbc_status_t (reason_text) and hal_status_t (device_name); a hal_status_t with
+// num_devices = INT32_MAX in a 60-byte message.
+std::vector<Malformed> MalformedEvents(const wbcd::LcmConfig& ch) {
+  wbcd::robot_state_t state{};
+  state.mode = wbcd::wbc_status_t::MODE_ACTIVE;
+  wbcd::reference_t ref{};
+  wbcd::command_t cmd_a{}, cmd_b{};
+  cmd_a.source = "AAAA";
+  cmd_b.source = "BAAA";
+  wbcd::wbc_status_t st_a{}, st_b{};
+  st_a.reason_text = "AAAA";
+  st_b.reason_text = "BAAA";
+  wbcd::hal_status_t hal_a{}, hal_b{}, hal_none{}, hal_one{};
+  for (wbcd::hal_status_t* h : {&hal_a, &hal_b, &hal_one}) {
+    h->num_devices = 1;
+    h->device_name = {"AAAA"};
+    h->device_state = {0};
+    h->device_error_code = {0};
+    h->device_age_us = h->device_timeouts = h->device_emcy_count = h->device_rx_frames =
+        h->device_bad_frames = h->device_resets = {0};
+  }
+  hal_b.device_name = {"BAAA"};
+  const std::vector<std::uint8_t> cmd = Bytes(cmd_a), st = Bytes(st_a), hal = Bytes(hal_a);
+  const std::size_t cmd_text = FirstDifference(cmd, Bytes(cmd_b));
+  const std::size_t st_text = FirstDifference(st, Bytes(st_b));
+  const std::size_t hal_text = FirstDifference(hal, Bytes(hal_b));
+  // num_devices: the last of its 4 bytes is where 0 and 1 device differ.
+  const std::size_t num_devices_at = FirstDifference(Bytes(hal_none), Bytes(hal_one)) - 3;
+
+  const std::map<std::string, std::vector<std::uint8_t>> valid = {
+      {ch.state_channel, Bytes(state)}, {ch.reference_channel, Bytes(ref)},
+      {ch.command_channel, cmd},        {ch.status_channel, st},
+      {ch.hal_status_channel, hal},
+  };
+  std::vector<Malformed> out;
+  for (const auto& [channel, bytes] : valid) {
+    out.push_back({channel, "empty", {}});
+    std::vector<std::uint8_t> fingerprint = bytes;
+    fingerprint[0] ^= 0x01;
+    out.push_back({channel, "wrong fingerprint", fingerprint});
+    out.push_back(
+        {channel, "truncated", std::vector<std::uint8_t>(bytes.begin(), bytes.end() - 1)});
+  }
+  for (const std::int32_t length : {0, -1}) {
+    const std::string what = "string length " + std::to_string(length);
+    out.push_back({ch.command_channel, what, WithStringLength(cmd, cmd_text, length)});
+    out.push_back({ch.status_channel, what, WithStringLength(st, st_text, length)});
+    out.push_back({ch.hal_status_channel, what, WithStringLength(hal, hal_text, length)});
+  }
+  std::vector<std::uint8_t> huge = Bytes(hal_none);
+  PutInt32(&huge, num_devices_at, INT32_MAX);
+  huge.resize(60);
+  out.push_back({ch.hal_status_channel, "num_devices INT32_MAX in 60 bytes", huge});
+  return out;
+}
+
+TEST(DecodeLcm, AnExceptionOutOfDecodeIsAFailure) {
+  // What LCM 1.3.1's generated decoders did on a string length <= 0 (std::length_error) or a
+  // huge array count (std::bad_alloc), and anything else a decoder might throw.
+  struct LengthError {
+    int decode(const void*, int, int) { throw std::length_error("basic_string::_M_create"); }
+  };
+  struct BadAlloc {
+    int decode(const void*, int, int) { throw std::bad_alloc(); }
+  };
+  struct NotAnException {
+    int decode(const void*, int, int) { throw 42; }
+  };
+  const std::uint8_t byte = 0;
+  LengthError a;
+  BadAlloc b;
+  NotAnException c;
+  EXPECT_FALSE(wbcd::DecodeLcm(&byte, 1, &a));
+  EXPECT_FALSE(wbcd::DecodeLcm(&byte, 1, &b));
+  EXPECT_FALSE(wbcd::DecodeLcm(&byte, 1, &c));
+  static_assert(noexcept(wbcd::DecodeLcm(&byte, 1, &a)));
+
+  wbcd::robot_state_t state{};
+  state.tick = 42;
+  const std::vector<std::uint8_t> bytes = Bytes(state);
+  wbcd::robot_state_t out{};
+  ASSERT_TRUE(wbcd::DecodeLcm(bytes.data(), static_cast<std::uint32_t>(bytes.size()), &out));
+  EXPECT_EQ(out.tick, 42);
+  EXPECT_FALSE(wbcd::DecodeLcm(bytes.data(), static_cast<std::uint32_t>(bytes.size() - 1), &out));
+  EXPECT_FALSE(wbcd::DecodeLcm(nullptr, 8, &out));
+  EXPECT_FALSE(wbcd::DecodeLcm(bytes.data(), 0, &out));
+  EXPECT_FALSE(wbcd::DecodeLcm(bytes.data(), static_cast<std::uint32_t>(INT_MAX) + 1u, &out));
+}
+
+TEST(DecodeLcm, MalformedMessagesOfEveryTypeFailWithoutThrowing) {
+  const wbcd::LcmConfig ch = wbcd::LoadConfigAndModel(kConfig).config.lcm;
+  for (const Malformed& m : MalformedEvents(ch)) {
+    const auto size = static_cast<std::uint32_t>(m.data.size());
+    bool decoded = true;
+    if (m.channel == ch.state_channel) {
+      wbcd::robot_state_t msg;
+      decoded = wbcd::DecodeLcm(m.data.data(), size, &msg);
+    } else if (m.channel == ch.reference_channel) {
+      wbcd::reference_t msg;
+      decoded = wbcd::DecodeLcm(m.data.data(), size, &msg);
+    } else if (m.channel == ch.command_channel) {
+      wbcd::command_t msg;
+      decoded = wbcd::DecodeLcm(m.data.data(), size, &msg);
+    } else if (m.channel == ch.status_channel) {
+      wbcd::wbc_status_t msg;
+      decoded = wbcd::DecodeLcm(m.data.data(), size, &msg);
+    } else {
+      wbcd::hal_status_t msg;
+      decoded = wbcd::DecodeLcm(m.data.data(), size, &msg);
+    }
+    EXPECT_FALSE(decoded) << m.channel << ": " << m.what;
+  }
+}
+
+TEST(WbcdLogTool, MalformedEventsOnEveryChannelAreCountedPerChannel) {
+  const wbcd::LcmConfig ch = wbcd::LoadConfigAndModel(kConfig).config.lcm;
+  std::vector<Event> clean = Drive().events;
+  // A few valid commands before the mission (the operator's ENABLE, a heartbeat).
+  wbcd::command_t enable{};
+  enable.seq = 1;
+  enable.request = wbcd::command_t::REQUEST_ENABLE;
+  enable.source = "wbcd-cmd";
+  wbcd::command_t heartbeat = enable;
+  heartbeat.seq = 2;
+  heartbeat.request = wbcd::command_t::REQUEST_NONE;
+  clean.insert(clean.begin() + 3, Encode(ch.command_channel, kWallStartUs + 3000, heartbeat));
+  clean.insert(clean.begin() + 3, Encode(ch.command_channel, kWallStartUs + 3000, enable));
+
+  // Each malformed event right after a mission state, before that tick's status: the place
+  // where a skipped event could disturb the pairing.
+  const std::vector<Malformed> bad = MalformedEvents(ch);
+  std::vector<Event> events = clean;
+  std::map<std::string, int> expected;
+  for (std::size_t k = bad.size(); k-- > 0;) {
+    const std::size_t at = StateEvent(events, kStandbyTicks + 100 + 37 * static_cast<int>(k)) + 1;
+    ASSERT_LT(at, events.size());
+    events.insert(events.begin() + static_cast<std::ptrdiff_t>(at),
+                  Event{bad[k].channel, events[at - 1].timestamp_us, bad[k].data});
+    ++expected[bad[k].channel];
+  }
+  ASSERT_EQ(expected.size(), 5u);  // every channel has its malformed events
+
+  const std::string dir = TempDir("malformed");
+  WriteLog(dir + "/clean.lcmlog", clean);
+  WriteLog(dir + "/bad.lcmlog", events);
+  const std::string args = " --config " + kConfig + " --scenario " + kDrive;
+  const ToolRun ref = RunLog(dir + "/clean.lcmlog --out " + dir + "/clean" + args);
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  const ToolRun tool = RunLog(dir + "/bad.lcmlog --out " + dir + "/bad" + args);
+  ASSERT_EQ(tool.exit_code, 0) << tool.output;
+
+  // Every valid event made it: the same CSV, byte for byte, as the log without the bad events.
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string csv = read(dir + "/bad/timeseries.csv");
+  EXPECT_EQ(csv, read(dir + "/clean/timeseries.csv"));
+  EXPECT_EQ(ReadCsv(dir + "/bad/timeseries.csv").rows.size(), static_cast<std::size_t>(kTicks));
+
+  const nlohmann::json g = ReadJson(dir + "/bad/summary.json")["log"];
+  const nlohmann::json c = ReadJson(dir + "/clean/summary.json")["log"];
+  EXPECT_EQ(g["events"], c["events"].get<std::int64_t>() + static_cast<std::int64_t>(bad.size()));
+  EXPECT_EQ(g["robot_state_t"], kTicks + kStandbyTicks);
+  EXPECT_EQ(g["reference_t"], kTicks);
+  EXPECT_EQ(g["wbc_status_t"], kTicks);
+  EXPECT_EQ(g["hal_status_t"], kTicks / 10);
+  EXPECT_EQ(g["command_t"], 2);
+  EXPECT_EQ(c["undecodable"], 0);
+  EXPECT_EQ(g["undecodable"], static_cast<int>(bad.size()));
+  for (const auto& [channel, n] : expected) {
+    EXPECT_EQ(g["undecodable_by_channel"][channel], n) << channel;
+    EXPECT_EQ(c["undecodable_by_channel"][channel], 0) << channel;
+  }
+  EXPECT_EQ(g["undecodable_by_channel"].size(), 5u);
+  EXPECT_EQ(g["undecodable_events"].size(), std::min<std::size_t>(bad.size(), 20));
+  // The pairing did not notice: no gap, every mission state with the status of its own tick.
+  for (const char* key : {"tick_gaps", "states_with_own_status", "states_without_status",
+                          "states_before_mission", "trailing_bytes"}) {
+    EXPECT_EQ(g[key], c[key]) << key;
+  }
+  EXPECT_EQ(g["states_with_own_status"], kTicks);
+  // The hal_status and command channels are not replayed: still "other" events.
+  EXPECT_EQ(c["other_events"], kTicks / 10 + 2);
+  EXPECT_EQ(g["other_events"],
+            kTicks / 10 + 2 + expected[ch.hal_status_channel] + expected[ch.command_channel]);
+  // One warning per event, and the counts per channel at the end.
+  std::size_t warnings = 0;
+  for (std::size_t at = 0;
+       (at = tool.output.find("does not decode as wbcd.", at)) != std::string::npos; ++at) {
+    ++warnings;
+  }
+  EXPECT_EQ(warnings, bad.size());
+  std::string line =
+      "wbcd-log: warning: " + std::to_string(bad.size()) + " undecodable events skipped: ";
+  for (const auto& [channel, n] : expected) {
+    line += channel + " " + std::to_string(n) + (channel == expected.rbegin()->first ? "\n" : ", ");
+  }
+  EXPECT_NE(tool.output.find(line), std::string::npos) << line << "\n" << tool.output;
 }
 
 TEST(WbcdLogTool, TickGapIsReportedWithItsSize) {

@@ -5,14 +5,18 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <system_error>
 #include <utility>
 
+#include <wbcd/command_t.hpp>
+#include <wbcd/hal_status_t.hpp>
 #include <wbcd/reference_t.hpp>
 #include <wbcd/robot_state_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
+#include "lcmtypes/decode.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
 #include "wbc/controller/controller.h"
@@ -25,23 +29,44 @@
 namespace wbcd::log {
 namespace {
 
-// Decodes `ev` as T; on failure counts and warns (fingerprint mismatch and truncation both make
-// the generated decode() return a negative length).
-template <typename T>
-bool Decode(const lcm::LogEvent& ev, T* msg, LogStats* stats, std::FILE* warnings) {
-  if (msg->decode(ev.data, 0, ev.datalen) >= 0) return true;
-  const std::string type = std::string("wbcd.") + T::getTypeName();
-  ++stats->undecodable;
-  if (stats->failures.size() < LogStats::kMaxListedFailures) {
-    stats->failures.push_back({ev.eventnum, ev.channel, type});
-  }
+// a - b and a + b, saturated to the int64 range: the tick counters of a hostile log must not
+// overflow.
+std::int64_t SaturatingSub(std::int64_t a, std::int64_t b) noexcept {
+  std::int64_t r = 0;
+  if (!__builtin_sub_overflow(a, b, &r)) return r;
+  return b < 0 ? std::numeric_limits<std::int64_t>::max()
+               : std::numeric_limits<std::int64_t>::min();
+}
+
+std::int64_t SaturatingAdd(std::int64_t a, std::int64_t b) noexcept {
+  std::int64_t r = 0;
+  if (!__builtin_add_overflow(a, b, &r)) return r;
+  return b > 0 ? std::numeric_limits<std::int64_t>::max()
+               : std::numeric_limits<std::int64_t>::min();
+}
+
+// a - b [us] as a double: exact when it fits in int64 (any real clock), approximate when not.
+double DifferenceUs(std::int64_t a, std::int64_t b) noexcept {
+  std::int64_t r = 0;
+  if (!__builtin_sub_overflow(a, b, &r)) return static_cast<double>(r);
+  return static_cast<double>(a) - static_cast<double>(b);
+}
+
+// lcm_eventlog stops at the first event it cannot read whole: bytes after the last complete
+// event (`good_end`) mean a log cut inside an event (or damaged beyond its sync word).
+void CountTrailingBytes(const std::string& path, long good_end, LogStats* stats,
+                        std::FILE* warnings) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || good_end < 0 || static_cast<std::uintmax_t>(good_end) >= size) return;
+  stats->trailing_bytes = static_cast<std::int64_t>(size - static_cast<std::uintmax_t>(good_end));
   if (warnings != nullptr) {
     std::fprintf(warnings,
-                 "wbcd-log: warning: event %lld on %s (%d bytes) does not decode as %s (wrong "
-                 "fingerprint or truncated): skipped\n",
-                 static_cast<long long>(ev.eventnum), ev.channel.c_str(), ev.datalen, type.c_str());
+                 "wbcd-log: warning: %lld bytes after event %lld could not be read (log cut "
+                 "inside an event?)\n",
+                 static_cast<long long>(stats->trailing_bytes),
+                 static_cast<long long>(stats->events - 1));
   }
-  return false;
 }
 
 template <int N>
@@ -136,6 +161,219 @@ void LogReplay::FillRecord(const Eigen::VectorXd& q, double t, const reference_t
   rec->rpy_BE_ref = sim::RollPitchYaw(R.transpose() * R_WE_ref);
 }
 
+// One Run over one log: the latest decoded reference and status, the record of the latest state
+// (pending until the next state, so that the status of its own tick, which the daemon publishes
+// right after the state, still applies to it) and the counts.
+class LogReplay::Pass {
+ public:
+  Pass(LogReplay* replay, RecordSink* sink, std::FILE* warnings)
+      : replay_(*replay),
+        ch_(replay->config_.lcm),
+        sink_(sink),
+        warnings_(warnings),
+        q_(replay->model_.NeutralConfiguration()) {
+    for (const std::string* c : {&ch_.state_channel, &ch_.reference_channel, &ch_.status_channel,
+                                 &ch_.hal_status_channel, &ch_.command_channel}) {
+      stats_.undecodable_by_channel[*c] = 0;
+    }
+  }
+
+  void OnEvent(const lcm::LogEvent& ev) {
+    if (stats_.events == 0) stats_.first_timestamp_us = ev.timestamp;
+    stats_.last_timestamp_us = ev.timestamp;
+    ++stats_.events;
+    if (ev.channel == ch_.reference_channel) {
+      OnReference(ev);
+    } else if (ev.channel == ch_.status_channel) {
+      OnStatus(ev);
+    } else if (ev.channel == ch_.state_channel) {
+      OnState(ev);
+    } else {
+      ++stats_.other_events;
+      // Not replayed, but a message that does not decode is counted like any other.
+      if (ev.channel == ch_.hal_status_channel) {
+        if (Decode(ev, &hal_status_in_)) ++stats_.hal_statuses;
+      } else if (ev.channel == ch_.command_channel) {
+        if (Decode(ev, &command_in_)) ++stats_.commands;
+      }
+    }
+  }
+
+  /// Hands the record of the latest state to the sink (after the last event, or at a new state).
+  void Flush() {
+    if (!pending_) return;
+    if (pending_has_status_) ++stats_.states_with_own_status;
+    if (!pending_has_status_ && !pending_held_) ++stats_.states_without_status;
+    sink_->Add(rec_);
+    ++stats_.records;
+    stats_.mission_s = rec_.t_s;
+    pending_ = false;
+  }
+
+  LogStats& stats() noexcept { return stats_; }
+
+ private:
+  // Decodes `ev` as T; on failure counts and warns (fingerprint mismatch, truncation and a bad
+  // length field all make the generated decode() return a negative length; an exception out of
+  // it is a failure too).
+  template <typename T>
+  bool Decode(const lcm::LogEvent& ev, T* msg) {
+    if (DecodeLcm(ev.data, static_cast<std::uint32_t>(std::max(ev.datalen, 0)), msg)) return true;
+    const std::string type = std::string("wbcd.") + T::getTypeName();
+    ++stats_.undecodable;
+    ++stats_.undecodable_by_channel[ev.channel];
+    if (stats_.failures.size() < LogStats::kMaxListedFailures) {
+      stats_.failures.push_back({ev.eventnum, ev.channel, type});
+    }
+    if (warnings_ != nullptr) {
+      std::fprintf(warnings_,
+                   "wbcd-log: warning: event %lld on %s (%d bytes) does not decode as %s (wrong "
+                   "fingerprint, truncated or malformed): skipped\n",
+                   static_cast<long long>(ev.eventnum), ev.channel.c_str(), ev.datalen,
+                   type.c_str());
+    }
+    return false;
+  }
+
+  // Decoded into scratch messages first: a decode that fails half-way must not leave a half
+  // overwritten reference or status in use.
+  void OnReference(const lcm::LogEvent& ev) {
+    if (!Decode(ev, &reference_in_)) return;
+    std::swap(reference_, reference_in_);
+    have_reference_ = true;
+    ++stats_.references;
+  }
+
+  void OnStatus(const lcm::LogEvent& ev) {
+    if (!Decode(ev, &status_in_)) return;
+    std::swap(status_, status_in_);
+    have_status_ = true;
+    ++stats_.statuses;
+    if (pending_ && status_.tick == pending_tick_) {
+      ApplyStatus(status_, &rec_);
+      pending_has_status_ = true;
+    }
+  }
+
+  void OnState(const lcm::LogEvent& ev) {
+    if (!Decode(ev, &state_)) return;
+    ++stats_.states;
+    Flush();
+    CountTick();
+    for (int k = 0; k < 3; ++k) q_(k) = state_.p_WB[k];
+    for (int k = 0; k < 4; ++k) q_(3 + k) = state_.quat_WB_xyzw[k];
+    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) q_(7 + i) = state_.q[i];
+    if (!InMission()) return;
+    const double t = DifferenceUs(state_.utime, stats_.mission_start_utime) * 1e-6;
+    replay_.FillRecord(q_, t, reference_, &rec_);
+    FillFromState();
+    HoldStatus();
+  }
+
+  // The tick counter (the log should hold every tick) and the mode.
+  void CountTick() {
+    if (stats_.tick_last >= 0) {
+      const std::int64_t step = SaturatingSub(state_.tick, stats_.tick_last);
+      if (step > 1) {
+        ++stats_.tick_gaps;
+        stats_.ticks_missing = SaturatingAdd(stats_.ticks_missing, step - 1);
+        if (step - 1 > stats_.tick_gap_max) {
+          stats_.tick_gap_max = step - 1;
+          stats_.tick_gap_max_after = stats_.tick_last;
+        }
+      } else if (step < 1) {
+        ++stats_.tick_not_increasing;
+      }
+    } else {
+      stats_.tick_first = state_.tick;
+    }
+    stats_.tick_last = state_.tick;
+    const int mode = state_.mode;
+    if (mode >= 0 && mode < 6) ++stats_.mode_ticks[mode];
+  }
+
+  // Whether the state gets a record: the mission starts at the first ACTIVE state; it is what
+  // the controller did, so DAMPING, FAULT and the rest after (or between) ACTIVE spans, such as
+  // the shutdown's damping, are counted, not reported; and a state needs a reference.
+  bool InMission() {
+    if (!started_) {
+      if (state_.mode != wbc_status_t::MODE_ACTIVE) {
+        ++stats_.states_before_mission;
+        return false;
+      }
+      started_ = true;
+      stats_.mission_start_utime = state_.utime;
+      replay_.StartMission(q_, sink_);
+    }
+    if (state_.mode != wbc_status_t::MODE_ACTIVE) {
+      ++stats_.states_not_active;
+      return false;
+    }
+    if (!have_reference_) {
+      ++stats_.states_without_reference;
+      return false;
+    }
+    return true;
+  }
+
+  // The wheels, contact forces and torques of the record, from the state.
+  void FillFromState() {
+    rec_.wheels_in_contact = 0;
+    for (std::size_t w = 0; w < sim::kNumWheels; ++w) {
+      rec_.q_wheel(static_cast<int>(w)) = state_.q[replay_.wheel_joint_[w]];
+      // No force sensor on the wheels: the QP's predicted contact force, z in W [N].
+      rec_.normal_force_n[w] = state_.f_contact_W[w][2];
+      if (state_.wheel_in_contact[w]) ++rec_.wheels_in_contact;
+    }
+    // Simulator truth, not in the log (docs/logging.md).
+    rec_.door_angle_rad = 0.0;
+    rec_.ee_in_contact = false;
+    rec_.ee_normal_force_n = 0.0;
+    rec_.ee_contact_object = 0;
+
+    bool at_limit = false;
+    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) {
+      // tau_commanded is after the clamp: a torque at its effort limit was clamped.
+      if (std::abs(state_.tau_commanded[i]) >= replay_.effort_(i) * (1.0 - 1e-9)) at_limit = true;
+    }
+    if (at_limit) ++stats_.torque_limit_ticks;
+  }
+
+  // Until a status of this tick follows: the latest one (sample and hold), or defaults. The
+  // record is pending until the next state.
+  void HoldStatus() {
+    if (have_status_) {
+      ApplyStatus(status_, &rec_);
+    } else {
+      rec_.status = wbc::ControllerStatus::kOk;
+      rec_.qp_status = wbc::qp::QpStatus::kOptimal;
+      rec_.qp_iterations = 0;
+      rec_.qp_time_s = 0.0;
+      rec_.tick_s = 0.0;
+    }
+    pending_ = true;
+    pending_held_ = have_status_;
+    pending_has_status_ = have_status_ && status_.tick == state_.tick;
+    pending_tick_ = state_.tick;
+  }
+
+  LogReplay& replay_;
+  const LcmConfig& ch_;
+  RecordSink* sink_;
+  std::FILE* warnings_;
+  LogStats stats_;
+  robot_state_t state_{};
+  reference_t reference_{}, reference_in_{};
+  wbc_status_t status_{}, status_in_{};
+  hal_status_t hal_status_in_{};  // checked only
+  command_t command_in_{};        // checked only
+  bool have_reference_ = false, have_status_ = false, started_ = false;
+  Eigen::VectorXd q_;
+  sim::TickRecord rec_;
+  bool pending_ = false, pending_has_status_ = false, pending_held_ = false;
+  std::int64_t pending_tick_ = 0;
+};
+
 LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* warnings) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
@@ -144,161 +382,16 @@ LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* wa
   lcm::LogFile file(path, "r");
   if (!file.good()) throw wbc::ConfigError(path + ": cannot open the LCM log");
 
-  const LcmConfig& ch = config_.lcm;
-  LogStats stats;
-  // Decoded into scratch messages first: a decode that fails half-way must not leave a half
-  // overwritten reference or status in use.
-  robot_state_t state{};
-  reference_t reference{}, reference_in{};
-  wbc_status_t status{}, status_in{};
-  bool have_reference = false, have_status = false, started = false;
-  Eigen::VectorXd q = model_.NeutralConfiguration();
-  // The daemon publishes a tick's wbc_status_t right after its robot_state_t: the record of the
-  // latest state waits (pending) until the next state, so that a status of the same tick that
-  // follows it still applies to it.
-  sim::TickRecord rec;
-  bool pending = false, pending_has_status = false, pending_held = false;
-  std::int64_t pending_tick = 0;
-  const auto flush = [&] {
-    if (!pending) return;
-    if (pending_has_status) ++stats.states_with_own_status;
-    if (!pending_has_status && !pending_held) ++stats.states_without_status;
-    sink->Add(rec);
-    ++stats.records;
-    stats.mission_s = rec.t_s;
-    pending = false;
-  };
+  Pass pass(this, sink, warnings);
   std::FILE* fp = file.getFilePtr();
   long good_end = 0;  // file offset after the last complete event [bytes]
   for (const lcm::LogEvent* ev = file.readNextEvent(); ev != nullptr; ev = file.readNextEvent()) {
     if (fp != nullptr) good_end = std::ftell(fp);
-    if (stats.events == 0) stats.first_timestamp_us = ev->timestamp;
-    stats.last_timestamp_us = ev->timestamp;
-    ++stats.events;
-    if (ev->channel == ch.reference_channel) {
-      if (Decode(*ev, &reference_in, &stats, warnings)) {
-        std::swap(reference, reference_in);
-        have_reference = true;
-        ++stats.references;
-      }
-      continue;
-    }
-    if (ev->channel == ch.status_channel) {
-      if (Decode(*ev, &status_in, &stats, warnings)) {
-        std::swap(status, status_in);
-        have_status = true;
-        ++stats.statuses;
-        if (pending && status.tick == pending_tick) {
-          ApplyStatus(status, &rec);
-          pending_has_status = true;
-        }
-      }
-      continue;
-    }
-    if (ev->channel != ch.state_channel) {
-      ++stats.other_events;
-      continue;
-    }
-    if (!Decode(*ev, &state, &stats, warnings)) continue;
-    ++stats.states;
-    flush();
-
-    // Tick counter: every tick should be there (issue 7).
-    if (stats.tick_last >= 0) {
-      const std::int64_t step = state.tick - stats.tick_last;
-      if (step > 1) {
-        ++stats.tick_gaps;
-        stats.ticks_missing += step - 1;
-        if (step - 1 > stats.tick_gap_max) {
-          stats.tick_gap_max = step - 1;
-          stats.tick_gap_max_after = stats.tick_last;
-        }
-      } else if (step < 1) {
-        ++stats.tick_not_increasing;
-      }
-    } else {
-      stats.tick_first = state.tick;
-    }
-    stats.tick_last = state.tick;
-    const int mode = state.mode;
-    if (mode >= 0 && mode < 6) ++stats.mode_ticks[mode];
-
-    for (int k = 0; k < 3; ++k) q(k) = state.p_WB[k];
-    for (int k = 0; k < 4; ++k) q(3 + k) = state.quat_WB_xyzw[k];
-    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) q(7 + i) = state.q[i];
-
-    if (!started) {
-      if (state.mode != wbc_status_t::MODE_ACTIVE) {
-        ++stats.states_before_mission;
-        continue;
-      }
-      started = true;
-      stats.mission_start_utime = state.utime;
-      StartMission(q, sink);
-    }
-    // The mission is what the controller did: DAMPING, FAULT and the rest after (or between)
-    // ACTIVE spans, such as the shutdown's damping, are counted, not reported.
-    if (state.mode != wbc_status_t::MODE_ACTIVE) {
-      ++stats.states_not_active;
-      continue;
-    }
-    if (!have_reference) {
-      ++stats.states_without_reference;
-      continue;
-    }
-    const double t = static_cast<double>(state.utime - stats.mission_start_utime) * 1e-6;
-    FillRecord(q, t, reference, &rec);
-
-    rec.wheels_in_contact = 0;
-    for (std::size_t w = 0; w < sim::kNumWheels; ++w) {
-      rec.q_wheel(static_cast<int>(w)) = state.q[wheel_joint_[w]];
-      // No force sensor on the wheels: the QP's predicted contact force, z in W [N].
-      rec.normal_force_n[w] = state.f_contact_W[w][2];
-      if (state.wheel_in_contact[w]) ++rec.wheels_in_contact;
-    }
-    // Simulator truth, not in the log (docs/logging.md).
-    rec.door_angle_rad = 0.0;
-    rec.ee_in_contact = false;
-    rec.ee_normal_force_n = 0.0;
-    rec.ee_contact_object = 0;
-
-    bool at_limit = false;
-    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) {
-      // tau_commanded is after the clamp: a torque at its effort limit was clamped.
-      if (std::abs(state.tau_commanded[i]) >= effort_(i) * (1.0 - 1e-9)) at_limit = true;
-    }
-    if (at_limit) ++stats.torque_limit_ticks;
-
-    // Until a status of this tick follows: the latest one (sample and hold), or defaults.
-    if (have_status) {
-      ApplyStatus(status, &rec);
-    } else {
-      rec.status = wbc::ControllerStatus::kOk;
-      rec.qp_status = wbc::qp::QpStatus::kOptimal;
-      rec.qp_iterations = 0;
-      rec.qp_time_s = 0.0;
-      rec.tick_s = 0.0;
-    }
-    pending = true;
-    pending_held = have_status;
-    pending_has_status = have_status && status.tick == state.tick;
-    pending_tick = state.tick;
+    pass.OnEvent(*ev);
   }
-  flush();
-
-  // lcm_eventlog stops at the first event it cannot read whole: bytes after the last complete
-  // event mean a log cut inside an event (or damaged beyond its sync word).
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && good_end >= 0 && static_cast<std::uintmax_t>(good_end) < size) {
-    stats.trailing_bytes = static_cast<std::int64_t>(size - static_cast<std::uintmax_t>(good_end));
-    if (warnings != nullptr) {
-      std::fprintf(warnings,
-                   "wbcd-log: warning: %lld bytes after event %lld could not be read (log cut "
-                   "inside an event?)\n",
-                   static_cast<long long>(stats.trailing_bytes),
-                   static_cast<long long>(stats.events - 1));
-    }
-  }
+  pass.Flush();
+  LogStats stats = std::move(pass.stats());
+  CountTrailingBytes(path, good_end, &stats, warnings);
   return stats;
 }
 
@@ -322,8 +415,13 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
   l["robot_state_t"] = s.states;
   l["reference_t"] = s.references;
   l["wbc_status_t"] = s.statuses;
+  l["hal_status_t"] = s.hal_statuses;
+  l["command_t"] = s.commands;
   l["other_events"] = s.other_events;
   l["undecodable"] = s.undecodable;
+  nlohmann::json by_channel = nlohmann::json::object();
+  for (const auto& [channel, n] : s.undecodable_by_channel) by_channel[channel] = n;
+  l["undecodable_by_channel"] = by_channel;
   nlohmann::json failures = nlohmann::json::array();
   for (const DecodeFailure& f : s.failures) {
     failures.push_back({{"event", f.event}, {"channel", f.channel}, {"type", f.type}});
@@ -338,7 +436,7 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
   l["tick_gap_max_after_tick"] =
       s.tick_gap_max_after >= 0 ? nlohmann::json(s.tick_gap_max_after) : nlohmann::json(nullptr);
   l["tick_not_increasing"] = s.tick_not_increasing;
-  const std::int64_t span = s.tick_last - s.tick_first + 1;
+  const std::int64_t span = SaturatingAdd(SaturatingSub(s.tick_last, s.tick_first), 1);
   l["tick_drop_fraction"] =
       span > 0 ? static_cast<double>(s.ticks_missing) / static_cast<double>(span) : 0.0;
   const char* modes[] = {"INIT", "STANDBY", "ACTIVE", "DAMPING", "FAULT", "ESTOP"};
@@ -351,7 +449,7 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
   l["states_without_status"] = s.states_without_status;
   l["states_with_own_status"] = s.states_with_own_status;
   l["mission_start_utime_us"] = s.mission_start_utime;
-  l["wall_span_s"] = static_cast<double>(s.last_timestamp_us - s.first_timestamp_us) * 1e-6;
+  l["wall_span_s"] = DifferenceUs(s.last_timestamp_us, s.first_timestamp_us) * 1e-6;
   l["not_in_log"] = {"door_angle", "ee_contact", "ee_object", "ee_fn", "torque_limit_violations"};
   l["wheel_normal_force"] =
       "QP-predicted contact force (robot_state_t.f_contact_W z), not measured";
@@ -361,7 +459,8 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
   j["torque_limit_violations"] = nullptr;
   j["torque_at_limit_ticks"] = s.torque_limit_ticks;
   j["log"] = l;
-  return j.dump(2) + "\n";
+  // A channel name or path that is not UTF-8 is written with U+FFFD, not thrown at.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace wbcd::log

@@ -19,7 +19,10 @@
 // records carry 0 for the first three, and the controller's QP-predicted contact force (z in W)
 // for the wheels; summary.json sets the metrics made from them to null (log.not_in_log).
 //
-// Robustness: a message that does not decode (wrong fingerprint, truncated) is counted and
+// Robustness: every message on the five wbcd channels of the configuration is decoded with
+// DecodeLcm (lcmtypes/decode.h: noexcept, a throwing decoder counts as a failure), also the
+// hal_status_t and command_t that the replay does not use otherwise. One that does not decode
+// (wrong fingerprint, truncated, a bad string or array length) is counted per channel and
 // skipped with a warning naming the channel and the event number; events on other channels are
 // counted; a log that ends inside an event (a logger killed mid-write) is reported as trailing
 // bytes. Nothing in a log makes the replay throw.
@@ -28,6 +31,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,8 +60,13 @@ struct DecodeFailure {
 struct LogStats {
   std::int64_t events = 0;                                ///< events read from the file [-]
   std::int64_t states = 0, references = 0, statuses = 0;  ///< decoded, per channel [-]
-  std::int64_t other_events = 0;  ///< events on channels wbcd-log does not read [-]
-  std::int64_t undecodable = 0;   ///< events on our channels that did not decode [-]
+  std::int64_t hal_statuses = 0, commands = 0;  ///< decoded (checked only, not replayed) [-]
+  /// Events on channels other than the three the ticks are rebuilt from (state, reference,
+  /// status): the hal_status and command channels included, decodable or not [-].
+  std::int64_t other_events = 0;
+  std::int64_t undecodable = 0;  ///< events on our five channels that did not decode [-]
+  /// `undecodable` per channel: every one of the five channels of the configuration, 0 too.
+  std::map<std::string, std::int64_t> undecodable_by_channel;
   /// The first kMaxListedFailures of them (all are counted in `undecodable`).
   std::vector<DecodeFailure> failures;
   static constexpr std::size_t kMaxListedFailures = 20;
@@ -109,6 +118,8 @@ class LogReplay {
   LogStats Run(const std::string& path, RecordSink* sink, std::FILE* warnings);
 
  private:
+  class Pass;  // the state of one Run (log_replay.cc)
+
   void StartMission(const Eigen::VectorXd& q, RecordSink* sink);
   void FillRecord(const Eigen::VectorXd& q, double t, const reference_t& ref, sim::TickRecord* rec);
 

@@ -8,8 +8,9 @@
 // --config: the daemon's configuration (channel names, the model for the CoM and the end
 // effector); default /etc/wbcd/wbcd.yaml, the one wbcd.service runs with. --scenario: the
 // mission the planner ran (its phases and contact window); without it one phase "run".
-// Exit 0 when the log was read (also with undecodable events or tick gaps: see summary.json),
-// 1 on a bad command line, configuration or a missing or unreadable log (one line on stderr).
+// Exit 0 when the log was read (also with undecodable events or tick gaps: see summary.json;
+// no event's content ends the run), 1 on a bad command line, configuration, a missing or
+// unreadable log or an output that cannot be written (one line on stderr).
 
 #include <cstdio>
 #include <exception>
@@ -98,6 +99,17 @@ int Run(int argc, char** argv) {
                  static_cast<long long>(stats.ticks_missing),
                  static_cast<long long>(stats.tick_gap_max),
                  static_cast<long long>(stats.tick_gap_max_after));
+  }
+  if (stats.undecodable > 0) {
+    // Each one had its own warning above; this is the count per channel, as in summary.json.
+    std::string per_channel;
+    for (const auto& [channel, n] : stats.undecodable_by_channel) {
+      if (n == 0) continue;
+      if (!per_channel.empty()) per_channel += ", ";
+      per_channel += channel + " " + std::to_string(n);
+    }
+    std::fprintf(stderr, "wbcd-log: warning: %lld undecodable events skipped: %s\n",
+                 static_cast<long long>(stats.undecodable), per_channel.c_str());
   }
   return 0;
 }

@@ -4,15 +4,18 @@
 // wall; config/scenarios/) and writes DIR/timeseries.csv, DIR/summary.json and the gnuplot
 // figures. Lockstep (as fast as possible) unless the scenario says `realtime: true`, which paces
 // one tick per control period on CLOCK_MONOTONIC. Exit 0 on a completed run (even if the robot
-// fell: see summary.json), 1 on a bad command line or configuration (one line on stderr), 2 if
-// the loop broke (backend refused I/O or the state became non-finite).
+// fell: see summary.json), 1 with one line on stderr on a bad command line or configuration, or
+// when the loop broke (the backend refused I/O or the state became non-finite): a run that did
+// not complete is an error, and it writes no summary (timeseries.csv keeps the ticks before).
 
 #include <time.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -35,6 +38,21 @@ constexpr const char* kUsage = "usage: wbcd-sim run SCENARIO.yaml --out DIR [--s
 void SleepUntil(const timespec& deadline) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
   }
+}
+
+// Test hook (sim_tool_test, docs/simulation.md): WBCD_SIM_TEST_BREAK_AT_TICK=K makes tick K
+// count as a broken loop, the one outcome that a valid model and scenario cannot produce on
+// demand. -1 when unset.
+long TestBreakTick() {
+  const char* text = std::getenv("WBCD_SIM_TEST_BREAK_AT_TICK");
+  if (text == nullptr) return -1;
+  char* end = nullptr;
+  const long tick = std::strtol(text, &end, 10);
+  if (*text == '\0' || *end != '\0' || tick < 0) {
+    throw wbc::ConfigError(
+        std::string("WBCD_SIM_TEST_BREAK_AT_TICK: expected a tick number, got '") + text + "'");
+  }
+  return tick;
 }
 
 timespec AddNs(timespec t, long ns) {
@@ -63,6 +81,7 @@ int Run(int argc, char** argv) {
     }
   }
   if (scenario_path.empty() || out_dir.empty()) throw wbc::ConfigError(kUsage);
+  const long break_tick = TestBreakTick();
 
   const wbcd::sim::Scenario scenario = wbcd::sim::LoadScenario(scenario_path, overrides);
   const wbcd::LoadedRobot robot =
@@ -102,7 +121,6 @@ int Run(int argc, char** argv) {
   const long steps = std::lround(scenario.duration_s / robot.config.control_period_s);
   const long period_ns = std::lround(robot.config.control_period_s * 1e9);
   wbcd::sim::TickRecord record;
-  int code = 0;
   const auto start = std::chrono::steady_clock::now();
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
@@ -117,10 +135,16 @@ int Run(int argc, char** argv) {
         next = now;
       }
     }
-    if (!loop.Step(&record)) {
-      std::fprintf(stderr, "wbcd-sim: closed loop broke at t = %.3f s\n", record.t_s);
-      code = 2;
-      break;
+    if (k == break_tick || !loop.Step(&record)) {
+      // No summary (and no plots, whose gnuplot warnings would add lines on stderr): the run
+      // did not complete. A summary.json of an earlier run in DIR would pass for this one.
+      std::error_code ignored;
+      std::filesystem::remove(std::filesystem::path(out_dir) / "summary.json", ignored);
+      std::fprintf(stderr,
+                   "wbcd-sim: closed loop broke at t = %.3f s (the backend refused I/O or the "
+                   "state became non-finite); run not completed, no summary written\n",
+                   k == 0 ? 0.0 : record.t_s);
+      return 1;
     }
     report.Add(record);
     if (report.fell()) {
@@ -133,7 +157,7 @@ int Run(int argc, char** argv) {
   const std::string summary = report.Finish(loop.backend().world().time_s(), wall_s,
                                             loop.backend().torque_limit_clamps(), scenario.file);
   std::fputs(summary.c_str(), stdout);
-  return code;
+  return 0;
 }
 
 }  // namespace

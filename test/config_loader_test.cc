@@ -103,4 +103,42 @@ TEST(BrokenYamlCorpus, ErrorsNameTheYamlFileAndALine) {
   }
 }
 
+// The arm root is checked by the model loader (it groups the bodies), but a bad name is the
+// configuration's error: it names wbcd.yaml, the key's line and the key, not the URDF alone.
+TEST(ArmRootJoint, BadNameIsTheYamlFilesErrorAtTheKeysLine) {
+  const std::string file = kBadDir + "bad_arm_root_joint.yaml";
+  try {
+    wbcd::LoadConfigAndModel(file);
+    FAIL() << "no error";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(file + ":14: robot.arm_root_joint: 'arm_0' is not a "
+                                                 "movable joint of ",
+                                          0),
+              0u)
+        << e.what();
+  }
+  // The same through an override: the value is the override's, the line the key's in the file.
+  try {
+    wbcd::LoadConfigAndModel(kConfig, nullptr, {"robot.arm_root_joint=lf_foot"});
+    FAIL() << "no error";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(
+        e.what(), std::regex("wbcd\\.yaml:[0-9]+: robot\\.arm_root_joint: 'lf_foot' is not a")))
+        << e.what();
+  }
+}
+
+TEST(ArmRootJoint, UrdfErrorsStayTheUrdfs) {
+  // missing_urdf.yaml names a URDF that does not exist: the loader's error, not the arm root's.
+  try {
+    wbcd::LoadConfigAndModel(kBadDir + "missing_urdf.yaml");
+    FAIL() << "no error";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_robot.urdf: cannot open URDF file"),
+              std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("arm_root_joint"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

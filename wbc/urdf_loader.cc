@@ -8,10 +8,14 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
+#include <system_error>
 
 #include "wbc/errors.h"
 #include "wbc/model.h"
@@ -22,6 +26,33 @@ namespace {
 // Relative tolerance on the principal moments for the positive-definiteness and triangle
 // inequality checks: Bullet (btMultiBody) zeroes inertias that break the triangle inequality.
 constexpr double kInertiaTolerance = 1e-9;
+
+// What the loader accepts (docs/robot-model.md, "What the loader refuses"). Sanity bounds that
+// catch a corrupt or mistyped file before its numbers reach the dynamics, not design limits:
+//  - size: config/towrisir.urdf is 12 KB and a URDF that names its meshes by file stays well
+//    under 1 MiB; 16 MiB bounds TinyXML's DOM (several times the text) and the parse time.
+constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;
+//  - element depth (<robot> = 1): the deepest URDF element is at 5 (robot/link/visual/geometry/
+//    mesh), extensions such as <gazebo> plugins add a few. TinyXML (for us and inside urdfdom)
+//    recurses once per level: a 50 000-deep file overflows the 8 MiB stack and 20 000 levels take
+//    seconds (4.6 s at -O2), so the depth is counted on the raw text before any parser runs; 64
+//    leaves ample room.
+constexpr int kMaxElementDepth = 64;
+//  - an origin farther than 1 km [m] from its frame: TowrISIR spans 1.06 m. Far beyond, the
+//    products of the dynamics (m |c|^2) swamp the body-scale terms, and the simulation
+//    overflows (an inertial origin of 1e200 m broke the closed loop at its first tick).
+constexpr double kMaxOriginDistanceM = 1e3;
+//  - an rpy angle beyond one turn [rad] (2 pi = 6.283, rounded up so that a written-out 2 pi
+//    passes): most likely degrees.
+constexpr double kMaxAngleRad = 6.3;
+//  - an axis component [-] above 1e6: the norm of three such components stays far from
+//    overflow, so the normalized axis is exact; below 1e-9 the axis is zero.
+constexpr double kMaxAxisComponent = 1e6;
+constexpr double kMinAxisNorm = 1e-9;
+//  - a body heavier than 10 t [kg] (the robot is 90 kg) or an inertia entry above 1e4 kg m^2
+//    (a 10 t solid sphere of 1.6 m radius; the trunk's largest is 2.6 kg m^2).
+constexpr double kMaxMassKg = 1e4;
+constexpr double kMaxInertiaKgM2 = 1e4;
 
 struct XmlElement {
   std::string name;
@@ -67,6 +98,22 @@ std::string Where(const std::string& source, int line) {
   return out.str();
 }
 
+enum class NumberStatus { kOk, kNotANumber, kNotFinite };
+
+// One number as urdfdom reads it (urdf::strToDouble: the whole text, C locale, leading
+// whitespace and a '+' sign allowed), with std::from_chars, which does not depend on the
+// locale. nan, inf and values that overflow a double are kNotFinite.
+NumberStatus ParseNumber(std::string_view text, double* value) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front())))
+    text.remove_prefix(1);
+  if (text.size() > 1 && text[0] == '+' && text[1] != '+' && text[1] != '-') text.remove_prefix(1);
+  const char* const end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *value);
+  if (ec == std::errc::result_out_of_range) return NumberStatus::kNotFinite;
+  if (ec != std::errc() || ptr != end) return NumberStatus::kNotANumber;
+  return std::isfinite(*value) ? NumberStatus::kOk : NumberStatus::kNotFinite;
+}
+
 RigidTransform ToTransform(const urdf::Pose& pose) {
   const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
   return RigidTransform(q.normalized().toRotationMatrix(),
@@ -82,6 +129,7 @@ class UrdfLoader {
       : xml_(xml), source_(source), arm_root_(arm_root) {}
 
   Model Load() {
+    CheckSizeAndDepth();
     ReadXmlStructure();
     ParseWithUrdfdom();
     BuildTree();
@@ -93,6 +141,171 @@ class UrdfLoader {
  private:
   [[noreturn]] void Fail(int line, const std::string& what) const {
     throw ConfigError(Where(source_, line) + ": " + what);
+  }
+
+  // Pass 0 (the raw text, before any XML parser): size and element depth (kMaxUrdfBytes,
+  // kMaxElementDepth). A flat scan that follows TinyXML's tokens: comments end at "-->", CDATA
+  // at "]]>", declarations, DOCTYPE and other "<!" or "<?" nodes at the next '>' (TinyXML's
+  // unknown nodes), quoted attribute values may hold '>'. Where it reads the text differently
+  // from TinyXML it counts more elements, never fewer; on an unterminated construct it stops and
+  // leaves the syntax error to TinyXML, which does not parse past it either.
+  void CheckSizeAndDepth() const {
+    if (xml_.size() > kMaxUrdfBytes) {
+      Fail(0, "the URDF is larger than the limit of " + std::to_string(kMaxUrdfBytes) +
+                  " bytes (16 MiB)");
+    }
+    const std::string_view text(xml_);
+    int line = 1;
+    int depth = 0;
+    std::size_t i = 0;
+    // Moves i past `end` (counting lines); false if the text ends first.
+    auto skip_past = [&](std::string_view end) {
+      const std::size_t found = text.find(end, i);
+      const std::size_t stop = found == std::string_view::npos ? text.size() : found + end.size();
+      for (; i < stop; ++i) line += text[i] == '\n';
+      return found != std::string_view::npos;
+    };
+    while (i < text.size()) {
+      if (text[i] != '<') {
+        line += text[i] == '\n';
+        ++i;
+        continue;
+      }
+      const std::string_view rest = text.substr(i);
+      const unsigned char next = rest.size() > 1 ? static_cast<unsigned char>(rest[1]) : 0;
+      if (rest.substr(0, 4) == "<!--") {
+        if (!skip_past("-->")) return;
+      } else if (rest.substr(0, 9) == "<![CDATA[") {
+        if (!skip_past("]]>")) return;
+      } else if (next == '/') {
+        if (!skip_past(">")) return;
+        if (depth > 0) --depth;
+      } else if (!(std::isalpha(next) || next == '_' || next >= 127)) {
+        if (!skip_past(">")) return;  // "<?", "<!" and TinyXML's other unknown nodes
+      } else {
+        ++depth;
+        if (depth > kMaxElementDepth) {
+          Fail(line, "elements nested deeper than " + std::to_string(kMaxElementDepth) +
+                         " levels (<robot> is level 1)");
+        }
+        char quote = 0;
+        char previous = 0;
+        for (++i; i < text.size(); ++i) {
+          const char c = text[i];
+          line += c == '\n';
+          if (quote != 0) {
+            if (c == quote) quote = 0;
+          } else if (c == '"' || c == '\'') {
+            quote = c;
+          } else if (c == '>') {
+            break;
+          }
+          previous = c;
+        }
+        if (i == text.size()) return;
+        ++i;
+        if (previous == '/') --depth;  // <element ... />
+      }
+    }
+  }
+
+  // A number attribute of `e` (false when absent); what = "link 'x': <mass value>".
+  bool NumberAttribute(const TiXmlElement* e, const char* key, const std::string& what,
+                       double* value) const {
+    const char* text = e->Attribute(key);
+    if (text == nullptr) return false;
+    switch (ParseNumber(text, value)) {
+      case NumberStatus::kOk:
+        return true;
+      case NumberStatus::kNotANumber:
+        Fail(e->Row(), what + " '" + text + "' is not a number");
+      case NumberStatus::kNotFinite:
+        break;
+    }
+    Fail(e->Row(), what + " '" + text + "' is not a finite number");
+  }
+
+  // An "x y z" attribute of `e` (false when absent), split at spaces as urdfdom does
+  // (urdf::Vector3::init); what = "joint 'x': <origin xyz>".
+  bool VectorAttribute(const TiXmlElement* e, const char* key, const std::string& what,
+                       Eigen::Vector3d* v) const {
+    const char* text = e->Attribute(key);
+    if (text == nullptr) return false;
+    const std::string_view all(text);
+    int count = 0;
+    std::size_t start = 0;
+    while (start <= all.size()) {
+      const std::size_t space = std::min(all.find(' ', start), all.size());
+      const std::string_view piece = all.substr(start, space - start);
+      start = space + 1;
+      if (piece.empty()) continue;
+      double value = 0.0;
+      const NumberStatus status = ParseNumber(piece, &value);
+      if (status == NumberStatus::kNotFinite) {
+        Fail(e->Row(), what + " '" + text + "' has a component '" + std::string(piece) +
+                           "' that is not a finite number");
+      }
+      if (status != NumberStatus::kOk || count == 3) {
+        Fail(e->Row(), what + " '" + text + "' is not three numbers separated by spaces");
+      }
+      (*v)(count++) = value;
+    }
+    if (count != 3) {
+      Fail(e->Row(), what + " '" + text + "' is not three numbers separated by spaces");
+    }
+    return true;
+  }
+
+  // The <origin> child of `parent`, if any: finite, xyz within kMaxOriginDistanceM, rpy within
+  // kMaxAngleRad. owner = "link 'x': <inertial>" or "joint 'x':".
+  void CheckOrigin(const TiXmlElement* parent, const std::string& owner) const {
+    const TiXmlElement* origin = parent->FirstChildElement("origin");
+    if (origin == nullptr) return;
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    if (VectorAttribute(origin, "xyz", owner + " <origin xyz>", &v) &&
+        v.norm() > kMaxOriginDistanceM) {
+      std::ostringstream what;
+      what << owner << " <origin xyz> '" << origin->Attribute("xyz") << "' is " << v.norm()
+           << " m away, above the limit of " << kMaxOriginDistanceM << " m";
+      Fail(origin->Row(), what.str());
+    }
+    if (VectorAttribute(origin, "rpy", owner + " <origin rpy>", &v) &&
+        v.cwiseAbs().maxCoeff() > kMaxAngleRad) {
+      std::ostringstream what;
+      what << owner << " <origin rpy> '" << origin->Attribute("rpy") << "' has an angle of "
+           << v.cwiseAbs().maxCoeff() << " rad, above the limit of " << kMaxAngleRad
+           << " rad (degrees for radians?)";
+      Fail(origin->Row(), what.str());
+    }
+  }
+
+  // A joint's numbers: origin, axis (finite, components within kMaxAxisComponent, not zero),
+  // and the <limit> attributes (finite; their signs and order are checked in CheckLimits).
+  void CheckJointNumbers(const TiXmlElement* e, const std::string& name) const {
+    const std::string owner = "joint '" + name + "':";
+    CheckOrigin(e, owner);
+    if (const TiXmlElement* axis = e->FirstChildElement("axis")) {
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      if (VectorAttribute(axis, "xyz", owner + " <axis xyz>", &v)) {
+        if (v.cwiseAbs().maxCoeff() > kMaxAxisComponent) {
+          std::ostringstream what;
+          what << owner << " <axis xyz> '" << axis->Attribute("xyz") << "' has a component of "
+               << v.cwiseAbs().maxCoeff() << ", above the limit of " << kMaxAxisComponent
+               << " (an axis is a direction)";
+          Fail(axis->Row(), what.str());
+        }
+        if (v.norm() < kMinAxisNorm) {
+          Fail(axis->Row(), "joint '" + name + "' has a zero or invalid <axis> '" +
+                                axis->Attribute("xyz") + "'");
+        }
+      }
+    }
+    if (const TiXmlElement* limit = e->FirstChildElement("limit")) {
+      double value = 0.0;
+      for (const char* key : {"lower", "upper", "effort", "velocity"}) {
+        NumberAttribute(limit, key, owner + " <limit " + key + ">", &value);
+      }
+    }
   }
 
   // Pass 1 (TinyXML): syntax, element lines, joint order, the single root.
@@ -116,7 +329,7 @@ class UrdfLoader {
         Fail(e->Row(), std::string("link '") + name + "' defined twice");
       link_line_[name] = e->Row();
       link_order_.push_back({name, e->Row()});
-      CheckInertialElement(e, name);
+      CheckLinkNumbers(e, name);
     }
     for (const TiXmlElement* e = robot->FirstChildElement("joint"); e != nullptr;
          e = e->NextSiblingElement("joint")) {
@@ -158,6 +371,7 @@ class UrdfLoader {
         Fail(j.line, "joint '" + j.name + "' has no <limit> (a " + j.type +
                          " joint needs lower, upper, effort and velocity)");
       }
+      CheckJointNumbers(e, j.name);
       joint_line_[j.name] = j.line;
       joints_.push_back(j);
     }
@@ -184,27 +398,55 @@ class UrdfLoader {
     robot_name_ = robot->Attribute("name") ? robot->Attribute("name") : "";
   }
 
-  // What urdfdom would reject without a line number: an <inertial> without a numeric <mass> or
-  // <inertia>. Checked here so that the message names the line.
-  void CheckInertialElement(const TiXmlElement* link, const std::string& name) const {
+  // What urdfdom would reject without a line number (an <inertial> without a numeric <mass> or
+  // <inertia>, a number it cannot read) and what it would accept but the model cannot use (a
+  // non-finite number, a mass above kMaxMassKg, an inertia entry above kMaxInertiaKgM2, an
+  // origin out of bounds), here so that the message names the line. Also the origins of
+  // <visual> and <collision>, which urdfdom reads too. The sign of the mass and the
+  // positive-definiteness of the inertia are checked in LinkInertia.
+  void CheckLinkNumbers(const TiXmlElement* link, const std::string& name) const {
+    const std::string owner = "link '" + name + "':";
+    for (const char* child : {"visual", "collision"}) {
+      for (const TiXmlElement* e = link->FirstChildElement(child); e != nullptr;
+           e = e->NextSiblingElement(child)) {
+        CheckOrigin(e, owner + " <" + child + ">");
+      }
+    }
     const TiXmlElement* inertial = link->FirstChildElement("inertial");
     if (inertial == nullptr) return;
+    CheckOrigin(inertial, owner + " <inertial>");
     const TiXmlElement* mass = inertial->FirstChildElement("mass");
     double value = 0.0;
     if (mass == nullptr) {
-      Fail(inertial->Row(), "link '" + name + "': <inertial> has no <mass>");
+      Fail(inertial->Row(), owner + " <inertial> has no <mass>");
     }
-    if (mass->QueryDoubleAttribute("value", &value) != TIXML_SUCCESS) {
-      Fail(mass->Row(), "link '" + name + "': <mass value> is missing or not a number");
+    if (mass->Attribute("value") == nullptr ||
+        ParseNumber(mass->Attribute("value"), &value) == NumberStatus::kNotANumber) {
+      Fail(mass->Row(), owner + " <mass value> is missing or not a number");
+    }
+    NumberAttribute(mass, "value", owner + " <mass value>", &value);
+    if (value > kMaxMassKg) {
+      std::ostringstream what;
+      what << owner << " <mass value> " << value << " kg is above the limit of " << kMaxMassKg
+           << " kg";
+      Fail(mass->Row(), what.str());
     }
     const TiXmlElement* inertia = inertial->FirstChildElement("inertia");
     if (inertia == nullptr) {
-      Fail(inertial->Row(), "link '" + name + "': <inertial> has no <inertia>");
+      Fail(inertial->Row(), owner + " <inertial> has no <inertia>");
     }
     for (const char* key : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) {
-      if (inertia->QueryDoubleAttribute(key, &value) != TIXML_SUCCESS) {
-        Fail(inertia->Row(),
-             "link '" + name + "': <inertia " + key + "> is missing or not a number");
+      const std::string what = owner + " <inertia " + key + ">";
+      if (inertia->Attribute(key) == nullptr ||
+          ParseNumber(inertia->Attribute(key), &value) == NumberStatus::kNotANumber) {
+        Fail(inertia->Row(), what + " is missing or not a number");
+      }
+      NumberAttribute(inertia, key, what, &value);
+      if (std::abs(value) > kMaxInertiaKgM2) {
+        std::ostringstream out;
+        out << what << " " << value << " kg m^2 is above the limit of " << kMaxInertiaKgM2
+            << " kg m^2 in magnitude";
+        Fail(inertia->Row(), out.str());
       }
     }
   }
@@ -330,8 +572,12 @@ class UrdfLoader {
       body.joint_type = xj.type == "revolute"     ? JointType::kRevolute
                         : xj.type == "continuous" ? JointType::kContinuous
                                                   : JointType::kPrismatic;
+      // Pass 1 bounded the components, so the norm neither overflows nor underflows; checked
+      // again on urdfdom's numbers (its parser is not ours) and on the result.
       const Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (!axis.allFinite() || axis.norm() < 1e-9) {
+      if (!axis.allFinite() || axis.norm() < kMinAxisNorm ||
+          axis.cwiseAbs().maxCoeff() > kMaxAxisComponent ||
+          std::abs(axis.normalized().norm() - 1.0) > 1e-12) {
         Fail(xj.line, "joint '" + xj.name + "' has a zero or invalid <axis>");
       }
       body.axis_B = axis.normalized();
@@ -380,11 +626,17 @@ Model Model::FromUrdfString(const std::string& xml, const std::string& source_na
 }
 
 Model Model::FromUrdfFile(const std::string& path, const std::string& arm_root_joint) {
-  std::ifstream file(path);
+  std::ifstream file(path, std::ios::binary);
   if (!file) throw ConfigError(path + ": cannot open URDF file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return FromUrdfString(text.str(), path, arm_root_joint);
+  // At most one byte more than the size limit is read: FromUrdfString refuses the text then,
+  // and a huge (or endless) file is never held in memory.
+  std::string text;
+  char buffer[65536];
+  while (text.size() <= kMaxUrdfBytes && file.read(buffer, sizeof buffer).gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(file.gcount()));
+  }
+  if (file.bad()) throw ConfigError(path + ": cannot read URDF file");
+  return FromUrdfString(text, path, arm_root_joint);
 }
 
 }  // namespace wbc

@@ -100,4 +100,26 @@ TEST(QpTool, BadInputGivesOneLineAndExitOne) {
   }
 }
 
+// Agreement needs two solutions: two failures (the same invalid_input, the same infeasible
+// verdict) compare nothing, so compare says no and exits 1 naming the file and both statuses.
+TEST(QpTool, CompareWhenNeitherSolverSolvesIsNotAgreementAndExitsOne) {
+  const struct {
+    const char* file;
+    const char* statuses;
+  } cases[] = {
+      {"indefinite.qp", "(active-set: invalid_input, ipopt: invalid_input)"},
+      {"infeasible.qp", "(active-set: infeasible, ipopt: infeasible)"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.file);
+    const ToolRun run = RunTool("compare " + kData + c.file);
+    EXPECT_EQ(run.exit_code, 1) << run.out;
+    EXPECT_FALSE(Contains(run.out, "agreement: yes")) << run.out;
+    EXPECT_TRUE(Contains(run.out, "agreement: no (neither solver solved the problem)")) << run.out;
+    EXPECT_TRUE(Contains(run.out, "wbcd-qp: " + kData + c.file +
+                                      ": neither solver solved the problem " + c.statuses))
+        << run.out;
+  }
+}
+
 }  // namespace

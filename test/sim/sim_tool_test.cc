@@ -1,10 +1,11 @@
 // wbcd-sim, run as a user would: a 1 s flat-ground drive (config/scenarios/drive.yaml shortened
 // with --set) writes the CSV, the summary and (with gnuplot) the plots; bad scenarios and bad
-// overrides exit 1 with one line naming file:line:key.
+// overrides exit 1 with one line naming file:line:key; a loop that breaks exits 1.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -189,6 +190,51 @@ TEST(WbcdSimTool, UnreachableMissionIsRefusedNamingTheTime) {
       RunSim("run " + wall + " --out " + TempDir("reach") + " --set world.wall.face_y_m=2.5");
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_NE(run.output.find("cannot reach the end-effector target at t = "), std::string::npos)
+      << run.output;
+}
+
+// A loop that breaks (the backend refuses I/O or the state becomes non-finite) is a run that did
+// not complete: exit 1, one line on stderr, no summary (not even an earlier run's in DIR), the
+// CSV with the ticks before. No valid model and scenario break the loop on demand, so the tool's
+// test hook WBCD_SIM_TEST_BREAK_AT_TICK stands in for the backend's refusal.
+TEST(WbcdSimTool, BrokenLoopExits1WithOneLineAndNoSummary) {
+  const std::string out = TempDir("broken");
+  const std::string args = "run " + kDrive + " --out " + out + " --set duration_s=0.2";
+  ASSERT_EQ(RunSim(args).exit_code, 0);
+  ASSERT_TRUE(std::filesystem::exists(out + "/summary.json"));
+
+  // stderr alone (stdout to /dev/null).
+  const ToolRun run =
+      wbcd::test::RunCommand("{ WBCD_SIM_TEST_BREAK_AT_TICK=100 " + std::string(WBCD_SIM_TOOL) +
+                             " " + args + " 2>&1 >/dev/null; }");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_EQ(run.output.rfind("wbcd-sim: closed loop broke at t = 0.099 s", 0), 0u) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(out + "/summary.json"));
+  std::ifstream csv(out + "/timeseries.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) rows += !line.empty();
+  EXPECT_EQ(rows, 100);
+
+  const ToolRun bad = wbcd::test::RunCommand("WBCD_SIM_TEST_BREAK_AT_TICK=soon " +
+                                             std::string(WBCD_SIM_TOOL) + " " + args);
+  EXPECT_EQ(bad.exit_code, 1) << bad.output;
+  EXPECT_NE(bad.output.find("WBCD_SIM_TEST_BREAK_AT_TICK: expected a tick number, got 'soon'"),
+            std::string::npos)
+      << bad.output;
+  std::filesystem::remove_all(out);
+}
+
+// The model loader's refusals reach the tool: an inertial origin of 1e30 m, which the loader
+// once accepted and the simulation then ran with, exits 1 naming the URDF's line.
+TEST(WbcdSimTool, AbsurdUrdfIsRefusedBeforeTheRun) {
+  const std::string urdf = std::string(WBCD_TEST_DATA_DIR) + "/bad/huge_inertial_origin.urdf";
+  const ToolRun run =
+      RunSim("run " + kDrive + " --out " + TempDir("absurd") + " --set config.robot.urdf=" + urdf);
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("huge_inertial_origin.urdf:7: link 'thigh': <inertial> <origin xyz>"),
+            std::string::npos)
       << run.output;
 }
 

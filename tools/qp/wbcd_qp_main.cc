@@ -4,8 +4,9 @@
 //   wbcd-qp compare FILE
 //
 // Exit status: 0 solved to optimality (compare: both optimal and objectives within 1e-6
-// relative); 2 the solver did not reach kOptimal (compare: they disagree); 1 bad command line or
-// bad file, with a one-line message on stderr.
+// relative: agreement); 2 the solver did not reach kOptimal (compare: one solved and the other
+// did not, or the objectives differ); 1 bad command line or bad file, or (compare) neither solver
+// reached kOptimal, with a one-line message on stderr.
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -70,9 +71,20 @@ int Main(const std::vector<std::string>& args) {
     const wbcd::tools::SolveReport a = Run("active-set", problem);
     const wbcd::tools::SolveReport b = Run("ipopt", problem);
     std::fputs(wbcd::tools::FormatCompareText(a, b).c_str(), stdout);
-    const bool agree = a.result.status == b.result.status &&
-                       (a.result.status != wbc::qp::QpStatus::kOptimal ||
-                        wbcd::tools::RelativeObjectiveGap(a, b) <= kAgreementTol);
+    // Agreement is two solutions with the same objective. Two failures are not: a shared
+    // invalid_input or infeasible verdict compares no solution, so the comparison did not run.
+    const bool a_solved = a.result.status == wbc::qp::QpStatus::kOptimal;
+    const bool b_solved = b.result.status == wbc::qp::QpStatus::kOptimal;
+    if (!a_solved && !b_solved) {
+      std::printf("agreement: no (neither solver solved the problem)\n");
+      std::fflush(stdout);
+      std::fprintf(
+          stderr, "wbcd-qp: %s: neither solver solved the problem (active-set: %s, ipopt: %s)\n",
+          file.c_str(), wbc::qp::ToString(a.result.status), wbc::qp::ToString(b.result.status));
+      return 1;
+    }
+    const bool agree =
+        a_solved && b_solved && wbcd::tools::RelativeObjectiveGap(a, b) <= kAgreementTol;
     std::printf("agreement: %s\n", agree ? "yes" : "no");
     return agree ? 0 : 2;
   }

@@ -1,0 +1,83 @@
+# wbcd configuration (schema: docs/configuration.md). Units: SI, angles in rad.
+version: 1
+control_period_s: 0.001          # 1 kHz control loop
+backend: sim                     # sim (Bullet, sim_backend/) | can (SocketCAN, hal/)
+can_map: ../../../config/can/towrisir.yaml       # the CAN map (docs/can.md), relative to this file; used by backend: can
+
+robot:
+  urdf: ../../../config/towrisir.urdf            # relative to this file
+  # Actuated joints in velocity order; must be the URDF's movable joints in declaration order.
+  joints: [lf_haa, lf_hfe, lf_kfe, rf_haa, rf_hfe, rf_kfe,
+           lh_haa, lh_hfe, lh_kfe, rh_haa, rh_hfe, rh_kfe,
+           lf_wheel, rf_wheel, lh_wheel, rh_wheel,
+           arm_1, arm_2, arm_3, arm_4, arm_5, arm_6]
+  arm_root_joint: arm_0          # its subtree is the arm; the rest is the quadruped (eq. 4)
+  end_effector_frame: arm_ee
+  wheel_radius_m: 0.1
+  # Nominal standing posture: wheels straight below the HFE joints, quadruped CoM at 0.4735 m
+  # (docs/robot-model.md derives it). Arm folded over the trunk.
+  nominal_posture: [0.0, 0.9, -1.7362, 0.0, 0.9, -1.7362,
+                    0.0, 0.9, -1.7362, 0.0, 0.9, -1.7362,
+                    0.0, 0.0, 0.0, 0.0,
+                    0.0, -0.5, 1.2, 0.0, -0.7, 0.0]
+
+controller:
+  formulation: nullspace_opspace  # nullspace_opspace | nullspace_jointspace | weighted
+  nullspace_metric: contact_consistent  # contact_consistent (Nc inv(M)) | inverse_inertia (paper)
+  eigen_threshold: 1.0e-6         # eq. (20) truncation of small eigenvalues
+  regularization: 1.0e-6          # eps in H = A W A' + eps I
+  friction_mu: 0.6
+  normal_force_min_n: 20.0
+  normal_force_max_n: 1500.0
+  qp_max_iterations: 200
+  qp_time_budget_s: 4.0e-4
+  tasks:                          # priority 0 is the highest
+    # com rows: [average angular velocity (kd damps the momentum, eq. 26; kp pulls the base
+    # orientation, our addition: 0 is the paper's task); CoM position]
+    - {name: com, type: com, priority: 0, weight: 1.0,
+       kp: [100, 100, 100, 400, 400, 400], kd: [20, 20, 20, 40, 40, 40]}
+    - {name: wheels, type: wheels, priority: 1, weight: 1.0, kp: 0.0, kd: 50.0}
+    - {name: end_effector, type: end_effector, priority: 2, weight: 1.0,
+       kp: [200, 200, 200, 400, 400, 400], kd: [28, 28, 28, 40, 40, 40]}
+    - {name: posture, type: posture, priority: 3, weight: 0.01, kp: 100.0, kd: 20.0}
+
+safety:
+  qp_failure_ticks: 10            # consecutive QP failures before FAULT
+  reference_timeout_s: 0.1        # no valid reference for longer: hold the CoM, brake
+  overrun_streak: 5
+  damping_duration_s: 1.0
+  joint_damping_nms: 20.0
+  sensor_timeout_s: 0.005
+  # A reference_t outside these is rejected and counted (docs/daemon.md, reference validation).
+  reference_limits:
+    com_z_min_m: 0.2              # CoM height band [m]
+    com_z_max_m: 1.0
+    max_abs_xy_m: 1000.0          # |x|, |y| of the CoM and end-effector references [m]
+    max_speed_m_s: 3.0            # CoM and end-effector speeds [m/s]
+    max_accel_m_s2: 30.0          # [m/s^2]
+    max_angular_rate_rad_s: 5.0   # [rad/s]
+    max_angular_accel_rad_s2: 100.0
+    max_wheel_rate_rad_s: 40.0    # 4 m/s at r = 0.1 m [rad/s]
+    max_wheel_accel_rad_s2: 400.0
+    max_ee_distance_m: 2.0        # |p_WE - p_WG| [m]
+    max_suspension_x_m: 1.0       # [m]
+    max_validity_s: 10.0          # largest validity horizon accepted [s]
+    # Jumps between consecutive references: |dp| <= rate * dt + tolerance (dt from utime).
+    max_com_rate_m_s: 3.0
+    max_ee_rate_m_s: 3.0
+    jump_tolerance_m: 0.01
+
+lcm:
+  url: "udpm://239.255.76.67:7667?ttl=0"
+  channels:
+    state: WBCD_STATE
+    reference: WBCD_REFERENCE
+    command: WBCD_COMMAND
+    status: WBCD_STATUS
+    hal_status: WBCD_HAL_STATUS
+  status_rate_hz: 100.0
+
+realtime:
+  enabled: true
+  priority: 80
+  cpu: 1

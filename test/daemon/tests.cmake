@@ -134,3 +134,6 @@ wbcd_add_gtest(can_rt_loop_test
   SOURCES daemon/can_rt_loop_test.cc
   LIBS wbcd::daemon wbcd::rig_engine wbcd::planner
   LABELS scenario)
+
+# A hostile process on the loopback against the daemon, planner and logger (lcm-netns).
+include(${CMAKE_CURRENT_SOURCE_DIR}/daemon/adversarial_lcm_test.cmake)

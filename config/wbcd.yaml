@@ -72,23 +72,38 @@ safety:
   # The RT thread's limits on the reference in use, relative to the measured robot
   # (docs/daemon.md, reference governor). A reference inside them passes unchanged.
   governor:
-    com_max_error_xy_m: 0.02      # CoM reference from the measured CoM, horizontal [m]
-    com_max_error_z_m: 0.02       # and vertical [m]
+    com_max_error_xy_m: 0.05      # CoM reference from the measured CoM, horizontal [m]
+    com_max_error_z_m: 0.03       # and vertical [m]
     com_height_min_m: 0.40        # CoM height above the wheels' mean contact height [m]
     com_height_max_m: 0.52
     max_speed_m_s: 2.0            # CoM speed; wheel rates / r [m/s]
     max_accel_m_s2: 2.0           # CoM acceleration and speed slew; wheels / r [m/s^2]
+    max_lateral_speed_m_s: 0.1    # CoM velocity across the heading (the wheels roll along it) [m/s]
+    max_vertical_speed_m_s: 0.1   # [m/s]
+    max_tilt_rate_rad_s: 0.2      # roll and pitch rates of the quadruped [rad/s]
+    max_wheel_disagreement_m_s: 0.3  # wheel rate x r from the CoM's forward velocity reference [m/s]
     max_tilt_rad: 0.1             # base roll/pitch reference from level [rad]
     max_yaw_error_rad: 0.3        # base heading reference from the measured heading [rad]
     max_angular_rate_rad_s: 1.0   # base and quadruped angular rates [rad/s]
     max_wheel_angle_error_rad: 0.5  # a held wheel's angle from its measured angle [rad]
-    ee_max_error_m: 0.10          # hand reference from the measured hand [m]
+    ee_max_error_m: 0.15          # hand reference from the measured hand [m]
     ee_max_reach_m: 0.80          # hand reference from the arm root joint [m]
-    ee_max_rotation_error_rad: 0.3
+    ee_max_rotation_error_rad: 0.8
     ee_max_speed_m_s: 1.5
     ee_max_accel_m_s2: 5.0
     ee_max_angular_rate_rad_s: 2.0
     ee_max_angular_accel_rad_s2: 20.0
+    # The tasks' demands |a_ff + kd (v_ref - v) + kp (p_ref - p)|: beyond them the reference's
+    # deviation from the measured state is scaled down.
+    com_max_demand_m_s2: 4.0
+    com_max_angular_demand_rad_s2: 5.0
+    wheel_max_demand_rad_s2: 100.0
+    ee_max_demand_m_s2: 30.0
+    ee_max_angular_demand_rad_s2: 150.0
+    # The velocity references within these of the measured ones (braking never limited).
+    com_max_velocity_error_m_s: 0.1
+    com_max_angular_rate_error_rad_s: 0.25
+    wheel_max_rate_error_rad_s: 1.0   # from the rate that rolls at the hub's velocity
     posture_limit_margin_rad: 0.1   # arm posture kept inside the joint limits [rad]
     max_suspension_offset_m: 0.05   # suspension_x_B from its value at ENABLE [m]
     max_suspension_rate_m_s: 0.2

@@ -41,6 +41,7 @@ add_library(wbcd_daemon
   rt_setup.cc
   sd_notify.cc
   lcm_bridge.cc
+  lcm_udp_receiver.cc
 )
 add_library(wbcd::daemon ALIAS wbcd_daemon)
 wbcd_target_settings(wbcd_daemon)

@@ -17,6 +17,9 @@ namespace {
 // Poll timeout of the LCM socket: the thread also drains the ring, so it must come round at
 // least once per few ticks even without incoming traffic [ms].
 constexpr int kPollMs = 1;
+// Datagrams read per wake-up at most, so that the ring is drained at least this often even in a
+// flood (512 per 1 ms poll: half a million a second) [-].
+constexpr int kMaxDatagramsPerPoll = 512;
 
 AcceptedReference Prototype(const Config& config) {
   AcceptedReference a;
@@ -42,10 +45,20 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
                              " is not usable (udpm needs a multicast route on lo: run inside "
                              "scripts/lcm-netns, or see docs/deploy.md)");
   }
-  lcm_subscribe(lcm_.getUnderlyingLCM(), config.lcm.reference_channel.c_str(),
-                &LcmBridge::OnReferenceC, this);
-  lcm_subscribe(lcm_.getUnderlyingLCM(), config.lcm.command_channel.c_str(), &LcmBridge::OnCommandC,
-                this);
+  // On udpm the daemon reads the socket itself and never subscribes through liblcm, whose
+  // receive thread then never starts (LCM 1.3.1 creates it on the first subscription).
+  udp_ = LcmUdpReceiver::Open(config.lcm.url);
+  if (udp_ != nullptr) {
+    udp_->Subscribe(config.lcm.reference_channel,
+                    [this](const void* data, std::uint32_t size) { OnReference(data, size); });
+    udp_->Subscribe(config.lcm.command_channel,
+                    [this](const void* data, std::uint32_t size) { OnCommand(data, size); });
+  } else {
+    lcm_subscribe(lcm_.getUnderlyingLCM(), config.lcm.reference_channel.c_str(),
+                  &LcmBridge::OnReferenceC, this);
+    lcm_subscribe(lcm_.getUnderlyingLCM(), config.lcm.command_channel.c_str(),
+                  &LcmBridge::OnCommandC, this);
+  }
   status_.num_tasks = static_cast<std::int32_t>(config.controller.tasks.size());
   for (const TaskConfig& t : config.controller.tasks) status_.task_name.push_back(t.name);
   status_.task_error.assign(config.controller.tasks.size(), 0.0);
@@ -244,6 +257,9 @@ void LcmBridge::PublishStatus(const TickSnapshot& s, const Transition& t,
   m.commands_rejected_replay = cc.rejected_replay;
   m.requests_refused = s.requests_refused;
   m.requests_debounced = s.requests_debounced;
+  if (udp_ != nullptr) {
+    m.lcm_datagrams_dropped = udp_->counters().fragments + udp_->counters().malformed;
+  }
   m.state_ring_dropped = static_cast<std::int64_t>(ch_->snapshots.dropped());
   m.reference_mailbox_overwritten = static_cast<std::int64_t>(ch_->references.overwritten());
   lcm_.publish(config_.lcm.status_channel, &m);
@@ -343,11 +359,18 @@ void LcmBridge::Drain(std::int64_t now_us) {
 }
 
 void LcmBridge::Run() {
-  pollfd fd{lcm_.getFileno(), POLLIN, 0};
+  pollfd fd{udp_ != nullptr ? udp_->fd() : lcm_.getFileno(), POLLIN, 0};
   while (!stop_.load(std::memory_order_relaxed)) {
     const bool done = ch_->loop_done.load(std::memory_order_acquire);
     fd.revents = 0;
-    if (poll(&fd, 1, kPollMs) > 0 && (fd.revents & POLLIN) != 0) lcm_.handle();
+    if (poll(&fd, 1, kPollMs) > 0 && (fd.revents & POLLIN) != 0) {
+      // Every datagram waiting, not one per poll: a flood must not starve the real messages.
+      if (udp_ != nullptr) {
+        udp_->Drain(kMaxDatagramsPerPoll);
+      } else {
+        lcm_.handle();
+      }
+    }
     const std::int64_t now = MonotonicUs();
     Drain(now);
     reference_rejections_.Flush(now);

@@ -29,6 +29,7 @@
 #include "daemon/command_gate.h"
 #include "daemon/config/config.h"
 #include "daemon/hal_warnings.h"
+#include "daemon/lcm_udp_receiver.h"
 #include "daemon/reference_validator.h"
 #include "daemon/rejection_log.h"
 #include "daemon/tick_io.h"
@@ -80,7 +81,8 @@ class LcmBridge {
 
   const Config& config_;
   DaemonChannels* ch_;
-  lcm::LCM lcm_;
+  lcm::LCM lcm_;                         // publishing (and receiving, for URLs other than udpm)
+  std::unique_ptr<LcmUdpReceiver> udp_;  // receiving on udpm (lcm_udp_receiver.h says why)
   ReferenceValidator validator_;
   std::atomic<bool> stop_{false};
   std::int64_t status_period_us_;

@@ -87,13 +87,67 @@ bool ClampToBall(const Eigen::Vector3d& centre, double radius, Eigen::Vector3d* 
   return true;
 }
 
+// The factor s in (0, 1] that brings |ff + kp (.) e| to at most `max`: the feed-forward and the
+// stiffness part of the demand. The damping part kd (v_ref - v) is left alone: scaling it too
+// would take the damping away exactly when the robot moves fastest (tried: the closed loop
+// then falls sooner); v_ref itself is bounded and slewed.
+template <class V>
+double DemandScale(const V& kp, const V& e, const V& ff, double max) noexcept {
+  const double n = (ff + kp.cwiseProduct(e)).norm();
+  return n > max ? max / n : 1.0;
+}
+
+// The rotation vector of R_ref R_meas' (world frame) [rad].
+Eigen::Vector3d RotationVector(const Eigen::Quaterniond& R_ref,
+                               const Eigen::Quaterniond& R_meas) noexcept {
+  Eigen::AngleAxisd aa(R_ref * R_meas.conjugate());
+  double angle = aa.angle();
+  Eigen::Vector3d axis = aa.axis();
+  if (angle > kPi) {
+    angle = 2.0 * kPi - angle;
+    axis = -axis;
+  }
+  return angle * axis;
+}
+
+// R_meas turned by s times the rotation vector e.
+Eigen::Quaterniond Turned(const Eigen::Quaterniond& R_meas, const Eigen::Vector3d& e,
+                          double s) noexcept {
+  const double angle = s * e.norm();
+  if (angle < 1e-15) return R_meas;
+  return (Eigen::Quaterniond(Eigen::AngleAxisd(angle, e.normalized())) * R_meas).normalized();
+}
+
+// A position reference and its feed-forward scaled so that |a_ff + kp (p_ref - p)| <= max.
+bool LimitPositionDemand(const Eigen::Vector3d& kp, double max, const Eigen::Vector3d& p,
+                         Eigen::Vector3d* p_ref, Eigen::Vector3d* a_ref) noexcept {
+  const Eigen::Vector3d e = *p_ref - p;
+  const double s = DemandScale(kp, e, *a_ref, max);
+  if (s >= 1.0) return false;
+  *p_ref = p + s * e;
+  *a_ref *= s;
+  return true;
+}
+
+// The same for an orientation (its rotation vector from the measured one) and its angular
+// acceleration feed-forward.
+bool LimitRotationDemand(const Eigen::Vector3d& kp, double max, const Eigen::Quaterniond& R,
+                         Eigen::Quaterniond* R_ref, Eigen::Vector3d* dw_ref) noexcept {
+  const Eigen::Vector3d e = RotationVector(*R_ref, R);
+  const double s = DemandScale(kp, e, *dw_ref, max);
+  if (s >= 1.0) return false;
+  *R_ref = Turned(R, e, s);
+  *dw_ref *= s;
+  return true;
+}
+
 }  // namespace
 
-ReferenceGovernor::ReferenceGovernor(const GovernorLimits& limits,
+ReferenceGovernor::ReferenceGovernor(const GovernorLimits& limits, const GovernorGains& gains,
                                      const Eigen::VectorXd& posture_lower,
                                      const Eigen::VectorXd& posture_upper, double wheel_radius_m,
                                      int arm_offset, double period_s)
-    : l_(limits), r_(wheel_radius_m), arm_offset_(arm_offset), dt_(period_s) {
+    : l_(limits), k_(gains), r_(wheel_radius_m), arm_offset_(arm_offset), dt_(period_s) {
   const int n = static_cast<int>(posture_lower.size()) - arm_offset;
   arm_lower_ = posture_lower.tail(std::max(0, n)).array() + limits.posture_limit_margin_rad;
   arm_upper_ = posture_upper.tail(std::max(0, n)).array() - limits.posture_limit_margin_rad;
@@ -125,6 +179,28 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   // the height band. The position clamp bounds the feedback kp * error the controller turns
   // into a CoM acceleration; the slew bounds the feed-forward.
   limited |= ClampNorm(&r.v_WG, l_.max_speed_m_s);
+  {
+    // Heading frame H: x along the measured heading, z up. Across it and vertically the wheels
+    // cannot move the robot: no velocity reference there beyond a small band.
+    const double yaw = Yaw(m.R_WB);
+    const Eigen::Matrix3d R_WH =
+        Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    Eigen::Vector3d v_H = R_WH.transpose() * r.v_WG;
+    bool cut = ClampScalar(&v_H.y(), -l_.max_lateral_speed_m_s, l_.max_lateral_speed_m_s);
+    cut |= ClampScalar(&v_H.z(), -l_.max_vertical_speed_m_s, l_.max_vertical_speed_m_s);
+    // At the ends of the height band no velocity further out.
+    const double height = m.p_WG.z() - m.ground_z;
+    if (height <= l_.com_height_min_m) cut |= ClampScalar(&v_H.z(), 0.0, l_.max_vertical_speed_m_s);
+    if (height >= l_.com_height_max_m)
+      cut |= ClampScalar(&v_H.z(), -l_.max_vertical_speed_m_s, 0.0);
+    if (cut) {
+      r.v_WG = R_WH * v_H;
+      limited = true;
+    }
+    // Roll and pitch rates (w_G is in G = base axes) near zero; the yaw rate by the norm below.
+    limited |= ClampScalar(&r.w_G.x(), -l_.max_tilt_rate_rad_s, l_.max_tilt_rate_rad_s);
+    limited |= ClampScalar(&r.w_G.y(), -l_.max_tilt_rate_rad_s, l_.max_tilt_rate_rad_s);
+  }
   limited |= Slew(v_WG_, l_.max_accel_m_s2 * dt_, &r.v_WG);
   v_WG_ = r.v_WG;
   limited |= ClampNorm(&r.a_WG, l_.max_accel_m_s2);
@@ -143,10 +219,17 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   limited |= LimitBaseOrientation(l_.max_tilt_rad, l_.max_yaw_error_rad, Yaw(m.R_WB), &r.R_WB);
   limited |= ClampNorm(&r.w_WB_W, l_.max_angular_rate_rad_s);
 
-  // Wheels: rates as the CoM's over the radius; a held wheel's angle near where it is.
+  // Wheels: rates as the CoM's over the radius; a held wheel's angle near where it is. And the
+  // wheels agree with the CoM: each rate within max_wheel_disagreement_m_s / r of the rate that
+  // rolls at the CoM's forward velocity reference (a CoM asked to move with its wheels braked,
+  // or the reverse, has the robot skid).
   const double w_max = l_.max_speed_m_s / r_;
   const double dw_max = l_.max_accel_m_s2 / r_;
+  const double yaw_m = Yaw(m.R_WB);
+  const double v_forward = std::cos(yaw_m) * r.v_WG.x() + std::sin(yaw_m) * r.v_WG.y();
+  const double w_agree = l_.max_wheel_disagreement_m_s / r_;
   for (int i = 0; i < 4; ++i) {
+    limited |= ClampScalar(&r.qd_wheel(i), v_forward / r_ - w_agree, v_forward / r_ + w_agree);
     limited |= ClampScalar(&r.qd_wheel(i), -w_max, w_max);
     limited |=
         ClampScalar(&r.qd_wheel(i), qd_wheel_(i) - dw_max * dt_, qd_wheel_(i) + dw_max * dt_);
@@ -181,6 +264,67 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
     limited |= ClampScalar(&r.suspension_x_B(i), suspension_(i) - step, suspension_(i) + step);
   }
   suspension_ = r.suspension_x_B;
+
+  limited |= LimitDemands(m, &r);
+  v_WG_ = r.v_WG;
+  v_WE_ = r.v_WE;
+  qd_wheel_ = r.qd_wheel;
+  return limited;
+}
+
+// v_ref within a band of the measured v, per row: the damping part kd (v_ref - v) of a task's
+// demand bounded (kd times the band) like its stiffness part. A velocity reference the robot does
+// not follow (the wheels braked while the CoM is asked to move, or the reverse) then pulls it at a
+// bounded rate instead of asking for an acceleration the wheels cannot transmit. Braking is never
+// limited: the band always reaches to rest (a reference towards zero from a robot moving fast the
+// wrong way keeps all its damping).
+bool ClampRateBand(double v, double band, double* v_ref) noexcept {
+  const double lo = v > 0.0 ? std::min(v - band, 0.0) : v - band;
+  const double hi = v < 0.0 ? std::max(v + band, 0.0) : v + band;
+  return ClampScalar(v_ref, lo, hi);
+}
+
+template <class V>
+bool LimitRate(double band, const V& v, V* v_ref) noexcept {
+  bool limited = false;
+  for (Eigen::Index i = 0; i < v.size(); ++i) limited |= ClampRateBand(v(i), band, &(*v_ref)(i));
+  return limited;
+}
+
+bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
+                                     wbc::ControllerReference* ref) noexcept {
+  wbc::ControllerReference& r = *ref;
+  bool limited = false;
+  // The rates of the tasks that move the whole robot: the CoM (linear and angular rows) and
+  // the wheels. (The hand's are left to its own slew and speed limits: the arm is light, and
+  // bounding its damping reference made hand-orientation streams tip the robot in the
+  // property test.)
+  limited |= LimitRate(l_.com_max_velocity_error_m_s, m.v_WG, &r.v_WG);
+  limited |= LimitRate(l_.com_max_angular_rate_error_rad_s, m.w_G, &r.w_G);
+  for (int i = 0; i < 4; ++i) {
+    limited |= ClampRateBand(m.qd_wheel_rolling(i), l_.wheel_max_rate_error_rad_s, &r.qd_wheel(i));
+  }
+  // CoM (eq. 26): linear rows; angular rows (the base orientation, no feed-forward).
+  Eigen::Vector3d no_feed_forward = Eigen::Vector3d::Zero();
+  limited |=
+      LimitPositionDemand(k_.com_kp_linear, l_.com_max_demand_m_s2, m.p_WG, &r.p_WG, &r.a_WG);
+  limited |= LimitRotationDemand(k_.com_kp_angular, l_.com_max_angular_demand_rad_s2, m.R_WB,
+                                 &r.R_WB, &no_feed_forward);
+  // Wheels (eq. 27), each on its own.
+  for (int i = 0; i < 4; ++i) {
+    const double e = r.q_wheel(i) - m.q_wheel(i);
+    const double n = std::abs(r.qdd_wheel(i) + k_.wheel_kp * e);
+    if (n > l_.wheel_max_demand_rad_s2) {
+      const double s = l_.wheel_max_demand_rad_s2 / n;
+      r.q_wheel(i) = m.q_wheel(i) + s * e;
+      r.qdd_wheel(i) *= s;
+      limited = true;
+    }
+  }
+  // Hand (eq. 29), linear and angular rows.
+  limited |= LimitPositionDemand(k_.ee_kp_linear, l_.ee_max_demand_m_s2, m.p_WE, &r.p_WE, &r.a_WE);
+  limited |= LimitRotationDemand(k_.ee_kp_angular, l_.ee_max_angular_demand_rad_s2, m.R_WE, &r.R_WE,
+                                 &r.dw_WE);
   return limited;
 }
 

@@ -27,8 +27,32 @@ struct GovernorMeasurement {
   Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();      ///< arm root joint origin (reach centre)
   Eigen::Vector4d q_wheel = Eigen::Vector4d::Zero();   ///< wheel angles [rad]
   Eigen::Vector4d qd_wheel = Eigen::Vector4d::Zero();  ///< wheel rates [rad/s]
-  Eigen::Vector3d v_WG = Eigen::Vector3d::Zero();      ///< CoM velocity [m/s] (slew start)
-  double ground_z = 0.0;  ///< mean height of the wheels' lowest points [m]
+  /// The rate each wheel would have rolling without slip at its hub's measured velocity
+  /// [rad/s]: the rate reference is kept near it, so that no reference asks a wheel to skid.
+  Eigen::Vector4d qd_wheel_rolling = Eigen::Vector4d::Zero();
+  Eigen::Vector3d v_WG = Eigen::Vector3d::Zero();  ///< CoM velocity [m/s] (slew start)
+  double ground_z = 0.0;                           ///< mean height of the wheels' lowest points [m]
+  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();  ///< base angular velocity, W [rad/s]
+  /// Base angular velocity in G (= base) axes, the frame of the reference's w_G [rad/s].
+  Eigen::Vector3d w_G = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WE = Eigen::Vector3d::Zero();  ///< hand velocity, W [m/s]
+  Eigen::Vector3d w_WE = Eigen::Vector3d::Zero();  ///< hand angular velocity, W [rad/s]
+};
+
+/// The PD gains of the tasks whose demand the governor bounds (config controller.tasks: the
+/// com, wheels and end_effector tasks; rows [angular; linear]). A task not in the stack has
+/// zero gains: its demand is its feed-forward only.
+struct GovernorGains {
+  Eigen::Vector3d com_kp_angular = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_kd_angular = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_kp_linear = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com_kd_linear = Eigen::Vector3d::Zero();
+  double wheel_kp = 0.0;
+  double wheel_kd = 0.0;
+  Eigen::Vector3d ee_kp_angular = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_kd_angular = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_kp_linear = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ee_kd_linear = Eigen::Vector3d::Zero();
 };
 
 class ReferenceGovernor {
@@ -37,9 +61,10 @@ class ReferenceGovernor {
   /// \param wheel_radius_m  rolling radius: the wheel-rate limits are the CoM's / r [m]
   /// \param arm_offset  index of the first arm joint in the posture vector
   /// \param period_s  control period: the slew limits' time step [s]
-  ReferenceGovernor(const GovernorLimits& limits, const Eigen::VectorXd& posture_lower,
-                    const Eigen::VectorXd& posture_upper, double wheel_radius_m, int arm_offset,
-                    double period_s);
+  /// \param gains  the tasks' gains (demand limits)
+  ReferenceGovernor(const GovernorLimits& limits, const GovernorGains& gains,
+                    const Eigen::VectorXd& posture_lower, const Eigen::VectorXd& posture_upper,
+                    double wheel_radius_m, int arm_offset, double period_s);
 
   /// A new control phase: the slew limits start from the measured rates and the suspension's
   /// reference point is the current reference's.
@@ -50,7 +75,10 @@ class ReferenceGovernor {
   const GovernorLimits& limits() const noexcept { return l_; }
 
  private:
+  bool LimitDemands(const GovernorMeasurement& m, wbc::ControllerReference* r) noexcept;
+
   GovernorLimits l_;
+  GovernorGains k_;
   Eigen::VectorXd arm_lower_;  // arm posture limits with the margin [rad]
   Eigen::VectorXd arm_upper_;
   double r_;

@@ -50,6 +50,28 @@ wbc::ControllerSetup MakeControllerSetup(const Config& c, bool host_clock) {
   return s;
 }
 
+// The gains of the stack's com, wheels and end_effector tasks, for the governor's demand limits.
+GovernorGains GainsOf(const wbc::ControllerConfig& c) {
+  GovernorGains g;
+  for (const wbc::TaskConfig& t : c.tasks) {
+    if (t.type == "com" && t.kp.size() == 6 && t.kd.size() == 6) {
+      g.com_kp_angular = t.kp.head<3>();
+      g.com_kd_angular = t.kd.head<3>();
+      g.com_kp_linear = t.kp.tail<3>();
+      g.com_kd_linear = t.kd.tail<3>();
+    } else if (t.type == "end_effector" && t.kp.size() == 6 && t.kd.size() == 6) {
+      g.ee_kp_angular = t.kp.head<3>();
+      g.ee_kd_angular = t.kd.head<3>();
+      g.ee_kp_linear = t.kp.tail<3>();
+      g.ee_kd_linear = t.kd.tail<3>();
+    } else if (t.type == "wheels" && t.kp.size() >= 1 && t.kd.size() >= 1) {
+      g.wheel_kp = t.kp(0);
+      g.wheel_kd = t.kd(0);
+    }
+  }
+  return g;
+}
+
 timespec AddNs(timespec t, std::int64_t ns) noexcept {
   const std::int64_t total = static_cast<std::int64_t>(t.tv_nsec) + ns;
   t.tv_sec += static_cast<time_t>(total / kNsPerS);
@@ -79,8 +101,9 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
       estimator_(model, EstimatorLimits{}),
       safety_(std::llround(config.safety.damping_duration_s * 1e6),
               std::llround(config.safety.command_dwell_s * 1e6)),
-      governor_(config.safety.governor, model.JointLowerLimits(), model.JointUpperLimits(),
-                config.robot.wheel_radius_m, kArmOffset, config.control_period_s),
+      governor_(config.safety.governor, GainsOf(config.controller), model.JointLowerLimits(),
+                model.JointUpperLimits(), config.robot.wheel_radius_m, kArmOffset,
+                config.control_period_s),
       ws_(model) {
   if (model.num_joints() != robot_state_t::NUM_JOINTS) {
     throw wbc::ConfigError("wbcd: the model has " + std::to_string(model.num_joints()) +
@@ -101,6 +124,8 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
     wheel_joint_[i] = model.bodies()[static_cast<std::size_t>(body)].v_index - 6;
     wheel_body_[i] = body;
   }
+  q_lower_ = model.JointLowerLimits();
+  q_upper_ = model.JointUpperLimits();
   arm_root_body_ = model.FindJoint(config.robot.arm_root_joint);
   if (arm_root_body_ < 0) {
     throw wbc::ConfigError("wbcd: no arm root joint " + config.robot.arm_root_joint);
@@ -138,7 +163,10 @@ void RtLoop::ApplyCommands(bool healthy, std::int64_t now_us) noexcept {
         }
       }
       if (r == Request::kClearFault) clear_fault_until_us_ = 0;
-      safety_.Apply(r, healthy, tick_, now_us);
+      // ENABLE needs a robot the controller can take: a joint beyond its limit (a robot that
+      // sank while damping) would fault at the first ACTIVE tick, with torque on a fallen robot.
+      const bool ok = r == Request::kEnable ? healthy && !beyond_limit_ : healthy;
+      safety_.Apply(r, ok, tick_, now_us);
     }
   }
 }
@@ -174,7 +202,7 @@ void RtLoop::MakeHoldReference() noexcept {
 
 void RtLoop::Measure() noexcept {
   const Eigen::VectorXd& q = state_.q;
-  wbc::ForwardKinematics(model_, q, &ws_);
+  wbc::ForwardKinematics(model_, q, state_.v, &ws_);
   GovernorMeasurement& m = measured_;
   m.p_WG = wbc::CenterOfMassAtPlacements(model_, ws_, wbc::BodySubset::kQuadruped);
   m.R_WB = Eigen::Quaterniond(q(6), q(3), q(4), q(5)).normalized();
@@ -187,11 +215,29 @@ void RtLoop::Measure() noexcept {
     const auto k = static_cast<Eigen::Index>(i);
     m.q_wheel(k) = q(7 + wheel_joint_[i]);
     m.qd_wheel(k) = state_.v(6 + wheel_joint_[i]);
-    z += ws_.X_WB[static_cast<std::size_t>(wheel_body_[i])].translation().z();
+    const auto b = static_cast<std::size_t>(wheel_body_[i]);
+    z += ws_.X_WB[b].translation().z();
+    // Rolling without slip on level ground: hub velocity = qd r (axis x z).
+    const Eigen::Matrix3d& R = ws_.X_WB[b].rotation();
+    const Eigen::Vector3d roll = (R * model_.bodies()[b].axis_B).cross(Eigen::Vector3d::UnitZ());
+    const double n2 = roll.squaredNorm();
+    const Eigen::Vector3d v_hub = R * ws_.V[b].tail<3>();
+    m.qd_wheel_rolling(k) = n2 > 1e-6 ? v_hub.dot(roll) / (n2 * wheel_radius_m_) : m.qd_wheel(k);
   }
   m.ground_z = 0.25 * z - wheel_radius_m_;
-  // The base's linear velocity in W (v holds it in base coordinates), for the CoM slew start.
+  // The base's velocities in W (v holds them in base coordinates): the CoM's velocity and the
+  // quadruped's angular velocity up to the legs' own motion.
   m.v_WG = m.R_WB * state_.v.segment<3>(3);
+  m.w_G = state_.v.head<3>();
+  m.w_WB = m.R_WB * m.w_G;
+  // The hand's: its body's spatial velocity (body coordinates) at the frame's origin.
+  const wbc::Frame& f = model_.frames()[static_cast<std::size_t>(ee_frame_)];
+  const auto b = static_cast<std::size_t>(f.body);
+  const Eigen::Matrix3d& R_WBody = ws_.X_WB[b].rotation();
+  const Eigen::Vector3d w_b = ws_.V[b].head<3>();
+  const Eigen::Vector3d v_b = ws_.V[b].tail<3>() + w_b.cross(f.X_BF.translation());
+  m.w_WE = R_WBody * w_b;
+  m.v_WE = R_WBody * v_b;
 }
 
 void RtLoop::RunController() noexcept {
@@ -243,6 +289,14 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
                                                            : Reason::kBackendReadFailed;
   } else {
     state_fault = estimator_.Update(sensors_, &state_, &limit_joint_);
+    // A joint beyond its position limit (a robot that sank while damping); a velocity beyond
+    // the limit is a moment, not a posture, and does not count here.
+    beyond_limit_ = false;
+    if (state_fault == Reason::kJointLimit && limit_joint_ >= 0) {
+      const double q = state_.q(7 + limit_joint_);
+      beyond_limit_ = q < q_lower_(limit_joint_) - kLimitMarginRad ||
+                      q > q_upper_(limit_joint_) + kLimitMarginRad;
+    }
     // A joint beyond its limit is a fault of the control (ACTIVE) only. While damping the robot
     // sinks under gravity towards its limits by design, and with torque off nothing the daemon
     // does moves it; the state stays usable either way (and a fault can be cleared).

@@ -160,7 +160,7 @@ bool SafetyStateMachine::Apply(Request request, bool healthy, std::int64_t tick,
       Enter(Mode::kEstop, Reason::kCommandEstop, Reason::kCommandEstop, tick, now_us);
       return true;
     case Request::kEnable:
-      if (Enable(tick, now_us)) return true;
+      if (healthy && Enable(tick, now_us)) return true;
       break;
     case Request::kDamp:
       if (mode_ == Mode::kActive) {

@@ -100,9 +100,10 @@ class SafetyStateMachine {
 
   /// INIT -> STANDBY (the backend is up and the first read was good).
   bool StartupDone(std::int64_t tick, std::int64_t now_us) noexcept;
-  /// A command. `healthy`: the backend reads and the state is valid now (CLEAR_FAULT and
-  /// RELEASE_ESTOP need it). Returns true if it caused a transition; a refused request is
-  /// counted in refused() (debounced ones also in debounced()).
+  /// A command. `healthy`: the backend reads and the state is valid now (ENABLE, CLEAR_FAULT and
+  /// RELEASE_ESTOP need it; for ENABLE the RT loop also requires every joint inside its limits).
+  /// Returns true if it caused a transition; a refused request is counted in refused() (debounced
+  /// ones also in debounced()).
   bool Apply(Request request, bool healthy, std::int64_t tick, std::int64_t now_us) noexcept;
   /// The autostart's ENABLE right after start-up (the demo): not an operator request, so not
   /// debounced.

@@ -10,8 +10,9 @@
 // Mission time is the robot's clock (robot_state_t.utime: simulated time on the sim backend),
 // from the first robot_state_t in ACTIVE; before that the planner publishes
 // the mission's start (t = 0), so that an ENABLE finds a reference. The sequence numbers start
-// at this process's CLOCK_MONOTONIC in microseconds: a restarted planner continues above the
-// last run's numbers, which the daemon would otherwise reject as replays.
+// at this process's CLOCK_MONOTONIC in microseconds (a restarted planner continues above the
+// last run's numbers, though the daemon forgets a stream's numbers after a gap anyway). Missed
+// periods are skipped, and a stall longer than the horizon pauses the mission clock.
 //
 // Not real-time (the unit forbids it). LCM only inside a private network namespace in tests
 // (scripts/lcm-netns). Exit 0 on SIGTERM, SIGINT or --duration; 1 for a bad command line or
@@ -39,6 +40,7 @@
 #include <wbcd/wbc_status_t.hpp>
 
 #include "daemon/config/config.h"
+#include "daemon/lcm_udp_receiver.h"
 #include "daemon/reference_convert.h"
 #include "lcmtypes/decode.h"
 #include "planner/door_plan.h"
@@ -154,6 +156,10 @@ std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
                                   config.robot.wheel_radius_m, config.robot.end_effector_frame);
 }
 
+std::int64_t ToUs(const timespec& t) {
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
+}
+
 timespec AddNs(timespec t, long ns) {
   t.tv_nsec += ns;
   while (t.tv_nsec >= 1'000'000'000L) {
@@ -182,13 +188,26 @@ int Run(int argc, char** argv) {
         " is not usable (udpm needs a multicast route on lo: scripts/lcm-netns)");
   }
   StateListener listener;
-  lcm_subscribe(lcm.getUnderlyingLCM(), config.lcm.state_channel.c_str(), &StateListener::OnStateC,
-                &listener);
-  pollfd fd{lcm.getFileno(), POLLIN, 0};
+  // On udpm the planner reads the socket itself, like the daemon (daemon/lcm_udp_receiver.h:
+  // liblcm 1.3.1's receive thread dies on two crafted datagrams); elsewhere (memq) liblcm's.
+  std::unique_ptr<wbcd::LcmUdpReceiver> udp = wbcd::LcmUdpReceiver::Open(config.lcm.url);
+  if (udp != nullptr) {
+    udp->Subscribe(config.lcm.state_channel, [&listener](const void* data, std::uint32_t size) {
+      listener.OnState(data, size);
+    });
+  } else {
+    lcm_subscribe(lcm.getUnderlyingLCM(), config.lcm.state_channel.c_str(),
+                  &StateListener::OnStateC, &listener);
+  }
+  pollfd fd{udp != nullptr ? udp->fd() : lcm.getFileno(), POLLIN, 0};
   auto drain = [&] {
     fd.revents = 0;
     while (poll(&fd, 1, 0) > 0 && (fd.revents & POLLIN) != 0) {
-      lcm.handle();
+      if (udp != nullptr) {
+        udp->Drain(512);
+      } else {
+        lcm.handle();
+      }
       fd.revents = 0;
     }
   };
@@ -227,9 +246,29 @@ int Run(int argc, char** argv) {
                args.horizon_s * 1e3);
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
+  // A stall (SIGSTOP, a swapped-out process, a debugger): the periods it missed are skipped,
+  // never published back to back, and a stall longer than the horizon (the daemon then held the
+  // robot on its own) pauses the mission clock by its length: the mission resumes where the
+  // robot was left, not where it would have been (docs/planner.md, "The planner process").
+  std::int64_t skipped_periods = 0;
+  std::int64_t paused_us = 0;
+  const std::int64_t period_us = period_ns / 1000;
   while (!over()) {
     next = AddNs(next, period_ns);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) != 0 && !over()) {
+    }
+    const std::int64_t late_us = MonotonicUs() - ToUs(next);
+    if (late_us >= period_us) {
+      skipped_periods += late_us / period_us;
+      clock_gettime(CLOCK_MONOTONIC, &next);  // re-phase: the next period starts now
+      if (late_us > msg.validity_us && mission_start_us >= 0) {
+        paused_us += late_us;
+        std::fprintf(stderr,
+                     "wbcd-planner: stalled for %.0f ms (%lld periods skipped): the mission "
+                     "clock pauses\n",
+                     static_cast<double>(late_us) * 1e-3,
+                     static_cast<long long>(late_us / period_us));
+      }
     }
     drain();
     const std::int64_t now = MonotonicUs();
@@ -247,7 +286,9 @@ int Run(int argc, char** argv) {
         args.tick_clock_s > 0.0
             ? static_cast<double>(listener.state.tick - mission_start_tick) * args.tick_clock_s
             : static_cast<double>(listener.state.utime - mission_start_us) * 1e-6;
-    const double t = mission_start_us < 0 ? 0.0 : std::max(0.0, elapsed_s);
+    const double t = mission_start_us < 0
+                         ? 0.0
+                         : std::max(0.0, elapsed_s - static_cast<double>(paused_us) * 1e-6);
     mission->Reference(std::min(t, scenario.duration_s), &ref);
     wbcd::ToLcm(ref, drive_modes, &msg);
     msg.utime = now;
@@ -255,8 +296,11 @@ int Run(int argc, char** argv) {
     lcm.publish(config.lcm.reference_channel, &msg);
     ++published;
   }
-  std::fprintf(stderr, "wbcd-planner: stopped; %lld references published, %lld states read\n",
-               static_cast<long long>(published), static_cast<long long>(listener.received));
+  std::fprintf(stderr,
+               "wbcd-planner: stopped; %lld references published, %lld states read, %lld periods "
+               "skipped\n",
+               static_cast<long long>(published), static_cast<long long>(listener.received),
+               static_cast<long long>(skipped_periods));
   return 0;
 }
 

@@ -158,6 +158,10 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   read("com_height_max_m", &g.com_height_max_m, 0.0, 2.0);
   read("max_speed_m_s", &g.max_speed_m_s, 0.0, 10.0);
   read("max_accel_m_s2", &g.max_accel_m_s2, 0.0, 50.0);
+  read("max_lateral_speed_m_s", &g.max_lateral_speed_m_s, 0.0, 10.0);
+  read("max_vertical_speed_m_s", &g.max_vertical_speed_m_s, 0.0, 10.0);
+  read("max_tilt_rate_rad_s", &g.max_tilt_rate_rad_s, 0.0, 20.0);
+  read("max_wheel_disagreement_m_s", &g.max_wheel_disagreement_m_s, 0.0, 10.0);
   read("max_tilt_rad", &g.max_tilt_rad, 0.0, 1.5);
   read("max_yaw_error_rad", &g.max_yaw_error_rad, 0.0, 3.2);
   read("max_angular_rate_rad_s", &g.max_angular_rate_rad_s, 0.0, 20.0);
@@ -169,6 +173,14 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   read("ee_max_accel_m_s2", &g.ee_max_accel_m_s2, 0.0, 100.0);
   read("ee_max_angular_rate_rad_s", &g.ee_max_angular_rate_rad_s, 0.0, 50.0);
   read("ee_max_angular_accel_rad_s2", &g.ee_max_angular_accel_rad_s2, 0.0, 1000.0);
+  read("com_max_demand_m_s2", &g.com_max_demand_m_s2, 0.0, 100.0);
+  read("com_max_angular_demand_rad_s2", &g.com_max_angular_demand_rad_s2, 0.0, 1000.0);
+  read("wheel_max_demand_rad_s2", &g.wheel_max_demand_rad_s2, 0.0, 10000.0);
+  read("ee_max_demand_m_s2", &g.ee_max_demand_m_s2, 0.0, 1000.0);
+  read("ee_max_angular_demand_rad_s2", &g.ee_max_angular_demand_rad_s2, 0.0, 10000.0);
+  read("com_max_velocity_error_m_s", &g.com_max_velocity_error_m_s, 0.0, 10.0);
+  read("com_max_angular_rate_error_rad_s", &g.com_max_angular_rate_error_rad_s, 0.0, 20.0);
+  read("wheel_max_rate_error_rad_s", &g.wheel_max_rate_error_rad_s, 0.0, 100.0);
   read("posture_limit_margin_rad", &g.posture_limit_margin_rad, 0.0, 1.0);
   read("max_suspension_offset_m", &g.max_suspension_offset_m, 0.0, 1.0);
   read("max_suspension_rate_m_s", &g.max_suspension_rate_m_s, 0.0, 10.0);

@@ -9,14 +9,21 @@ namespace wbcd {
 /// ACTIVE tick. A reference inside them passes unchanged.
 struct GovernorLimits {
   // CoM (eq. 26), world frame W.
-  double com_max_error_xy_m = 0.02;  ///< |p_WG - measured CoM| horizontally [m]
-  double com_max_error_z_m = 0.02;   ///< |p_WG.z - measured CoM z| [m]
+  double com_max_error_xy_m = 0.05;  ///< |p_WG - measured CoM| horizontally [m]
+  double com_max_error_z_m = 0.03;   ///< |p_WG.z - measured CoM z| [m]
   /// CoM height reference above the wheels' mean contact height: lowest, highest [m]
   /// (nominal standing 0.4735; relative to the ground under the wheels, so bumps and slopes
   /// keep the band).
   double com_height_min_m = 0.40;
   double com_height_max_m = 0.52;
-  double max_speed_m_s = 2.0;   ///< |v_WG| [m/s]; wheels: |qd_wheel| * r
+  double max_speed_m_s = 2.0;  ///< |v_WG| [m/s]; wheels: |qd_wheel| * r
+  /// The wheels roll along the heading: the CoM velocity reference across it (heading frame y)
+  /// and vertically, and the base's roll and pitch rates, stay near zero [m/s, m/s, rad/s].
+  double max_lateral_speed_m_s = 0.1;
+  double max_vertical_speed_m_s = 0.1;
+  double max_tilt_rate_rad_s = 0.2;
+  /// Each driven wheel's rate times r within this of the CoM's forward velocity reference [m/s].
+  double max_wheel_disagreement_m_s = 0.3;
   double max_accel_m_s2 = 2.0;  ///< |a_WG| and the slew of v_WG [m/s^2]; wheels / r
   // Base orientation (eq. 30).
   double max_tilt_rad = 0.1;               ///< roll/pitch of R_WB from level [rad]
@@ -24,7 +31,7 @@ struct GovernorLimits {
   double max_angular_rate_rad_s = 1.0;     ///< |w_WB_W|, |w_G| [rad/s]
   double max_wheel_angle_error_rad = 0.5;  ///< a held wheel's angle from its measured angle [rad]
   // End effector (eq. 29), W.
-  double ee_max_error_m = 0.10;  ///< |p_WE - measured hand position| [m]
+  double ee_max_error_m = 0.15;  ///< |p_WE - measured hand position| [m]
   double ee_max_reach_m = 0.80;  ///< |p_WE - arm root joint origin| [m]
   double ee_max_rotation_error_rad =
       0.3;                         ///< angle of R_WE from the measured hand orientation [rad]
@@ -32,6 +39,21 @@ struct GovernorLimits {
   double ee_max_accel_m_s2 = 5.0;  ///< |a_WE| and the slew of v_WE [m/s^2]
   double ee_max_angular_rate_rad_s = 2.0;     ///< |w_WE| [rad/s]
   double ee_max_angular_accel_rad_s2 = 20.0;  ///< |dw_WE| [rad/s^2]
+  // The tasks' demands, the task-space acceleration the controller is asked for (eqs. 26, 27,
+  // 29): the stiffness and feed-forward part |a_ff + kp (p_ref - p)| per task; beyond it the
+  // reference's deviation from the measured state is scaled down (its direction kept).
+  double com_max_demand_m_s2 = 4.0;             ///< CoM, linear rows [m/s^2]
+  double com_max_angular_demand_rad_s2 = 5.0;   ///< CoM task's angular rows [rad/s^2]
+  double wheel_max_demand_rad_s2 = 100.0;       ///< per wheel [rad/s^2]
+  double ee_max_demand_m_s2 = 30.0;             ///< hand, linear rows [m/s^2]
+  double ee_max_angular_demand_rad_s2 = 150.0;  ///< hand, angular rows [rad/s^2]
+  /// The damping part kd (v_ref - v): the velocity references of the CoM (linear, and the
+  /// quadruped's angular rate) and of each wheel (from the rate that rolls at its hub's measured
+  /// velocity) within these of the measured ones; braking (towards rest) is never limited
+  /// [m/s, rad/s, rad/s].
+  double com_max_velocity_error_m_s = 0.1;
+  double com_max_angular_rate_error_rad_s = 0.25;
+  double wheel_max_rate_error_rad_s = 1.0;
   // Posture (lowest priority) and suspension (eq. 31).
   double posture_limit_margin_rad = 0.1;  ///< arm posture kept this far inside the joint limits
   double max_suspension_offset_m = 0.05;  ///< suspension_x_B from its value at ENABLE [m]

@@ -84,9 +84,25 @@ wbcd_add_gtest(daemon_reference_validator_test
 wbcd_add_gtest(daemon_rt_loop_test
   SOURCES daemon/rt_loop_test.cc
   LIBS wbcd::daemon wbcd_daemon_test_support)
+# The governor's property over seconds of closed loop (72 runs of 3 s): label scenario, and no
+# "daemon" in the name, so the sanitizer passes (ctest -R daemon) leave it to the ci pass.
+wbcd_add_gtest(reference_governor_test
+  SOURCES daemon/reference_governor_test.cc
+  LIBS wbcd::daemon
+  LABELS scenario)
+# systemd/wbcd.service's TimeoutStopSec against the longest damping phase the loader accepts.
+wbcd_add_gtest(systemd_stop_timeout_test
+  SOURCES daemon/systemd_stop_timeout_test.cc
+  LIBS wbcd::config)
 wbcd_add_gtest(daemon_latency_histogram_test
   SOURCES daemon/latency_histogram_test.cc
   LIBS wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_command_gate_test
+  SOURCES daemon/command_gate_test.cc
+  LIBS wbcd_daemon_core)
+wbcd_add_gtest(daemon_lcm_udp_receiver_test
+  SOURCES daemon/lcm_udp_receiver_test.cc
+  LIBS wbcd::daemon)
 wbcd_add_gtest(daemon_hal_warnings_test
   SOURCES daemon/hal_warnings_test.cc
   LIBS wbcd_daemon_core)
@@ -94,7 +110,8 @@ wbcd_add_gtest(daemon_lcm_bridge_test
   SOURCES daemon/lcm_bridge_test.cc
   LIBS wbcd::daemon)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
-  daemon_reference_validator_test daemon_rt_loop_test daemon_latency_histogram_test
+  daemon_reference_validator_test daemon_command_gate_test daemon_lcm_udp_receiver_test
+  daemon_rt_loop_test daemon_latency_histogram_test
   daemon_hal_warnings_test daemon_lcm_bridge_test)
 
 # End to end over LCM udpm inside a private network namespace (scripts/lcm-netns; exit 77, a

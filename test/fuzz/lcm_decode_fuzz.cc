@@ -30,6 +30,7 @@
 #include <wbcd/wbc_status_t.hpp>
 
 #include "daemon/config/reference_limits.h"
+#include "daemon/lcm_udp_receiver.h"
 #include "daemon/reference_validator.h"
 #include "lcmtypes/decode.h"
 
@@ -155,6 +156,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   DecodeAs<wbcd::command_t>(data, size);
   DecodeAs<wbcd::wbc_status_t>(data, size);
   DecodeAs<wbcd::hal_status_t>(data, size);
+  // The input as a UDP datagram for the daemon's own udpm receiver: never past the datagram.
+  {
+    std::string channel;
+    const std::uint8_t* payload = nullptr;
+    std::size_t payload_size = 0;
+    if (wbcd::LcmUdpReceiver::ParseDatagram(data, size, &channel, &payload, &payload_size) ==
+            wbcd::LcmUdpReceiver::Parse::kMessage &&
+        (payload < data || payload + payload_size > data + size || channel.size() > 63)) {
+      __builtin_trap();
+    }
+  }
   // A stream that starts with the input, and one that the input continues.
   ValidateReferences(data, size, nullptr);
   ValidateReferences(data, size, &kBase);

@@ -238,4 +238,21 @@ TEST(WbcdSimTool, AbsurdUrdfIsRefusedBeforeTheRun) {
       << run.output;
 }
 
+// A lockstep run reads no host clock: the same scenario gives the same CSV, byte for byte, what
+// ever the machine's load (the stiff-door variant through the release, where the QP works hardest:
+// with the wall-time budget it gave 3 or 5 QP failures depending on the load).
+TEST(WbcdSimTool, ALockstepRunIsBitIdenticalRunToRun) {
+  const std::string door = std::string(WBCD_SOURCE_DIR) + "/config/scenarios/door.yaml";
+  const std::string args = " --set world.door.stiffness_nm_per_rad=20 --set duration_s=8.2";
+  const std::string a = TempDir("repeat_a");
+  const std::string b = TempDir("repeat_b");
+  const ToolRun first = RunSim("run " + door + " --out " + a + args);
+  const ToolRun second = RunSim("run " + door + " --out " + b + args);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  const std::string csv = ReadFile(a + "/timeseries.csv");
+  ASSERT_GT(csv.size(), 1000u);
+  EXPECT_TRUE(csv == ReadFile(b + "/timeseries.csv")) << "the two runs' timeseries.csv differ";
+}
+
 }  // namespace

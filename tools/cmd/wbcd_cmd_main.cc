@@ -87,21 +87,31 @@ int main(int argc, char** argv) {
   if (getrandom(&session, sizeof(session), 0) != static_cast<ssize_t>(sizeof(session))) {
     session = MonotonicUs();
   }
+  std::int64_t seq = 1;
   for (std::size_t k = 0; k < requests.size(); ++k) {
     if (k > 0) {
       const timespec gap{0, 50 * 1000 * 1000};
       nanosleep(&gap, nullptr);
     }
-    wbcd::command_t cmd;
-    cmd.utime = MonotonicUs();
-    cmd.session = session;
-    cmd.seq = static_cast<std::int64_t>(k) + 1;
-    cmd.request = requests[k];
-    cmd.source = source;
-    if (lcm.publish(config.lcm.command_channel, &cmd) != 0) {
-      std::fprintf(stderr, "wbcd-cmd: publishing on %s failed\n",
-                   config.lcm.command_channel.c_str());
-      return 2;
+    // The E-stop goes out three times, 5 ms apart: a datagram lost on a flooded loopback must
+    // not lose it, and the daemon takes any number of them (it latches on the first).
+    const int copies = requests[k] == wbcd::command_t::REQUEST_ESTOP ? 3 : 1;
+    for (int c = 0; c < copies; ++c) {
+      if (c > 0) {
+        const timespec pause{0, 5 * 1000 * 1000};
+        nanosleep(&pause, nullptr);
+      }
+      wbcd::command_t cmd;
+      cmd.utime = MonotonicUs();
+      cmd.session = session;
+      cmd.seq = seq++;
+      cmd.request = requests[k];
+      cmd.source = source;
+      if (lcm.publish(config.lcm.command_channel, &cmd) != 0) {
+        std::fprintf(stderr, "wbcd-cmd: publishing on %s failed\n",
+                     config.lcm.command_channel.c_str());
+        return 2;
+      }
     }
   }
   return 0;

@@ -109,6 +109,8 @@ int Run(int argc, char** argv) {
     return wbcd::sim::MakeArmPlan(scenario, path, ee0);
   };
   setup.reach_check_s = scenario.duration_s;
+  // Lockstep runs read no host clock (deterministic); a real-time run is timed like the daemon.
+  setup.host_timing = scenario.realtime;
 
   wbcd::sim::ClosedLoop loop(model, setup);
   wbcd::sim::ReportSetup report_setup;

@@ -49,6 +49,16 @@ void QpConstraints::Fill(const Eigen::Ref<const Eigen::VectorXd>& q_joints,
     if (lo > 0.0 && q_joints(j) < settings_.q_lower(j)) hi = kInf;
     if (hi < 0.0 && q_joints(j) > settings_.q_upper(j)) lo = -kInf;
     if (lo > hi) lo = hi = 0.5 * (lo + hi);
+    // A joint that reaches its limit too fast to stop within one horizon would make the row
+    // ask for a deceleration no torque can give, and the whole QP infeasible. The row never
+    // asks for more than the joint's own torque can brake with (brake_torque_fraction of its
+    // limit, through the diagonal of the constrained dynamics): it then overshoots by a little
+    // and the rule above brings it back, instead of the controller failing (docs/controller.md,
+    // "Constraints").
+    const double brake =
+        settings_.brake_torque_fraction * std::abs(Aq_T(6 + j, j)) * settings_.tau_max(j);
+    lo = std::min(lo, brake);
+    hi = std::max(hi, -brake);
     p.A.row(r) = Aq_T.row(6 + j);
     p.lA(r) = lo - Bq(6 + j);
     p.uA(r) = hi - Bq(6 + j);
@@ -60,6 +70,11 @@ void QpConstraints::Fill(const Eigen::Ref<const Eigen::VectorXd>& q_joints,
     double hi = (settings_.qd_max(j) - qd_joints(j)) / dt;
     if (lo > 0.0) hi = kInf;  // faster than the limit downwards: only slow down is required
     if (hi < 0.0) lo = -kInf;
+    // As for the position rows: never more deceleration than the joint's own torque gives.
+    const double brake =
+        settings_.brake_torque_fraction * std::abs(Aq_T(6 + j, j)) * settings_.tau_max(j);
+    lo = std::min(lo, brake);
+    hi = std::max(hi, -brake);
     p.A.row(r) = Aq_T.row(6 + j);
     p.lA(r) = lo - Bq(6 + j);
     p.uA(r) = hi - Bq(6 + j);

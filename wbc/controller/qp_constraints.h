@@ -32,6 +32,9 @@ struct ConstraintSettings {
   Eigen::VectorXd q_upper;  ///< na, +inf for continuous joints [rad]
   Eigen::VectorXd qd_max;   ///< na [rad/s]
   Eigen::VectorXd tau_max;  ///< na [N m]
+  /// The position rows ask for at most the deceleration this fraction of a joint's torque
+  /// limit gives it alone (its diagonal entry of qdd = Aq' tau) [-]; infinity: the exact rows.
+  double brake_torque_fraction = 0.5;
 };
 
 class QpConstraints {

@@ -165,7 +165,7 @@ void RtLoop::ApplyCommands(bool healthy, std::int64_t now_us) noexcept {
       if (r == Request::kClearFault) clear_fault_until_us_ = 0;
       // ENABLE needs a robot the controller can take: a joint beyond its limit (a robot that
       // sank while damping) would fault at the first ACTIVE tick, with torque on a fallen robot.
-      const bool ok = r == Request::kEnable ? healthy && !beyond_limit_ : healthy;
+      const bool ok = r == Request::kEnable ? healthy && !beyond_limit_ && Standing() : healthy;
       safety_.Apply(r, ok, tick_, now_us);
     }
   }
@@ -198,6 +198,14 @@ void RtLoop::MakeHoldReference() noexcept {
   // Legs and wheels to the nominal posture, the arm where it is.
   hold_.posture = nominal_posture_;
   hold_.posture.segment<6>(kArmOffset) = q.segment<6>(7 + kArmOffset);
+}
+
+bool RtLoop::Standing() const noexcept {
+  if (!measured_valid_) return false;
+  const double up = (measured_.R_WB * Eigen::Vector3d::UnitZ()).z();
+  const double height = measured_.p_WG.z() - measured_.ground_z;
+  return up >= std::cos(kEnableMaxTiltRad) &&
+         height >= safety_config_.governor.com_height_min_m - kEnableHeightMarginM;
 }
 
 void RtLoop::Measure() noexcept {

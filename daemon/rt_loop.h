@@ -89,6 +89,12 @@ class RtLoop {
   void MakeHoldReference() noexcept;
   /// The governor's measurement from state_ (forward kinematics into ws_).
   void Measure() noexcept;
+  /// The robot stands: base tilt below kEnableMaxTiltRad and the CoM no lower than
+  /// kEnableHeightMarginM under the governor's height band. ENABLE needs it: a robot that sank
+  /// during a damping phase is not one the controller can take over (docs/daemon.md).
+  bool Standing() const noexcept;
+  static constexpr double kEnableMaxTiltRad = 0.2;
+  static constexpr double kEnableHeightMarginM = 0.05;
   void RunController() noexcept;
   void FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) noexcept;
 

@@ -61,6 +61,44 @@ TEST(Defaults, AreAppliedAndReported) {
   EXPECT_EQ(defaults[1], "realtime.priority = 80 (default)");
 }
 
+// One set of defaults: config/wbcd.yaml writes every governor limit with the value of
+// GovernorLimits{} (docs/configuration.md's table shows them once).
+TEST(SafetyKeys, TheShippedGovernorLimitsAreTheStructsDefaults) {
+  const wbcd::Config c = wbcd::LoadConfig(kConfig);
+  const wbcd::GovernorLimits defaults;
+  static_assert(sizeof(wbcd::GovernorLimits) % sizeof(double) == 0, "doubles only");
+  const auto* a = reinterpret_cast<const double*>(&c.safety.governor);
+  const auto* b = reinterpret_cast<const double*>(&defaults);
+  for (std::size_t i = 0; i < sizeof(wbcd::GovernorLimits) / sizeof(double); ++i) {
+    EXPECT_EQ(a[i], b[i]) << "field " << i << " of GovernorLimits";
+  }
+  EXPECT_DOUBLE_EQ(c.safety.command_dwell_s, wbcd::SafetyConfig{}.command_dwell_s);
+  EXPECT_DOUBLE_EQ(c.safety.command_max_age_s, wbcd::SafetyConfig{}.command_max_age_s);
+  EXPECT_DOUBLE_EQ(c.safety.reference_limits.resume_tolerance_m,
+                   wbcd::ReferenceLimits{}.resume_tolerance_m);
+}
+
+TEST(SafetyKeys, BadValuesNameTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"safety.governor.com_height_min_m=0.6", "com_height_min_m"},  // above the maximum
+      {"safety.governor.max_tilt_rad=2", "safety.governor.max_tilt_rad"},
+      {"safety.governor.ee_max_demand_m_s2=-1", "safety.governor.ee_max_demand_m_s2"},
+      {"safety.command_dwell_s=-1", "safety.command_dwell_s"},
+      {"safety.command_max_age_s=0", "safety.command_max_age_s"},
+      {"safety.damping_duration_s=6", "safety.damping_duration_s"},
+      {"safety.reference_limits.resume_tolerance_m=-0.1", "resume_tolerance_m"},
+  };
+  for (const auto& [override_kv, key] : cases) {
+    try {
+      wbcd::LoadConfig(kConfig, nullptr, {override_kv});
+      ADD_FAILURE() << override_kv << " was accepted";
+    } catch (const wbc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("wbcd.yaml:"), std::string::npos) << e.what();
+    }
+  }
+}
+
 class BrokenYaml : public ::testing::TestWithParam<wbcd::test::BadCase> {};
 
 TEST_P(BrokenYaml, GivesItsOwnErrorWithFileAndLine) {

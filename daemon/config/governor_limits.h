@@ -33,10 +33,10 @@ struct GovernorLimits {
   // End effector (eq. 29), W.
   double ee_max_error_m = 0.15;  ///< |p_WE - measured hand position| [m]
   double ee_max_reach_m = 0.80;  ///< |p_WE - arm root joint origin| [m]
-  double ee_max_rotation_error_rad =
-      0.3;                         ///< angle of R_WE from the measured hand orientation [rad]
-  double ee_max_speed_m_s = 1.5;   ///< |v_WE| [m/s]
-  double ee_max_accel_m_s2 = 5.0;  ///< |a_WE| and the slew of v_WE [m/s^2]
+  /// angle of R_WE from the measured hand orientation [rad]
+  double ee_max_rotation_error_rad = 0.8;
+  double ee_max_speed_m_s = 1.5;              ///< |v_WE| [m/s]
+  double ee_max_accel_m_s2 = 5.0;             ///< |a_WE| and the slew of v_WE [m/s^2]
   double ee_max_angular_rate_rad_s = 2.0;     ///< |w_WE| [rad/s]
   double ee_max_angular_accel_rad_s2 = 20.0;  ///< |dw_WE| [rad/s^2]
   // The tasks' demands, the task-space acceleration the controller is asked for (eqs. 26, 27,

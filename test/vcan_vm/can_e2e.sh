@@ -323,6 +323,7 @@ sleep 0.5
 t_restart=$(now_us)
 clear_to_standby "bus-off and restart"
 n_active=$(count "$T/wbcd.log" "STANDBY -> ACTIVE")
+sleep 0.6  # ENABLE waits safety.command_dwell_s (0.5 s) after a mode change (docs/daemon.md)
 cmd enable
 wait_for_count "$T/wbcd.log" "STANDBY -> ACTIVE" "$n_active" 10 &&
   pass "after the restart: enable accepted (STANDBY -> ACTIVE)" || fail "after the restart: no ACTIVE"

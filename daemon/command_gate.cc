@@ -1,6 +1,6 @@
 #include "daemon/command_gate.h"
 
-#include <exception>
+#include "lcmtypes/decode.h"
 
 namespace wbcd {
 
@@ -34,15 +34,10 @@ CommandGate::CommandGate(std::int64_t max_age_us) : max_age_us_(max_age_us) {
 
 CommandVerdict CommandGate::CheckEncoded(const void* data, int size, std::int64_t now_us,
                                          command_t* out) {
-  bool decoded = false;
-  try {
-    // The generated decoder checks the fingerprint and every length (lcmtypes/
-    // harden_decoders.cmake adds the string and count checks LCM leaves out); the catch is for
-    // what the allocation of the source string may still throw.
-    decoded = data != nullptr && size > 0 && out->decode(data, 0, size) >= 0;
-  } catch (const std::exception&) {
-    decoded = false;
-  }
+  // The generated decoder checks the fingerprint and every length (lcmtypes/
+  // harden_decoders.cmake adds the string and count checks LCM leaves out); DecodeLcm catches
+  // what the allocation of the source string may still throw.
+  const bool decoded = size > 0 && DecodeLcm(data, static_cast<std::uint32_t>(size), out);
   if (!decoded) {
     ++counts_.rejected_decode;
     return CommandVerdict::kDecode;

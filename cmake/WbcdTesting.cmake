@@ -1,5 +1,6 @@
 # wbcd_add_gtest(NAME SOURCES a.cc b.cc LIBS x y [LABELS l] [TIMEOUT s])
-# One gtest executable per unit, registered as one ctest test (style-anchors.md, practice 14).
+# One gtest executable per unit, registered as one ctest test (docs/architecture.md, "Code
+# conventions").
 # Tests run from test/ so that data paths are stable: ${WBCD_TEST_DATA_DIR} is test/data.
 function(wbcd_add_gtest name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!-- TowrISIR: a HyQ2Max-like hydraulic quadruped trunk with a wheel at the end of each leg and a
-     6-joint arm (Belhadj et al., paper.txt). Every number and its source: docs/robot-model.md.
+     6-joint arm (Belhadj et al.). Every number and its source: docs/robot-model.md.
      The order in which the joints are declared is the joint order of wbcd (velocity order):
      legs LF RF LH RH by HAA HFE KFE, wheels LF RF LH RH, arm 1..6. Units: m, kg, kg m^2, rad,
      rad/s, N m. Frames: x forward, y left, z up; every leg and arm link frame is its joint frame. -->

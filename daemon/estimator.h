@@ -1,11 +1,11 @@
 #pragma once
 // Estimator: the controller's state from one sensor reading, and the checks that decide whether
-// that state can be used at all (architecture.md: "NaN or out-of-range state", "joint limit
-// breach" are faults).
+// that state can be used at all (docs/daemon.md, "Faults and what the robot does": invalid_state,
+// joint_limit).
 //
 // The estimate is the trivial one of sim_backend/closed_loop.h (StateFromSensors): base pose
 // from the GPS-like position and the IMU, twist in base axes, joints from the encoders. The
-// sim backend's sensors are ideal; a real one needs a filter here (issue 8).
+// sim backend's sensors are ideal; a real one needs a filter here.
 
 #include <cstdint>
 

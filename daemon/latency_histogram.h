@@ -1,7 +1,8 @@
 #pragma once
 // LatencyHistogram: the distribution of the RT loop's wake-up latency (the time from a tick's
 // scheduled deadline to the moment the thread runs), the figure cyclictest reports, so that the
-// two can be compared on the same machine in the same run (issue 7). Fixed 1 us bins up to
+// two can be compared on the same machine in the same run (docs/daemon.md, "The tick and its
+// timing"). Fixed 1 us bins up to
 // kMaxUs and one overflow bin: Add is O(1), allocation-free and lock-free (the RT thread is the
 // only writer; read it after that thread has stopped).
 

@@ -1,5 +1,5 @@
 #pragma once
-// RtLoop: the daemon's real-time thread (architecture.md, "What runs where"). Each tick, on
+// RtLoop: the daemon's real-time thread (docs/daemon.md, "Threads", "The tick and its timing"). On
 // CLOCK_MONOTONIC with an absolute deadline:
 //
 //   commands (mailbox) -> hal read -> estimate -> reference (mailbox) -> controller -> safety

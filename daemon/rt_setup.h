@@ -1,5 +1,5 @@
 #pragma once
-// Real-time set-up of the process and of the RT thread (ecosystem-notes.md 6.2 and 6.4). Each
+// Real-time set-up of the process and of the RT thread (docs/daemon.md, "Threads"). Each
 // call returns an empty string on success and otherwise what failed and why, with the limit to
 // raise; the caller decides whether that is an error (config realtime.enabled) or a warning.
 

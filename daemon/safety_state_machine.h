@@ -1,6 +1,6 @@
 #pragma once
-// SafetyStateMachine: the daemon's modes and every transition between them (architecture.md,
-// "Safety state machine"; docs/daemon.md has the table):
+// SafetyStateMachine: the daemon's modes and every transition between them (docs/daemon.md,
+// "The safety state machine", which has the table):
 //
 //   INIT --startup--> STANDBY --enable--> ACTIVE <--enable / damp--> DAMPING --done--> FAULT
 //                        ^ ^                                    (commanded: --done--> STANDBY)

@@ -1,5 +1,5 @@
 #pragma once
-// systemd readiness and watchdog (sd_notify(3), ecosystem-notes.md 6.1). libsystemd's
+// systemd readiness and watchdog (sd_notify(3); docs/daemon.md, "systemd"). libsystemd's
 // sd_notify is a no-op without NOTIFY_SOCKET (not started by systemd, tests). Never called from
 // the RT thread: it is a socket send. The main thread pings WATCHDOG only while the RT loop's
 // heartbeat advances (WatchdogPinger), so a stuck loop lets systemd's watchdog fire.

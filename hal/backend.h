@@ -1,9 +1,10 @@
 #pragma once
 // hal::Backend: the one interface between the daemon's tick and a robot, real (CAN, hal/) or
 // simulated (Bullet, sim_backend/). The daemon does not know which one it has
-// (architecture.md; style-anchors.md section 8, practices 2 and 3). hal knows nothing of the
-// controller: the I/O types below are plain measurements and torques in the model's joint order
-// (config robot.joints: legs LF RF LH RH by HAA HFE KFE, wheels LF RF LH RH, arm 1..6).
+// (docs/architecture.md, "Code conventions"; docs/simulation.md, "hal::Backend"). hal knows
+// nothing of the controller: the I/O types below are plain measurements and torques in the
+// model's joint order (config robot.joints: legs LF RF LH RH by HAA HFE KFE, wheels LF RF LH RH,
+// arm 1..6).
 //
 // Lifecycle (the base class enforces the transitions; a backend implements the On* hooks):
 //

@@ -1,6 +1,6 @@
 # LCM message types of wbcd (package `wbcd`). Debian 12 ships LCM 1.3.1 without a CMake package
 # or lcmUtilities.cmake, so the code is generated here with lcm-gen at build time, into the build
-# tree (ecosystem-notes.md 1.8):
+# tree (docs/daemon.md, "LCM in C++"):
 #   wbcd_lcmtypes      INTERFACE library: the generated C++ headers <wbcd/<type>.hpp>
 #   wbcd_lcmtypes_jar  wbcd_lcmtypes.jar for lcm-spy (lcm-gen --java, javac, jar against
 #                      Debian's /usr/share/java/lcm.jar from liblcm-java), when WBCD_LCM_JAVA is on

@@ -1,6 +1,6 @@
 # planner: the missions of the paper (drive, door, wall) as reference generators, and the arm
-# IK. A library now (wbcd-sim runs it in the closed loop); the wbcd-planner process of issue 7
-# will link it too.
+# IK. A library: wbcd-sim runs it in the closed loop and the wbcd-planner process links it
+# (docs/planner.md).
 set(PLANNER_SOURCES)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
 add_library(planner ${PLANNER_SOURCES})

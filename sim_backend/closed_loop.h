@@ -1,6 +1,6 @@
 #pragma once
 // ClosedLoop: wbc::Controller driving SimBackend in lockstep, one control period per Step, with
-// the references of a planner::Mission (the drive, door or wall of issue 6). Ideal state
+// the references of a planner::Mission (the drive, door or wall; docs/planner.md). Ideal state
 // estimation: the controller state is read straight from the sensors (hal::State); with sensor
 // noise or latency configured in the backend the controller sees them.
 //

@@ -3,7 +3,7 @@
 // and the explicit map between wbc's state conventions and Bullet's.
 //
 // Bullet puts each link frame L at the link's centre of mass on its principal axes
-// (robot-and-rig.md, ecosystem-notes.md 4.2); wbc's body frame B is the joint frame. For each
+// (docs/dynamics.md, "Bullet backend"); wbc's body frame B is the joint frame. For each
 // body the builder keeps X_BL (R_BL: principal axes in B, p_BL: CoM in B) and builds the joints
 // with the formula of Bullet's URDF importer (URDF2Bullet.cpp), from the parent's link frame Lp:
 //   rotParentToThis      = R_L,Lp = R_BL' R_PJ' R_PLp     (q = 0)

@@ -1,5 +1,6 @@
 #pragma once
-// SimBackend: hal::Backend over SimWorld, the simulated TowrISIR (issue 6, first part).
+// SimBackend: hal::Backend over SimWorld, the simulated TowrISIR (docs/simulation.md,
+// "SimBackend").
 //
 // Lockstep: each Write applies the command and advances the world by exactly one control period;
 // Read returns the sensors at the current simulated time. Nothing paces the calls, so the closed

@@ -5,8 +5,8 @@
 // MultiBodyBuilder from the same wbc::Model as the controller, a static ground plane z = 0,
 // colliders on the four wheels (cylinders or spheres), a box on the base and a sphere on the end
 // effector; optionally terrain bumps, a hinged door and a wall (world_objects.h). Settings, each
-// against a Bullet 3.24 default that would distort the closed loop (robot-and-rig.md "Debian 12
-// facts that bite", ecosystem-notes.md section 4):
+// against a Bullet 3.24 default that would distort the closed loop (docs/simulation.md,
+// "SimWorld"):
 //  - link damping 0 and coordinate velocity clamp 1e4 rad/s (defaults 0.04 and 100), set by
 //    MultiBodyBuilder::Build;
 //  - exactly one internal step per Step(): stepSimulation(dt, 0) (the default 1/60 s fixed

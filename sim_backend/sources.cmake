@@ -1,4 +1,5 @@
-# The Bullet simulation backend (issue 3: the btMultiBody builder; issue 6: world and backend).
+# The Bullet simulation backend: the btMultiBody builder, the world and the backend
+# (docs/simulation.md).
 # Paths relative to sim_backend/.
 list(APPEND SIM_BACKEND_SOURCES
   multibody_builder.cc

@@ -15,15 +15,15 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/log/log.cmake)
 
-# The controller tick (issue 5).
+# The controller tick.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::wbc wbcd::config)
 
-# The simulated closed loop (issue 6): its real-time factor.
+# The simulated closed loop: its real-time factor.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/closed_loop_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::sim_backend)
 
-# The CAN backend's cycle against the rig's nodes (issue 8).
+# The CAN backend's cycle against the rig's nodes.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/can_backend_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::hal_can_backend wbcd::rig_engine)
 

@@ -1,5 +1,5 @@
 # wbc: model, dynamics, QP solvers and the whole-body controller. No I/O, threads or clocks
-# (architecture.md, "Rule of the house"); files are read only at configure time.
+# (docs/architecture.md, "Rule of the house"); files are read only at configure time.
 set(WBC_SOURCES
   model.cc
   urdf_loader.cc

@@ -1,5 +1,5 @@
 #pragma once
-// The two error regimes of wbcd (architecture.md, "Two error regimes"):
+// The two error regimes of wbcd (docs/architecture.md, "Error regimes"):
 //  - start-up and configuration: throw wbc::ConfigError with a message that names the file,
 //    the line and the element or key, and the expected value; only main() catches it;
 //  - inside the tick: noexcept functions that return a small status enum, never an exception.

@@ -1,4 +1,4 @@
-# wbcd-sim scenario: straight drive on flat ground (issue 6; schema in docs/simulation.md).
+# wbcd-sim scenario: straight drive on flat ground (schema: docs/simulation.md, "wbcd-sim").
 # Override any key with --set, e.g. `wbcd-sim run config/scenarios/drive.yaml --out out/drive
 # --set drive.speed_m_s=0.5`, and the controller configuration's with --set config.<key>.
 duration_s: 10.0                 # simulated time [s]

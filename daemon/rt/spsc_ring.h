@@ -1,7 +1,8 @@
 #pragma once
 // SpscRing<T, N>: a fixed-capacity FIFO from one producer thread to one consumer thread that
 // never blocks the producer: when the ring is full, a push replaces the OLDEST unread item and
-// counts it in dropped() (issue 7: state snapshots out of the RT thread, drop-oldest).
+// counts it in dropped() (state snapshots out of the RT thread; docs/daemon.md, "Lock-free
+// primitives").
 //
 // The RT thread pushes one state snapshot per tick; the LCM thread pops and publishes them. A
 // slow LCM thread must cost old snapshots, never the tick. Properties:

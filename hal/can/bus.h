@@ -5,7 +5,7 @@
 //
 // Send and Receive are tick-path calls: non-blocking, noexcept, no allocation. A frame the kernel
 // (or the memory bus) cannot queue is dropped and counted (tx_dropped), never retried: a retry
-// sleep in the tick would cost the period (ecosystem-notes.md 2.5).
+// sleep in the tick would cost the period (docs/can.md, "Transport details").
 
 #include <cstdint>
 

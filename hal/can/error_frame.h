@@ -1,8 +1,9 @@
 #pragma once
-// Decoding SocketCAN error frames (linux/can/error.h; ecosystem-notes.md 2.4) into what the CAN
-// backend acts on: the controller's state (error-active, warning, passive, bus-off), restarts,
-// and overflows. The error class bits travel in Frame::id of an error frame (CAN_ERR_MASK), the
-// details in data[1] (controller), data[2..3] (protocol), data[6..7] (error counters).
+// Decoding SocketCAN error frames (linux/can/error.h; docs/can.md, "Transport details") into
+// what the CAN backend acts on: the controller's state (error-active, warning, passive,
+// bus-off), restarts, and overflows. The error class bits travel in Frame::id of an error frame
+// (CAN_ERR_MASK), the details in data[1] (controller), data[2..3] (protocol), data[6..7] (error
+// counters).
 
 #include <cstdint>
 

@@ -1,6 +1,6 @@
 #pragma once
 // SocketCanBus: a raw CAN socket (PF_CAN, SOCK_RAW, CAN_RAW) on one interface, as the robot's
-// can0..canN and the rig's vcan use it (ecosystem-notes.md 2.1-2.5):
+// can0..canN and the rig's vcan use it (docs/can.md, "Transport details"):
 // - non-blocking (O_NONBLOCK): Send and Receive never wait;
 // - exact-id receive filters (the TPDO, EMCY, heartbeat and SDO-response ids of this bus's
 //   nodes), so the kernel drops everything else before it reaches the tick;

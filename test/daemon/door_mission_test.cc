@@ -1,10 +1,11 @@
-// The door mission through the product's processes, in real time (issue 7, "End to end"):
+// The door mission through the product's processes, in real time (docs/daemon.md, "The tick and
+// its timing"):
 // scripts/run-mission runs lcm-logger, wbcd (1 kHz, sim backend in the door world) and
 // wbcd-planner (references at 1 kHz) in a private network namespace, then wbcd-log converts the
-// log. Checked: every robot_state_t tick is in the log (drop <= 0.1 %), the door targets of
-// issue 6 that a log can show (CoM, wheels, end effector over the push, no fall, no QP
-// failure), and the daemon's and cyclictest's wake-up latencies are printed side by side.
-// Skipped (exit 77 of scripts/lcm-netns) where no network namespace can be made.
+// log. Checked: every robot_state_t tick is in the log (drop <= 0.1 %), the door targets
+// (docs/simulation.md, "wbcd-sim") that a log can show (CoM, wheels, end effector over the push, no
+// fall, no QP failure), and the daemon's and cyclictest's wake-up latencies are printed side by
+// side. Skipped (exit 77 of scripts/lcm-netns) where no network namespace can be made.
 
 #include <gtest/gtest.h>
 #include <unistd.h>

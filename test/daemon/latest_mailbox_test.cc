@@ -16,7 +16,8 @@ namespace {
 using wbcd::rt::LatestMailbox;
 using wbcd::test::Tracked;
 
-// The RT side calls these in the tick: they must be noexcept (style-anchors.md, practice 7).
+// The RT side calls these in the tick: they must be noexcept (docs/architecture.md, "Code
+// conventions").
 static_assert(noexcept(std::declval<LatestMailbox<int>&>().Write(1)));
 static_assert(noexcept(std::declval<LatestMailbox<int>&>().ReadLatest(nullptr)));
 

@@ -18,7 +18,8 @@ namespace {
 using wbcd::rt::SpscRing;
 using wbcd::test::Tracked;
 
-// The RT side calls these in the tick: they must be noexcept (style-anchors.md, practice 7).
+// The RT side calls these in the tick: they must be noexcept (docs/architecture.md, "Code
+// conventions").
 static_assert(noexcept(std::declval<SpscRing<int, 4>&>().TryPush(1)));
 static_assert(noexcept(std::declval<SpscRing<int, 4>&>().TryPop(nullptr)));
 static_assert(SpscRing<int, 16>::capacity() == 16);

@@ -1,4 +1,4 @@
-# Daemon tests (issue 7): lock-free primitives, LCM types, systemd units. Paths relative to
+# Daemon tests (docs/daemon.md): lock-free primitives, LCM types, systemd units. Paths relative to
 # test/. scripts/test-sanitizers builds the target wbcd_daemon_tests under tsan and asan and runs
 # `ctest -R daemon`: every test registered here starts with daemon_ except systemd_units_test,
 # lcmtypes_jar_test and lcmtypes_interop_test, which have nothing to sanitize.
@@ -73,7 +73,7 @@ wbc_status_t|hal_status_t)$'); echo \"wbcd types found: $n\"; test \"$n\" -eq 5"
   add_dependencies(wbcd_daemon_tests wbcd_lcmtypes_jar lcmtypes_sample_writer)
 endif()
 
-# The daemon itself (issue 7): the state machine and the reference validator (small: no wbc
+# The daemon itself: the state machine and the reference validator (small: no wbc
 # library), the RT loop on the sim backend.
 wbcd_add_gtest(daemon_safety_state_machine_test
   SOURCES daemon/safety_state_machine_test.cc

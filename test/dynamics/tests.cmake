@@ -1,4 +1,4 @@
-# Rigid-body dynamics tests (issue 3). Paths relative to test/.
+# Rigid-body dynamics tests (docs/dynamics.md, "Verification"). Paths relative to test/.
 wbcd_add_gtest(dynamics_bullet_crosscheck_test
   SOURCES dynamics/bullet_crosscheck_test.cc
   LIBS wbcd::wbc wbcd::sim_backend wbcd_test_support)

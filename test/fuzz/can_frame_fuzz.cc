@@ -1,4 +1,4 @@
-// libFuzzer target for the CAN frame decoders (issue 8): the input is a stream of frames, each
+// libFuzzer target for the CAN frame decoders (docs/can.md): the input is a stream of frames, each
 // a 4-byte header (flags, id high, id low, length) and up to 64 data bytes. Every frame goes
 // through everything that reads frames off a bus: the error-frame, NMT, heartbeat, EMCY and
 // SYNC decoders, the heartbeat consumer, a TPDO binding, an SDO client in the middle of an

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # spy_test.sh WBCD_SPY PUBLISHER PROBE_JAR OUT_DIR LCM_NETNS [WBCD CONFIG]
 #
-# wbcd-spy against live traffic (issue 7, item 5): inside a private network namespace
+# wbcd-spy against live traffic (docs/logging.md, "wbcd-spy"): inside a private network namespace
 # (scripts/lcm-netns: lo up, multicast route on lo; LCM never reaches a real interface), a
 # headless X server (Xvfb), the running daemon WBCD (sim backend, --autostart) publishing
 # robot_state_t, wbc_status_t and hal_status_t, spy_publisher sending the two types the daemon

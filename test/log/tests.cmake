@@ -1,4 +1,4 @@
-# Logging and monitoring tests (issue 7, item 5): wbcd-log on logs the test writes, wbcd-spy
+# Logging and monitoring tests (docs/logging.md, "Tests"): wbcd-log on logs the test writes, wbcd-spy
 # under Xvfb. Paths relative to test/.
 wbcd_add_gtest(log_tool_test
   SOURCES log/log_tool_test.cc

@@ -1,4 +1,4 @@
-# Planner tests (issue 6: missions and arm IK). Paths relative to test/.
+# Planner tests (missions and arm IK; docs/planner.md). Paths relative to test/.
 wbcd_add_gtest(planner_arm_ik_test
   SOURCES planner/arm_ik_test.cc
   LIBS wbcd::planner wbcd::config wbcd_test_support)

@@ -1,4 +1,5 @@
-// The Ipopt reference, and the acceptance check of issue 4: the active-set solver agrees with
+// The Ipopt reference, and the acceptance check (docs/qp.md, "Checks"): the active-set solver
+// agrees with
 // Ipopt on 1000 seeded controller-shaped problems.
 #include "wbc/qp/ipopt_solver.h"
 
@@ -57,7 +58,7 @@ TEST(IpoptSolver, InvalidAndInfeasibleInput) {
   EXPECT_EQ(solver.Solve(p, &r), QpStatus::kInvalidInput);
 }
 
-// Issue 4, first check: 1000 random strictly convex problems of the controller's shape, half
+// The acceptance check: 1000 random strictly convex problems of the controller's shape, half
 // with a non-empty active set at the optimum; objective equal to Ipopt's within 1e-6 relative
 // and KKT residuals <= 1e-8 for the active-set solution.
 TEST(IpoptSolver, ActiveSetSolverMatchesIpoptOnControllerFamily) {

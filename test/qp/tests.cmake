@@ -1,4 +1,4 @@
-# QP solver tests (issue 4). Included from test/CMakeLists.txt.
+# QP solver tests (docs/qp.md, "Checks"). Included from test/CMakeLists.txt.
 wbcd_add_gtest(qp_active_set_solver_test
   SOURCES qp/active_set_solver_test.cc
   LIBS wbcd::wbc wbcd_test_support)

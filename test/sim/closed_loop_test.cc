@@ -97,8 +97,8 @@ TEST(SimClosedLoopTest, DrivesStraightAtHalfAMetrePerSecond) {
   const LoopResult res = RunClosedLoop(3.0, wbcd::planner::DriveProfile{0.5, 0.5});
   EXPECT_EQ(res.failures, 0);
   EXPECT_EQ(res.contact_lost, 0);
-  // Issue 6's door target is a CoM x RMS of 1 cm at 1 m/s; at half the speed the maximum error
-  // over the ramp (0.5 m/s^2) and the cruise must stay within 2 cm.
+  // The door target is a CoM x RMS of 1 cm at 1 m/s (docs/simulation.md, "wbcd-sim"); at half the
+  // speed the maximum error over the ramp (0.5 m/s^2) and the cruise must stay within 2 cm.
   EXPECT_LT(res.com_x_err_max, 0.02);
   EXPECT_LT(res.com_z_err_max, 0.01);
   EXPECT_LT(res.tilt_max, 0.05);

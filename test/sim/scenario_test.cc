@@ -1,5 +1,6 @@
 // The paper's two missions in closed loop, run as a user runs them (`wbcd-sim run
-// config/scenarios/{door,wall}.yaml`), against the targets of issue 6. Full runs: 10 s and 16 s
+// config/scenarios/{door,wall}.yaml`), against the targets of docs/simulation.md, "wbcd-sim".
+// Full runs: 10 s and 16 s
 // of simulated time, a few seconds each in Release. The real-time factor is printed, not
 // asserted (a timing on a shared machine belongs in a benchmark: docs/benchmarks.md records it).
 

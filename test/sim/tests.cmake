@@ -1,4 +1,4 @@
-# Simulation backend tests (issue 6). Paths relative to test/.
+# Simulation backend tests (docs/simulation.md, "Tests"). Paths relative to test/.
 wbcd_add_gtest(sim_backend_test
   SOURCES sim/sim_backend_test.cc
   LIBS wbcd::sim_backend wbcd::config wbcd_test_support)

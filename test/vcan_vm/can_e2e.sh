@@ -1,5 +1,5 @@
 #!/bin/sh
-# Guest script of vcan_can_e2e_test (issue 8, deliverable 6): wbcd with backend: can drives
+# Guest script of vcan_can_e2e_test (docs/can.md, "The VM test"): wbcd with backend: can drives
 # wbcd-rig over real SocketCAN frames on vcan, on Debian's kernel in QEMU (or, with run-in-vm
 # --host, on a kernel that has vcan). POSIX sh (busybox ash in the VM).
 #

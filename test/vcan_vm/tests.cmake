@@ -15,7 +15,7 @@ add_test(NAME vcan_vm_smoke_test
 set_tests_properties(vcan_vm_smoke_test PROPERTIES LABELS vcan_vm TIMEOUT 300 RUN_SERIAL TRUE)
 
 # wbcd drives wbcd-rig over SocketCAN on vcan in the VM: start-up, the cycle on the bus, a short
-# drive, and every fault of issue 8 (can_e2e.sh lists the checks). The buses of
+# drive, and every fault of docs/can.md, "Faults" (can_e2e.sh lists the checks). The buses of
 # config/can/towrisir.yaml become vcan interfaces of the same names (FD ones with mtu 72).
 add_test(NAME vcan_can_e2e_test
   COMMAND ${PROJECT_SOURCE_DIR}/test/vcan_vm/run-in-vm

@@ -1,5 +1,5 @@
-// QP benchmarks of issue 4 on the controller-shaped family (22 variables, 12 equalities, 100
-// two-sided rows, bounds): the active-set solver cold and warm-started, and Ipopt.
+// QP benchmarks (docs/benchmarks.md) on the controller-shaped family (22 variables, 12 equalities,
+// 100 two-sided rows, bounds): the active-set solver cold and warm-started, and Ipopt.
 //
 // Argument 0: the test family (seeds 0..63, half with active constraints at the optimum);
 // argument 1: only the problems with active constraints (the harder half).

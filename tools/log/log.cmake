@@ -1,4 +1,4 @@
-# Logging and monitoring tools (issue 7, item 5): wbcd-log and wbcd-spy. Included from
+# Logging and monitoring tools (docs/logging.md): wbcd-log and wbcd-spy. Included from
 # tools/CMakeLists.txt, so CMAKE_CURRENT_SOURCE_DIR is tools/.
 #
 # wbcd_log_replay: an LCM log -> sim::TickRecord (a library: test/log drives it directly). It

@@ -1,4 +1,4 @@
-# wbcd-model dynamics and the dynamics benchmarks (issue 3).
+# wbcd-model dynamics and the dynamics benchmarks (docs/dynamics.md).
 target_sources(wbcd-model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics_command.cc)
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/dynamics_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::wbc)

@@ -1,4 +1,4 @@
-# Simulation tool (issue 6): wbcd-sim. Included from tools/CMakeLists.txt, so
+# Simulation tool (docs/simulation.md, "wbcd-sim"): wbcd-sim. Included from tools/CMakeLists.txt, so
 # CMAKE_CURRENT_SOURCE_DIR is tools/.
 # The report (CSV, summary.json, plots) is a library: wbcd-log (tools/log) writes the same.
 add_library(wbcd_sim_report STATIC sim/sim_report.cc)

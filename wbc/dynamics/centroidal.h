@@ -1,6 +1,6 @@
 #pragma once
 // Centre of mass and centroidal quantities of a body subset: the quadruped (base, legs, wheels;
-// the paper's bodies 1..17) or the whole robot. controller-math.md eq. (3) and (5):
+// the paper's bodies 1..17) or the whole robot. Belhadj et al., eq. (3) and (5):
 //   IG = XG' (U Mquad U') XG,   JG = inv(IG) XG' U Mquad,   hG = [kG; lG] = XG' U Mquad v,
 // with G the frame at the subset's CoM whose axes are parallel to the base frame, XG = B_X_G
 // (RBDA eq. 2.24) and U = [I_6 0]. JG's linear rows give the CoM velocity in base axes and its

@@ -1,6 +1,6 @@
 #pragma once
 // Composite Rigid Body Algorithm (Featherstone, RBDA 2008, ch. 6.2, Table 6.2) for the
-// floating-base tree, with the quadruped inertia Mquad of controller-math.md eq. (4) as a
+// floating-base tree, with the quadruped inertia Mquad of Belhadj et al., eq. (4) as a
 // by-product, and the Cholesky factor of M for forward dynamics.
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-# Rigid-body dynamics of the floating-base tree (issue 3). Paths relative to wbc/.
+# Rigid-body dynamics of the floating-base tree (docs/dynamics.md). Paths relative to wbc/.
 list(APPEND WBC_DYNAMICS_SOURCES
   dynamics/workspace.cc
   dynamics/kinematics.cc

@@ -1,5 +1,6 @@
 #pragma once
-// Rolling wheel contacts on flat ground (controller-math.md section 3, eq. 6-8).
+// Rolling wheel contacts on flat ground (Belhadj et al., eq. (6)-(8); docs/dynamics.md,
+// "Rolling contact").
 //
 // The contact point P is the lowest point of the wheel rim: P = C + d, d = -r s, where C is the
 // wheel centre (the wheel body's origin), r the radius, a the spin axis in world and

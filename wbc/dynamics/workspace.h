@@ -1,7 +1,8 @@
 #pragma once
 // wbc::Workspace: every per-body constant and every intermediate or result of the rigid-body
 // algorithms of wbc/dynamics, sized once from a wbc::Model (Pinocchio's Model/Data split;
-// style-anchors.md practice 1). The algorithms write only into a Workspace and never allocate.
+// docs/architecture.md, "Code conventions"). The algorithms write only into a Workspace and
+// never allocate.
 //
 // Conventions (docs/dynamics.md):
 //  - per-body quantities are indexed by body (0 = floating base);

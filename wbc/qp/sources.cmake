@@ -1,4 +1,4 @@
-# QP solvers (issue 4, docs/qp.md). Paths relative to wbc/. The Ipopt reference solver is its
+# QP solvers (docs/qp.md). Paths relative to wbc/. The Ipopt reference solver is its
 # own target (wbc/CMakeLists.txt: wbc_ipopt), so that the daemon does not link Ipopt and MUMPS.
 list(APPEND WBC_QP_SOURCES
   qp/qp_problem.cc

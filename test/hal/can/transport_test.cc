@@ -141,7 +141,7 @@ TEST(ErrorFrameTest, ErrorCountersDecoded) {
 }
 
 TEST(BusLoadTest, ClassicFrameBitsMatchTheStandard) {
-  // ecosystem-notes.md 2.8: 47 + 8n bits before stuffing; worst-case stuffing on top.
+  // docs/can.md, "Bus load": 47 + 8n bits before stuffing; worst-case stuffing on top.
   EXPECT_EQ(ClassicFrameBits(0, false), 47 + 33 / 4);
   EXPECT_EQ(ClassicFrameBits(8, false), 111 + 97 / 4);
   EXPECT_EQ(ClassicFrameBits(8, true), 131 + 117 / 4);
@@ -158,7 +158,7 @@ TEST(BusLoadTest, FdWithBitRateSwitchIsShorterThanWithout) {
 }
 
 TEST(BusLoadTest, LoadIsTheSumOverThePeriod) {
-  // One CiA 402 drive at 1 kHz on 1 Mbit/s (ecosystem-notes.md 2.8): SYNC, a 4-byte RPDO, an
+  // One CiA 402 drive at 1 kHz on 1 Mbit/s (docs/can.md, "Bus load"): SYNC, a 4-byte RPDO, an
   // 8-byte and a 4-byte TPDO: about 300 bits, 30 % of the period with stuffing.
   const std::vector<FrameShape> cycle = {
       {0, false, false}, {4, false, false}, {8, false, false}, {4, false, false}};

@@ -1,5 +1,6 @@
 // The CAN backend against the rig over in-memory buses: start-up (NMT, SDO configuration, PDO
-// mapping, CiA 402 enable), the state that comes back, and the faults of issue 8 as the backend
+// mapping, CiA 402 enable), the state that comes back, and the faults (docs/can.md, "Faults") as
+// the backend
 // reports them (the daemon maps them onto its safety reasons: rt_loop.cc).
 #include <gtest/gtest.h>
 
@@ -97,7 +98,7 @@ TEST_F(CanBackendRigTest, DriveFaultIsReportedWithTheNodeAndCode) {
   const hal::FaultReport fault = f_->backend_->fault();
   EXPECT_EQ(fault.kind, hal::FaultKind::kDeviceFault);
   EXPECT_EQ(fault.device, f_->DeviceIndex("lf_wheel"));
-  EXPECT_LE(cycles, 3);  // within 3 periods (the check of issue 8)
+  EXPECT_LE(cycles, 3);  // within 3 periods (docs/can.md, "Tests")
   Run(2);
   EXPECT_EQ(f_->backend_->fault().code, 0x2310u);  // the EMCY's code
   // The state itself stays usable: the daemon damps the other joints with it.

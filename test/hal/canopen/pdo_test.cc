@@ -23,7 +23,7 @@ using hc::ProcessImage;
 using rig::Access;
 using rig::ObjectType;
 
-// CiA 402 CST objects (ecosystem-notes 3.2).
+// CiA 402 CST objects (docs/can-devices.md, "CiA 402 drives", "Objects").
 constexpr PdoEntry kControlword{0x6040, 0, 16, false};
 constexpr PdoEntry kTargetTorque{0x6071, 0, 16, true};
 constexpr PdoEntry kStatusword{0x6041, 0, 16, false};

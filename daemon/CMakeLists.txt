@@ -12,13 +12,14 @@ wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(wbcd_config PUBLIC wbcd::wbc wbcd::hal_can_map PRIVATE yaml-cpp)
 
-# Lock-free primitives between the RT thread and the others (header-only, issue 7).
+# Lock-free primitives between the RT thread and the others (header-only; docs/daemon.md,
+# "Lock-free primitives").
 add_library(wbcd_rt INTERFACE)
 add_library(wbcd::rt ALIAS wbcd_rt)
 target_include_directories(wbcd_rt INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_features(wbcd_rt INTERFACE cxx_std_20)
 
-# The daemon (issue 7): everything but main in a library, so that the tests drive the RT loop,
+# The daemon (docs/daemon.md): everything but main in a library, so that the tests drive the RT loop,
 # the state machine and the validator directly.
 # The state machine and the reference validator need no wbc library (headers only: Eigen, the
 # LCM types): the sanitizer builds of their tests stay small.
@@ -57,7 +58,7 @@ target_link_libraries(wbcd PRIVATE wbcd::daemon)
 include(GNUInstallDirs)
 install(TARGETS wbcd RUNTIME DESTINATION lib/wbcd)
 
-# wbcd-planner (issue 7): a separate process running a mission of planner/ over LCM. Built here
+# wbcd-planner (docs/planner.md, "The planner process"): a separate process running a mission of planner/ over LCM. Built here
 # and not in planner/ because it needs the daemon's LCM conversions; it reads the scenario files
 # with sim_backend's loader.
 add_executable(wbcd-planner ${PROJECT_SOURCE_DIR}/planner/wbcd_planner_main.cc)

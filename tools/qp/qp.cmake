@@ -1,4 +1,4 @@
-# QP tools (issue 4): wbcd-qp and the QP benchmarks of wbcd-bench. Included from
+# QP tools (docs/qp.md): wbcd-qp and the QP benchmarks of wbcd-bench. Included from
 # tools/CMakeLists.txt, so CMAKE_CURRENT_SOURCE_DIR is tools/.
 add_executable(wbcd-qp
   qp/wbcd_qp_main.cc

@@ -72,7 +72,7 @@ struct LogStats {
   static constexpr std::size_t kMaxListedFailures = 20;
 
   /// robot_state_t.tick: first and last seen, and the gaps between consecutive states. A gap is
-  /// a step of more than 1 (the log must hold every tick: docs/logging.md); its size is the number of
+  /// a step of more than 1 (the log must hold every tick); its size is the number of
   /// ticks missing in it.
   std::int64_t tick_first = -1, tick_last = -1;
   std::int64_t tick_gaps = 0;            ///< gaps [-]

@@ -1483,7 +1483,8 @@ TEST_F(AdversarialLcmTest, StoppedKilledAndRestartedPlanner) {
                                  resumed.references_rejected_resume),
           static_cast<long long>(after.references_rejected_rate - resumed.references_rejected_rate),
           static_cast<long long>(after.references_rejected_seq - resumed.references_rejected_seq));
-      // The alternative the brief allows: the daemon holds.
+      // The other outcome that is correct: the daemon holds (docs/daemon.md, "Reference
+      // validation": a stream that resumes far from the robot is refused).
       EXPECT_GT(heard_.status.reference_age_us, 1'000'000);
     }
     EXPECT_EQ(heard_.state.mode, wbc_status_t::MODE_ACTIVE);

@@ -109,7 +109,10 @@ safety:
     max_suspension_rate_m_s: 0.2
 
 lcm:
+  # Inputs (commands, references) and outputs (state, status) on two ports: a flood on one never
+  # fills a receiver of the other (docs/daemon.md, "LCM URLs").
   url: "udpm://239.255.76.67:7667?ttl=0"
+  state_url: "udpm://239.255.76.67:7668?ttl=0"
   channels:
     state: WBCD_STATE
     reference: WBCD_REFERENCE

@@ -45,6 +45,12 @@ LcmBridge::LcmBridge(const Config& config, DaemonChannels* channels)
                              " is not usable (udpm needs a multicast route on lo: run inside "
                              "scripts/lcm-netns, or see docs/deploy.md)");
   }
+  if (config.lcm.state_url != config.lcm.url) {
+    state_lcm_ = std::make_unique<lcm::LCM>(config.lcm.state_url);
+    if (!state_lcm_->good()) {
+      throw std::runtime_error("LCM at " + config.lcm.state_url + " (lcm.state_url) is not usable");
+    }
+  }
   // On udpm the daemon reads the socket itself and never subscribes through liblcm, whose
   // receive thread then never starts (LCM 1.3.1 creates it on the first subscription).
   udp_ = LcmUdpReceiver::Open(config.lcm.url);
@@ -262,7 +268,7 @@ void LcmBridge::PublishStatus(const TickSnapshot& s, const Transition& t,
   }
   m.state_ring_dropped = static_cast<std::int64_t>(ch_->snapshots.dropped());
   m.reference_mailbox_overwritten = static_cast<std::int64_t>(ch_->references.overwritten());
-  lcm_.publish(config_.lcm.status_channel, &m);
+  Out().publish(config_.lcm.status_channel, &m);
   window_empty_ = true;
 }
 
@@ -300,7 +306,7 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
       m.bus_bad_frames[k] = b.bad_frames;
       m.bus_load[k] = b.load;
     }
-    lcm_.publish(config_.lcm.hal_status_channel, &m);
+    Out().publish(config_.lcm.hal_status_channel, &m);
     for (const std::string& line : hal_warnings_.Update(h, s.monotonic_us)) {
       std::fprintf(stderr, "wbcd: hal: %s\n", line.c_str());
     }
@@ -312,7 +318,7 @@ void LcmBridge::PublishHalStatus(const TickSnapshot& s) {
                           ? hal_status_t::DEVICE_FAULT
                       : torque ? hal_status_t::DEVICE_ENABLED
                                : hal_status_t::DEVICE_DISABLED;
-  lcm_.publish(config_.lcm.hal_status_channel, &m);
+  Out().publish(config_.lcm.hal_status_channel, &m);
 }
 
 void LcmBridge::Drain(std::int64_t now_us) {
@@ -326,7 +332,7 @@ void LcmBridge::Drain(std::int64_t now_us) {
       }
       validator_.SetMeasured(p_WG, p_WE, snapshot_.monotonic_us);
     }
-    lcm_.publish(config_.lcm.state_channel, &snapshot_.state);
+    Out().publish(config_.lcm.state_channel, &snapshot_.state);
     ++states_published_;
     if (window_empty_) {
       tick_time_max_us_ = period_min_us_ = period_max_us_ = 0.0;

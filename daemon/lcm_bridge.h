@@ -38,8 +38,9 @@ namespace wbcd {
 
 class LcmBridge {
  public:
-  /// Opens LCM at config.lcm.url and subscribes. Throws std::runtime_error if LCM is not good
-  /// (for udpm: no multicast route; see scripts/lcm-netns).
+  /// Opens LCM at config.lcm.url (receiving) and config.lcm.state_url (publishing) and
+  /// subscribes. Throws std::runtime_error if LCM is not good (for udpm: no multicast route;
+  /// see scripts/lcm-netns).
   LcmBridge(const Config& config, DaemonChannels* channels);
   ~LcmBridge();
   LcmBridge(const LcmBridge&) = delete;
@@ -78,10 +79,14 @@ class LcmBridge {
   void PublishHalStatus(const TickSnapshot& s);
   void LogTransition(const Transition& t);
   std::string TransitionText(const Transition& t) const;
+  /// The LCM at lcm.state_url the state, status and hal status go to: `lcm_` when the two URLs
+  /// are the same, else `state_lcm_`.
+  lcm::LCM& Out() { return state_lcm_ != nullptr ? *state_lcm_ : lcm_; }
 
   const Config& config_;
   DaemonChannels* ch_;
-  lcm::LCM lcm_;                         // publishing (and receiving, for URLs other than udpm)
+  lcm::LCM lcm_;  // lcm.url: receiving for URLs other than udpm; publishing if state_url == url
+  std::unique_ptr<lcm::LCM> state_lcm_;  // lcm.state_url when it differs from lcm.url
   std::unique_ptr<LcmUdpReceiver> udp_;  // receiving on udpm (lcm_udp_receiver.h says why)
   ReferenceValidator validator_;
   std::atomic<bool> stop_{false};

@@ -190,7 +190,9 @@ int Run(int argc, char** argv) {
   StateListener listener;
   // On udpm the planner reads the socket itself, like the daemon (daemon/lcm_udp_receiver.h:
   // liblcm 1.3.1's receive thread dies on two crafted datagrams); elsewhere (memq) liblcm's.
-  std::unique_ptr<wbcd::LcmUdpReceiver> udp = wbcd::LcmUdpReceiver::Open(config.lcm.url);
+  // The state comes on lcm.state_url, the references go out on lcm.url (docs/daemon.md, "LCM
+  // URLs"); the loader allows two URLs only for udpm, where the receiver is our own.
+  std::unique_ptr<wbcd::LcmUdpReceiver> udp = wbcd::LcmUdpReceiver::Open(config.lcm.state_url);
   if (udp != nullptr) {
     udp->Subscribe(config.lcm.state_channel, [&listener](const void* data, std::uint32_t size) {
       listener.OnState(data, size);

@@ -16,6 +16,7 @@ set(WBCD_SYSTEMD_UNITS
   ${CMAKE_CURRENT_SOURCE_DIR}/wbcd.service
   ${CMAKE_CURRENT_SOURCE_DIR}/wbcd-planner.service
   ${CMAKE_CURRENT_SOURCE_DIR}/wbcd-logger.service
+  ${CMAKE_CURRENT_SOURCE_DIR}/wbcd-input-logger.service
   CACHE INTERNAL "The systemd units of wbcd")
 
 install(FILES ${WBCD_SYSTEMD_UNITS} DESTINATION ${WBCD_SYSTEMD_UNIT_DIR})

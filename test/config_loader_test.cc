@@ -99,6 +99,26 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
   }
 }
 
+// The shipped configuration puts the state on its own port (docs/daemon.md, "LCM URLs"); a file
+// without state_url has one URL for both; two URLs are refused unless both are udpm.
+TEST(LcmKeys, StateUrlIsItsOwnPortAndOnlyUdpmMaySplit) {
+  const wbcd::Config c = wbcd::LoadConfig(kConfig);
+  EXPECT_EQ(c.lcm.url, "udpm://239.255.76.67:7667?ttl=0");
+  EXPECT_EQ(c.lcm.state_url, "udpm://239.255.76.67:7668?ttl=0");
+  const wbcd::Config same = wbcd::LoadConfig(kConfig, nullptr, {"lcm.state_url=" + c.lcm.url});
+  EXPECT_EQ(same.lcm.state_url, same.lcm.url);
+  for (const std::string& bad :
+       {std::string("lcm.url=memq://"), std::string("lcm.state_url=tcp://x")}) {
+    try {
+      wbcd::LoadConfig(kConfig, nullptr, {bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const wbc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("state_url"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("wbcd.yaml:"), std::string::npos) << e.what();
+    }
+  }
+}
+
 class BrokenYaml : public ::testing::TestWithParam<wbcd::test::BadCase> {};
 
 TEST_P(BrokenYaml, GivesItsOwnErrorWithFileAndLine) {

@@ -52,8 +52,12 @@ struct SafetyConfig {
   GovernorLimits governor;
 };
 
+// Two URLs (docs/daemon.md, "LCM URLs"): what the daemon reads (commands, references) and what it
+// publishes (state, status), on different ports, so that a flood of the inputs' port never
+// reaches a receiver of the state (the logger, the planner) and the reverse.
 struct LcmConfig {
-  std::string url;
+  std::string url;        ///< inputs: commands and references (the daemon's receive socket)
+  std::string state_url;  ///< outputs: state, status, hal status (default: `url`)
   std::string state_channel;
   std::string reference_channel;
   std::string command_channel;

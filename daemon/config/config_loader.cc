@@ -213,9 +213,21 @@ SafetyConfig ReadSafety(YamlReader r) {
 LcmConfig ReadLcm(YamlReader r) {
   LcmConfig l;
   l.url = r.OptionalString("url", "udpm://239.255.76.67:7667?ttl=0");
-  if (l.url.rfind("udpm://", 0) != 0 && l.url.rfind("memq://", 0) != 0 &&
-      l.url.rfind("file://", 0) != 0) {
+  auto is_lcm_url = [](const std::string& u) {
+    return u.rfind("udpm://", 0) == 0 || u.rfind("memq://", 0) == 0 || u.rfind("file://", 0) == 0;
+  };
+  if (!is_lcm_url(l.url)) {
     r.Fail("url", "'" + l.url + "' is not an LCM URL (udpm://, memq:// or file://)");
+  }
+  l.state_url = r.OptionalString("state_url", l.url);
+  if (!is_lcm_url(l.state_url)) {
+    r.Fail("state_url", "'" + l.state_url + "' is not an LCM URL (udpm://, memq:// or file://)");
+  }
+  // memq:// and file:// exist only inside one LCM instance: two URLs would never meet.
+  if (l.state_url != l.url &&
+      (l.url.rfind("udpm://", 0) != 0 || l.state_url.rfind("udpm://", 0) != 0)) {
+    r.Fail("state_url", "'" + l.state_url + "' differs from url '" + l.url +
+                            "': only two udpm:// URLs can differ (memq and file are in-process)");
   }
   YamlReader ch = r.RequiredMap("channels");
   l.state_channel = ch.OptionalString("state", "WBCD_STATE");

@@ -69,7 +69,10 @@ using wbcd::robot_state_t;
 using wbcd::wbc_status_t;
 using wbcd::test::Bytes;
 
+// config/wbcd.yaml's lcm.url (the daemon's inputs: the attacks go there) and lcm.state_url (its
+// state and status, which the logger records: docs/daemon.md, "LCM URLs").
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
+constexpr const char* kStateUrl = "udpm://239.255.76.67:7668?ttl=0";
 constexpr const char* kGroup = "239.255.76.67";
 constexpr std::uint16_t kPort = 7667;
 constexpr const char* kStateChannel = "WBCD_STATE";
@@ -373,17 +376,19 @@ class AdversarialLcmTest : public ::testing::Test {
     std::filesystem::create_directories(dir_);
     log_path_ = (dir_ / "run.lcmlog").string();
 
-    lcm_ = std::make_unique<lcm::LCM>(kUrl);
+    lcm_ = std::make_unique<lcm::LCM>(kStateUrl);
     ASSERT_TRUE(lcm_->good()) << "no multicast route in this namespace";
     lcm_subscribe(lcm_->getUnderlyingLCM(), kStateChannel, &Heard::OnStateC, &heard_);
     lcm_subscribe(lcm_->getUnderlyingLCM(), kStatusChannel, &Heard::OnStatusC, &heard_);
-    lcm_subscribe(lcm_->getUnderlyingLCM(), kReferenceChannel, &Heard::OnReferenceC, &heard_);
+    in_lcm_ = std::make_unique<lcm::LCM>(kUrl);
+    ASSERT_TRUE(in_lcm_->good());
+    lcm_subscribe(in_lcm_->getUnderlyingLCM(), kReferenceChannel, &Heard::OnReferenceC, &heard_);
     attacker_ = std::make_unique<wbcd::test::RawLcm>(kUrl);
     ASSERT_TRUE(attacker_->good());
 
     logger_ = {"lcm-logger", (dir_ / "logger.txt").string()};
     logger_.pid =
-        Spawn({"lcm-logger", std::string("--lcm-url=") + kUrl, "-f", log_path_}, logger_.out);
+        Spawn({"lcm-logger", std::string("--lcm-url=") + kStateUrl, "-f", log_path_}, logger_.out);
     ASSERT_GT(logger_.pid, 0) << "lcm-logger not found";
     Pump(0.3);  // the logger subscribes before the first state
     StartRobot();
@@ -492,16 +497,25 @@ class AdversarialLcmTest : public ::testing::Test {
     }
   }
 
+  // Handles what waits on the state URL for up to `ms`, then everything waiting on the inputs'
+  // (the planner's references). Returns lcm::LCM::handleTimeout's for the state URL.
+  int Handle(int ms) {
+    const int n = lcm_->handleTimeout(ms);
+    while (in_lcm_->handleTimeout(0) > 0) {
+    }
+    return n;
+  }
+
   // Handles LCM for `seconds`.
   void Pump(double seconds) {
     const std::int64_t end = NowUs() + static_cast<std::int64_t>(seconds * 1e6);
-    while (NowUs() < end) lcm_->handleTimeout(2);
+    while (NowUs() < end) Handle(2);
   }
   bool PumpUntil(const std::function<bool()>& done, double timeout_s) {
     const std::int64_t end = NowUs() + static_cast<std::int64_t>(timeout_s * 1e6);
     while (NowUs() < end) {
       if (done()) return true;
-      lcm_->handleTimeout(2);
+      Handle(2);
     }
     return done();
   }
@@ -523,7 +537,7 @@ class AdversarialLcmTest : public ::testing::Test {
     cmd.pid = Spawn(args, cmd.out);
     if (cmd.pid <= 0) return -3;
     const std::int64_t end = NowUs() + 10'000'000;
-    while (NowUs() < end && cmd.Alive()) lcm_->handleTimeout(2);
+    while (NowUs() < end && cmd.Alive()) Handle(2);
     if (cmd.Alive()) return cmd.Stop(SIGKILL, 1.0);
     return WIFEXITED(cmd.exit_status) ? WEXITSTATUS(cmd.exit_status) : -1;
   }
@@ -536,12 +550,9 @@ class AdversarialLcmTest : public ::testing::Test {
       EXPECT_TRUE(planner_.Alive()) << "(a) " << when << ": " << planner_.How() << "\n"
                                     << Tail(planner_.out, 10);
     }
-    if (!logger_may_be_dead_) {
-      EXPECT_TRUE(logger_.Alive()) << "(a) " << when << ": " << logger_.How() << "\n"
-                                   << Tail(logger_.out, 10);
-    }
+    EXPECT_TRUE(logger_.Alive()) << "(a) " << when << ": " << logger_.How() << "\n"
+                                 << Tail(logger_.out, 10);
   }
-  bool logger_may_be_dead_ = false;  // after an attack on liblcm's own receiver (8b)
   // (c) over the fall window, then a new window.
   void ExpectStanding(const std::string& when) {
     EXPECT_LT(heard_.fall_tick, 0)
@@ -627,8 +638,7 @@ class AdversarialLcmTest : public ::testing::Test {
       ASSERT_EQ(attacker_->Publish(channel, messages[i]), 0) << channel << " message " << i;
       next += 500;
       while (NowUs() < next) {
-        if (lcm_->handleTimeout(0) <= 0)
-          std::this_thread::sleep_for(std::chrono::microseconds(100));
+        if (Handle(0) <= 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
       }
     }
   }
@@ -650,7 +660,8 @@ class AdversarialLcmTest : public ::testing::Test {
   std::string log_path_;
   const std::string config_ = Source("config/wbcd.yaml");
   const std::string scenario_ = Source("config/scenarios/drive.yaml");
-  std::unique_ptr<lcm::LCM> lcm_;
+  std::unique_ptr<lcm::LCM> lcm_;     // lcm.state_url: state and status
+  std::unique_ptr<lcm::LCM> in_lcm_;  // lcm.url: the planner's references
   std::unique_ptr<wbcd::test::RawLcm> attacker_;
   Heard heard_;
   Process logger_, daemon_, planner_;
@@ -1195,7 +1206,7 @@ TEST_F(AdversarialLcmTest, EnableDampStorm) {
   std::vector<double> transition_times;
   std::int32_t last = before.transitions;
   while (NowUs() - t0 < 2'100'000) {
-    lcm_->handleTimeout(2);
+    Handle(2);
     if (heard_.status.transitions > last) {
       for (std::int32_t n = last; n < heard_.status.transitions; ++n) {
         transition_times.push_back(SecondsSince(t0));
@@ -1295,7 +1306,7 @@ TEST_F(AdversarialLcmTest, Floods) {
           &done);
     });
     const std::int64_t t0 = NowUs();
-    while (!done.load()) lcm_->handleTimeout(2);
+    while (!done.load()) Handle(2);
     flood.join();
     const double flood_s = SecondsSince(t0);
     tick_end = heard_.state.tick;
@@ -1344,7 +1355,7 @@ TEST_F(AdversarialLcmTest, Floods) {
           },
           &done);
     });
-    while (!done.load()) lcm_->handleTimeout(2);
+    while (!done.load()) Handle(2);
     flood.join();
     Pump(0.2);
     const Counters after = Now();
@@ -1437,10 +1448,12 @@ TEST_F(AdversarialLcmTest, Floods) {
       100.0 * static_cast<double>(lost) / static_cast<double>(expected),
       static_cast<long long>(tick_start), static_cast<long long>(tick_end),
       static_cast<long long>(references_logged));
-  // Not a bound on the losses: they depend on the load (12 to 57 % in the runs so far, on 2
-  // cores shared with builds); the figure is for docs/logging.md.
+  // With the state and the inputs on one port the logger lost 6 to 66 % of these ticks
+  // (docs/logging.md, "Floods and broken framing"); on its own port the flood never reaches its
+  // socket. 1 % leaves room for a loaded machine, not for the flood.
   EXPECT_GT(expected, 100) << "the daemon hardly ticked during the flood";
-  EXPECT_GT(ticks.size(), 0u) << "the logger recorded no state at all during the flood";
+  EXPECT_LE(lost, expected / 100) << "the flood on lcm.url reached the state log";
+  EXPECT_EQ(references_logged, 0) << "the state URL carries no inputs";
 }
 
 // 7. A stopped and resumed planner (SIGSTOP 2 s, SIGCONT), then a killed one (SIGKILL) and a
@@ -1454,7 +1467,7 @@ TEST_F(AdversarialLcmTest, StoppedKilledAndRestartedPlanner) {
     int max_qp_failures = 0;
     const std::int64_t t0 = NowUs();
     while (NowUs() - t0 < 2'000'000) {
-      lcm_->handleTimeout(2);
+      Handle(2);
       max_age_us = std::max(max_age_us, heard_.status.reference_age_us);
       max_qp_failures = std::max(max_qp_failures, heard_.status.qp_consecutive_failures);
     }
@@ -1546,7 +1559,7 @@ TEST_F(AdversarialLcmTest, BrokenLcmFraming) {
   for (int round = 0; round < 3; ++round) {
     for (const Bytes& d : datagrams) {
       udp.Send(d);
-      lcm_->handleTimeout(1);
+      Handle(1);
     }
   }
   Pump(0.3);
@@ -1574,13 +1587,14 @@ TEST_F(AdversarialLcmTest, BrokenLcmFraming) {
   // These two UDP datagrams from any process on the host kill every liblcm 1.3.1 udpm receiver
   // (Debian liblcm1 1.3.1+repack1-3) with SIGSEGV: a memcpy in LCM's receive thread. wbcd and
   // wbcd-planner read LCM's udpm socket themselves (daemon/lcm_udp_receiver.h: fragments are
-  // dropped, every length checked) and survive; Debian's lcm-logger does not, and nothing in
-  // this project can change that (docs/logging.md, "Floods and broken framing").
+  // dropped, every length checked) and survive; Debian's lcm-logger does not on the port they
+  // are sent to (the inputs' logger, which this test does not run), and nothing in this project
+  // can change that (docs/logging.md, "Floods and broken framing"). The state's logger, on its
+  // own port, never sees them.
   EXPECT_TRUE(daemon_.Alive()) << "(a) after a cut LC03 header: " << daemon_.How();
   EXPECT_TRUE(planner_.Alive()) << "(a) after a cut LC03 header: " << planner_.How();
-  std::printf("8b: lcm-logger %s (liblcm's own receiver)\n",
-              logger_.Alive() ? "survived" : ("died: " + logger_.How()).c_str());
-  logger_may_be_dead_ = true;
+  EXPECT_TRUE(logger_.Alive()) << "the state's logger (lcm.state_url) after datagrams on lcm.url: "
+                               << logger_.How();
   if (daemon_.Alive()) {
     ASSERT_NO_FATAL_FAILURE(AfterAttack("8b LC03 header cut to 18 bytes", /*restart=*/false));
   }

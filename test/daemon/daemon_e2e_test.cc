@@ -34,7 +34,9 @@ extern char** environ;
 
 namespace {
 
+// config/wbcd.yaml's lcm.url (the daemon's inputs) and lcm.state_url (its state and status).
 constexpr const char* kUrl = "udpm://239.255.76.67:7667?ttl=0";
+constexpr const char* kStateUrl = "udpm://239.255.76.67:7668?ttl=0";
 
 // Under the sanitizers the daemon's tick is several times slower than the 1 ms period: it runs
 // at 500 Hz there with a QP budget it can meet, and its overruns are not faults; the lockstep
@@ -142,8 +144,10 @@ class DaemonE2eTest : public ::testing::Test {
       GTEST_SKIP() << "not inside a private network namespace (run it through scripts/lcm-netns, "
                       "as ctest does): LCM udpm must not reach a real interface";
     }
-    lcm_ = std::make_unique<lcm::LCM>(kUrl);
+    lcm_ = std::make_unique<lcm::LCM>(kStateUrl);
     ASSERT_TRUE(lcm_->good()) << "no multicast route in this namespace";
+    in_ = std::make_unique<lcm::LCM>(kUrl);
+    ASSERT_TRUE(in_->good());
     lcm_subscribe(lcm_->getUnderlyingLCM(), "WBCD_STATE", &Listener::OnStateC, &heard_);
     lcm_subscribe(lcm_->getUnderlyingLCM(), "WBCD_STATUS", &Listener::OnStatusC, &heard_);
   }
@@ -156,9 +160,10 @@ class DaemonE2eTest : public ::testing::Test {
     const std::int64_t end = NowUs() + static_cast<std::int64_t>(seconds * 1e6);
     while (NowUs() < end) lcm_->handleTimeout(10);
   }
-  void PublishReference(const wbcd::reference_t& r) { lcm_->publish("WBCD_REFERENCE", &r); }
+  void PublishReference(const wbcd::reference_t& r) { in_->publish("WBCD_REFERENCE", &r); }
 
-  std::unique_ptr<lcm::LCM> lcm_;
+  std::unique_ptr<lcm::LCM> lcm_;  // the daemon's state and status (lcm.state_url)
+  std::unique_ptr<lcm::LCM> in_;   // its inputs (lcm.url)
   Listener heard_;
   pid_t daemon_ = -1;
   pid_t planner_ = -1;
@@ -213,7 +218,7 @@ TEST_F(DaemonE2eTest, DriveMissionBadReferencesKilledPlannerAndSigterm) {
   PublishReference(far);
   wbcd::command_t wrong_type{};
   wrong_type.source = "e2e";
-  lcm_->publish("WBCD_REFERENCE", &wrong_type);
+  in_->publish("WBCD_REFERENCE", &wrong_type);
   Listen(0.5);
   EXPECT_GE(heard_.status.references_rejected_nan, 1);
   EXPECT_GE(heard_.status.references_rejected_seq, 1);

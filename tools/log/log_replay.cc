@@ -62,9 +62,9 @@ void CountTrailingBytes(const std::string& path, long good_end, LogStats* stats,
   stats->trailing_bytes = static_cast<std::int64_t>(size - static_cast<std::uintmax_t>(good_end));
   if (warnings != nullptr) {
     std::fprintf(warnings,
-                 "wbcd-log: warning: %lld bytes after event %lld could not be read (log cut "
-                 "inside an event?)\n",
-                 static_cast<long long>(stats->trailing_bytes),
+                 "wbcd-log: warning: %s: %lld bytes after event %lld could not be read (log "
+                 "cut inside an event?)\n",
+                 path.c_str(), static_cast<long long>(stats->trailing_bytes),
                  static_cast<long long>(stats->events - 1));
   }
 }
@@ -375,28 +375,67 @@ class LogReplay::Pass {
 };
 
 LogStats LogReplay::Run(const std::string& path, RecordSink* sink, std::FILE* warnings) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw wbc::ConfigError(path + ": no such log file");
-  }
-  lcm::LogFile file(path, "r");
-  if (!file.good()) throw wbc::ConfigError(path + ": cannot open the LCM log");
+  return Run(std::vector<std::string>{path}, sink, warnings);
+}
 
-  Pass pass(this, sink, warnings);
-  std::FILE* fp = file.getFilePtr();
+namespace {
+
+// One log of a merged replay: its file and the event read next (null at its end).
+struct LogCursor {
+  std::string path;
+  std::unique_ptr<lcm::LogFile> file;
+  const lcm::LogEvent* next = nullptr;
   long good_end = 0;  // file offset after the last complete event [bytes]
-  for (const lcm::LogEvent* ev = file.readNextEvent(); ev != nullptr; ev = file.readNextEvent()) {
-    if (fp != nullptr) good_end = std::ftell(fp);
-    pass.OnEvent(*ev);
+
+  void Advance() {
+    next = file->readNextEvent();
+    std::FILE* fp = file->getFilePtr();
+    if (next != nullptr && fp != nullptr) good_end = std::ftell(fp);
+  }
+};
+
+}  // namespace
+
+LogStats LogReplay::Run(const std::vector<std::string>& paths, RecordSink* sink,
+                        std::FILE* warnings) {
+  std::vector<LogCursor> logs(paths.size());
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(paths[i], ec)) {
+      throw wbc::ConfigError(paths[i] + ": no such log file");
+    }
+    logs[i].path = paths[i];
+    logs[i].file = std::make_unique<lcm::LogFile>(paths[i], "r");
+    if (!logs[i].file->good()) throw wbc::ConfigError(paths[i] + ": cannot open the LCM log");
+    logs[i].Advance();
+  }
+  // The logs of the state and of the inputs (docs/daemon.md, "LCM URLs") merged by the loggers'
+  // receive time, one wall clock of one host; on a tie the earlier file first (the state's).
+  Pass pass(this, sink, warnings);
+  for (;;) {
+    LogCursor* first = nullptr;
+    for (LogCursor& c : logs) {
+      if (c.next != nullptr && (first == nullptr || c.next->timestamp < first->next->timestamp)) {
+        first = &c;
+      }
+    }
+    if (first == nullptr) break;
+    pass.OnEvent(*first->next);
+    first->Advance();
   }
   pass.Flush();
   LogStats stats = std::move(pass.stats());
-  CountTrailingBytes(path, good_end, &stats, warnings);
+  for (const LogCursor& c : logs) {
+    LogStats one;
+    one.events = stats.events;
+    CountTrailingBytes(c.path, c.good_end, &one, warnings);
+    stats.trailing_bytes += one.trailing_bytes;
+  }
   return stats;
 }
 
 std::string AddLogSection(const std::string& summary, const LogStats& s,
-                          const std::string& log_path) {
+                          const std::vector<std::string>& log_paths) {
   nlohmann::json j = nlohmann::json::parse(summary);
   // Made from simulator truth that the log does not carry: unknown, not zero.
   const char* unknown[] = {"door_max_angle_rad",
@@ -410,7 +449,8 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
     if (j.contains(key)) j[key] = nullptr;
   }
   nlohmann::json l;
-  l["file"] = log_path;
+  l["file"] = log_paths.empty() ? std::string() : log_paths.front();
+  if (log_paths.size() > 1) l["input_file"] = log_paths[1];
   l["events"] = s.events;
   l["robot_state_t"] = s.states;
   l["reference_t"] = s.references;

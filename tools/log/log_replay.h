@@ -116,6 +116,9 @@ class LogReplay {
   /// Reads the log at `path`, calls `sink`, prints warnings to `warnings`. Throws
   /// wbc::ConfigError if the file cannot be opened; never for its content.
   LogStats Run(const std::string& path, RecordSink* sink, std::FILE* warnings);
+  /// Several logs of one run (the state's and the inputs', docs/daemon.md "LCM URLs") read as
+  /// one, in the order of the loggers' receive times.
+  LogStats Run(const std::vector<std::string>& paths, RecordSink* sink, std::FILE* warnings);
 
  private:
   class Pass;  // the state of one Run (log_replay.cc)
@@ -135,7 +138,8 @@ class LogReplay {
 
 /// summary.json's "log" section and the not-reconstructable metrics set to null: `summary` is
 /// the text SimReport::Finish returned. Returns the new text.
+/// `log_paths`: the state's log, then the inputs' if there was one ("file", "input_file").
 std::string AddLogSection(const std::string& summary, const LogStats& stats,
-                          const std::string& log_path);
+                          const std::vector<std::string>& log_paths);
 
 }  // namespace wbcd::log

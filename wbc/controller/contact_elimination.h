@@ -1,7 +1,7 @@
 #pragma once
-// Contact elimination, eq. (9)-(11) of the paper (controller-math.md section 3): with the rolling
-// constraint Jc qdd + Jcd qd = 0 (6), the contact forces and the accelerations become affine in
-// the actuated torques:
+// Contact elimination, Belhadj et al., eq. (9)-(11) (docs/controller.md, "The tick", step 4; the
+// rolling constraint: docs/dynamics.md, "Rolling contact"): with the rolling constraint Jc qdd +
+// Jcd qd = 0 (6), the contact forces and the accelerations become affine in the actuated torques:
 //   Lc    = inv(Jc inv(M) Jc')                  contact-space inertia
 //   Jcbar = inv(M) Jc' Lc                       dynamically consistent inverse of Jc
 //   Fc    = Ac' tau + Bc,   Ac' = -Jcbar' S',   Bc = Jcbar' h - Lc Jcd qd              (9, 10)

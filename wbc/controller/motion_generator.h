@@ -1,6 +1,6 @@
 #pragma once
 // wbc::MotionGenerator: the decoupling motion generator of the paper's section 3.4
-// (controller-math.md section 9; docs/motion_generator.md).
+// (docs/motion_generator.md).
 //
 // Given the legs' and the arm's joint rates and accelerations, the desired quadruped CoM motion
 // and the desired base angular motion, it finds the base twist and the wheel rates that make the

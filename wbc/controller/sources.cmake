@@ -1,4 +1,4 @@
-# The whole-body controller (issue 5, docs/controller.md). Paths relative to wbc/.
+# The whole-body controller (docs/controller.md). Paths relative to wbc/.
 list(APPEND WBC_CONTROLLER_SOURCES
   controller/contact_elimination.cc
   controller/truncated_inverse.cc

@@ -1,5 +1,6 @@
 #pragma once
-// The tasks of the stack (controller-math.md sections 4 and 8). Each task is a small class sized
+// The tasks of the stack (Belhadj et al., eq. (12)-(16) and (26)-(31); docs/controller.md,
+// "Equations → code → tests"). Each task is a small class sized
 // at configure that writes, for the current kinematics, its Jacobian J (m x nv), its Jd qd (m)
 // and its reference acceleration xdd* (m) with the impedance of the paper built in:
 //

@@ -4,10 +4,12 @@
 // sd_notify READY and WATCHDOG), the RT thread (RtLoop: read -> estimate -> controller ->
 // safety -> write at control_period_s) and the LCM thread (LcmBridge). Backend from config:
 // `sim` (Bullet, lockstep, paced by the RT loop; flat ground, or the world, sensors and
-// actuators of a wbcd-sim scenario file with --sim-world); `can` is issue 8.
+// actuators of a wbcd-sim scenario file with --sim-world); `can` drives the CAN map's nodes
+// (docs/can.md).
 //
-// Exit codes: 0 after SIGTERM, SIGINT or --duration (damping phase, then torque off);
-// 1 for a bad command line, configuration or real-time set-up (one line on stderr).
+// Exit codes (docs/tools.md): 0 after SIGTERM, SIGINT or --duration (damping phase, then torque
+// off); 1 for a bad configuration or real-time set-up; 2 for a bad command line (one line on
+// stderr).
 
 #include <pthread.h>
 #include <signal.h>
@@ -32,33 +34,29 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: wbcd --config FILE [--set key=value ...] [--duration S] [--autostart] "
-    "[--sim-world SCENARIO.yaml] [--set-can key=value ...]";
 // How often the main thread looks at signals, the heartbeat and the clock [ms].
 constexpr long kMainPollMs = 10;
 
-struct Args : wbcd::SharedOptions {
+struct Args : wbcd::cli::SharedOptions {
   bool autostart = false;
 };
 
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (wbcd::ParseSharedOption(argc, argv, &i, kUsage, &a)) continue;
-    if (arg == "--autostart") {
-      a.autostart = true;
-    } else {
-      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
-    }
-  }
-  wbcd::RequireConfig(a, kUsage);
-  return a;
-}
-
 int Run(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
+  Args args;
+  wbcd::cli::CommandLine line(
+      "wbcd", "--config FILE [options]",
+      "The whole-body control daemon (docs/daemon.md): the real-time loop on the backend of the "
+      "configuration (sim: Bullet, lockstep; can: SocketCAN), LCM in and out, systemd's "
+      "notifications and watchdog.");
+  wbcd::cli::AddSharedOptions(&line, &args);
+  line.Flag("--autostart", &args.autostart,
+            "ENABLE right after start-up, without an operator's request (the demo and tests); "
+            "default: wait for wbcd-cmd enable");
+  line.Epilog(
+      "exit status: 0 after SIGTERM, SIGINT or --duration (damping phase, then torque off); 1 for "
+      "a bad configuration, model, CAN map or real-time set-up (one line on stderr); 2 for a bad "
+      "command line.");
+  if (line.Parse(argc, argv) != wbcd::cli::Outcome::kRun) return 0;
   std::vector<std::string> defaults;
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, &defaults, args.overrides);
   const wbcd::Config& config = robot.config;
@@ -180,10 +178,5 @@ extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.
 #endif
 
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd: %s\n", e.what());
-    return 1;
-  }
+  return wbcd::cli::Main("wbcd", [&] { return Run(argc, argv); });
 }

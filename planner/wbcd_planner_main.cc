@@ -1,7 +1,7 @@
 // wbcd-planner --config config/wbcd.yaml --mission config/scenarios/door.yaml [--rate HZ]
 //              [--horizon S] [--duration S] [--tick-clock PERIOD_S] [--set key=value ...]
 //
-// The mission planner process (issue 7, deliverable 4; docs/daemon.md). It reads robot_state_t
+// The mission planner process (docs/daemon.md, docs/planner.md). It reads robot_state_t
 // from the daemon, builds the scenario's mission (drive, door or wall: planner::Mission) from
 // the robot's state in the first message, and publishes reference_t at --rate (default 100 Hz)
 // with strictly increasing sequence numbers and a validity horizon of --horizon (default 50 ms;
@@ -15,9 +15,9 @@
 // periods are skipped, and a stall longer than the horizon pauses the mission clock.
 //
 // Not real-time (the unit forbids it). LCM only inside a private network namespace in tests
-// (scripts/lcm-netns). Exit 0 on SIGTERM, SIGINT or --duration; 1 for a bad command line or
-// configuration (one line on stderr). `--set` overrides keys of the mission (scenario) file, with
-// the same validation (e.g. --set drive.speed_m_s=0.5).
+// (scripts/lcm-netns). Exit (docs/tools.md) 0 on SIGTERM, SIGINT or --duration; 1 for a bad
+// configuration; 2 for a bad command line (one line on stderr). `--set` overrides keys of the
+// mission (scenario) file, with the same validation (e.g. --set drive.speed_m_s=0.5).
 
 #include <poll.h>
 #include <signal.h>
@@ -39,6 +39,7 @@
 #include <wbcd/robot_state_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
 #include "daemon/reference_convert.h"
@@ -50,10 +51,6 @@
 #include "wbc/errors.h"
 
 namespace {
-
-constexpr const char* kUsage =
-    "usage: wbcd-planner --config FILE --mission SCENARIO.yaml [--rate HZ] [--horizon S] "
-    "[--duration S] [--tick-clock PERIOD_S] [--set key=value ...]";
 
 std::atomic<bool> g_stop{false};
 
@@ -75,41 +72,42 @@ struct Args {
   std::vector<std::string> mission_overrides;
 };
 
-double PositiveNumber(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (*end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
-    throw wbc::ConfigError(flag + " needs a number > 0, not '" + text + "'");
+// The planner's command line (docs/tools.md); Outcome::kRun when the planner is to run.
+wbcd::cli::Outcome Parse(int argc, char** argv, Args* a) {
+  wbcd::cli::CommandLine line(
+      "wbcd-planner", "--config FILE --mission SCENARIO.yaml [options]",
+      "The mission planner (docs/planner.md, \"The planner process\"): reads robot_state_t "
+      "from the daemon, builds the scenario's mission (drive, door or wall) from the robot's "
+      "first state and publishes reference_t at --rate. Mission time is the robot's clock from "
+      "its first state in ACTIVE.");
+  line.Text("--config", "FILE", &a->config,
+            "the daemon's configuration (channels, model; config/wbcd.yaml, installed "
+            "/etc/wbcd/wbcd.yaml)");
+  line.Require("--config");
+  line.Text("--mission", "SCENARIO.yaml", &a->mission,
+            "the mission: a wbcd-sim scenario file (config/scenarios/)");
+  line.Require("--mission");
+  line.Number("--rate", "HZ", &a->rate_hz,
+              "reference publication rate [Hz], at most 1000 (the control rate); default 100");
+  line.Number("--horizon", "S", &a->horizon_s,
+              "validity horizon of each reference [s] (the daemon caps it at "
+              "safety.reference_timeout_s); default 0.05");
+  line.Number("--duration", "S", &a->duration_s,
+              "stop after S seconds of wall time [s]; default: run until SIGTERM or SIGINT");
+  line.Number("--tick-clock", "PERIOD_S", &a->tick_clock_s,
+              "mission time = the daemon's ticks x PERIOD_S [s], for a world slower than the "
+              "wall clock (the VM test); default: the robot's clock (robot_state_t.utime)");
+  line.List("--set", "KEY=VALUE", &a->mission_overrides,
+            "override a key of the scenario file, validated like the file (repeatable; e.g. "
+            "--set drive.speed_m_s=0.5)");
+  line.Epilog(
+      "exit status: 0 after SIGTERM, SIGINT or --duration; 1 for a bad configuration or "
+      "scenario, or an unusable LCM; 2 for a bad command line.");
+  const wbcd::cli::Outcome outcome = line.Parse(argc, argv);
+  if (outcome == wbcd::cli::Outcome::kRun && a->rate_hz > 1000.0) {
+    throw wbcd::cli::UsageError("--rate: at most 1000 Hz (the control rate)");
   }
-  return v;
-}
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (i + 1 >= argc) throw wbc::ConfigError(arg + " needs a value; " + kUsage);
-    if (arg == "--config") {
-      a.config = argv[++i];
-    } else if (arg == "--mission") {
-      a.mission = argv[++i];
-    } else if (arg == "--rate") {
-      a.rate_hz = PositiveNumber(arg, argv[++i]);
-    } else if (arg == "--horizon") {
-      a.horizon_s = PositiveNumber(arg, argv[++i]);
-    } else if (arg == "--duration") {
-      a.duration_s = PositiveNumber(arg, argv[++i]);
-    } else if (arg == "--tick-clock") {
-      a.tick_clock_s = PositiveNumber(arg, argv[++i]);
-    } else if (arg == "--set") {
-      a.mission_overrides.emplace_back(argv[++i]);
-    } else {
-      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
-    }
-  }
-  if (a.config.empty() || a.mission.empty()) throw wbc::ConfigError(kUsage);
-  if (a.rate_hz > 1000.0) throw wbc::ConfigError("--rate: at most 1000 Hz (the control rate)");
-  return a;
+  return outcome;
 }
 
 // The latest robot_state_t (the handler keeps only the newest: the planner wants "now"),
@@ -170,7 +168,8 @@ timespec AddNs(timespec t, long ns) {
 }
 
 int Run(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
+  Args args;
+  if (Parse(argc, argv, &args) != wbcd::cli::Outcome::kRun) return 0;
   const wbcd::sim::Scenario scenario =
       wbcd::sim::LoadScenario(args.mission, args.mission_overrides);
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config);
@@ -315,10 +314,5 @@ extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.
 #endif
 
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd-planner: %s\n", e.what());
-    return 1;
-  }
+  return wbcd::cli::Main("wbcd-planner", [&] { return Run(argc, argv); });
 }

@@ -1,7 +1,7 @@
 // wbcd-rig --config config/wbcd.yaml [--set key=value ...] [--set-can key=value ...]
 //          [--sim-world SCENARIO.yaml] [--faults SCRIPT] [--duration S]
 //
-// The vcan loopback test rig (issue 8; docs/can.md, "The rig"): emulates every node of the CAN
+// The vcan loopback test rig (docs/can.md, "The rig"): emulates every node of the CAN
 // map (config can_map) on its interfaces (vcan in tests, named as the map names them), with the
 // Bullet world behind them: CiA 402 drives with their state machines and fault reactions,
 // hydraulic joint nodes with actuator dynamics, the IMU and the base-position node. wbcd with
@@ -11,8 +11,8 @@
 // Faults come from --faults (timed, simulated time) or stdin (one command per line, at once):
 // see sim_backend/rig/fault_script.h. Every event is logged to stderr with CLOCK_MONOTONIC; at
 // the end (SIGTERM, SIGINT, --duration of wall time, or "quit") a per-node report.
-// Exit 0 after a clean run; 1 for a bad command line, configuration or script; 2 when a CAN
-// interface cannot be opened.
+// Exit (docs/tools.md) 0 after a clean run; 1 for a bad configuration or script, or a CAN
+// interface that cannot be opened; 2 for a bad command line.
 
 #include <poll.h>
 #include <signal.h>
@@ -44,29 +44,9 @@ namespace {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
 
-constexpr const char* kUsage =
-    "usage: wbcd-rig --config FILE [--set key=value ...] [--set-can key=value ...] "
-    "[--sim-world SCENARIO.yaml] "
-    "[--faults SCRIPT] [--duration S]";
-
-struct Args : wbcd::SharedOptions {
+struct Args : wbcd::cli::SharedOptions {
   std::string faults;  // --faults SCRIPT
 };
-
-Args Parse(int argc, char** argv) {
-  Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (wbcd::ParseSharedOption(argc, argv, &i, kUsage, &a)) continue;
-    if (arg == "--faults" && i + 1 < argc) {
-      a.faults = argv[++i];
-    } else {
-      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
-    }
-  }
-  wbcd::RequireConfig(a, kUsage);
-  return a;
-}
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
@@ -77,7 +57,22 @@ std::string ReadFile(const std::string& path) {
 }
 
 int Run(int argc, char** argv) {
-  const Args args = Parse(argc, argv);
+  Args args;
+  wbcd::cli::CommandLine line(
+      "wbcd-rig", "--config FILE [options]",
+      "The CAN test rig (docs/can.md, \"The rig\"): emulates every node of the configuration's "
+      "CAN map on its interfaces (vcan in tests) with the Bullet world behind them, so that wbcd "
+      "with backend: can drives a simulated robot through real SocketCAN frames. Fault commands "
+      "also come from stdin, one per line (sim_backend/rig/fault_script.h).");
+  wbcd::cli::AddSharedOptions(&line, &args);
+  line.Text("--faults", "SCRIPT", &args.faults,
+            "a fault script: timed commands in simulated time [s] (sim_backend/rig/"
+            "fault_script.h); default: none");
+  line.Epilog(
+      "exit status: 0 after a clean run (SIGTERM, SIGINT, --duration or \"quit\"); 1 for a bad "
+      "configuration, CAN map or script, or a CAN interface that cannot be opened; 2 for a bad "
+      "command line.");
+  if (line.Parse(argc, argv) != wbcd::cli::Outcome::kRun) return 0;
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, nullptr, args.overrides);
   const wbcd::Config& config = robot.config;
   if (config.can_map_path.empty()) throw wbc::ConfigError(args.config + ": no can_map");
@@ -160,13 +155,5 @@ int Run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const hal::can::CanOpenError& e) {
-    std::fprintf(stderr, "wbcd-rig: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd-rig: %s\n", e.what());
-    return 1;
-  }
+  return wbcd::cli::Main("wbcd-rig", [&] { return Run(argc, argv); });
 }

@@ -712,9 +712,10 @@ TEST(WbcdLogTool, MissingFileExitsOneWithAClearMessage) {
   const ToolRun tool = RunLog(dir + "/nothing.lcmlog --out " + dir + "/out --config " + kConfig);
   EXPECT_EQ(tool.exit_code, 1);
   EXPECT_EQ(tool.output, "wbcd-log: " + dir + "/nothing.lcmlog: no such log file\n");
-  const ToolRun usage = RunLog("");
-  EXPECT_EQ(usage.exit_code, 1);
-  EXPECT_NE(usage.output.find("usage: wbcd-log LOG --out DIR"), std::string::npos);
+  const ToolRun usage = RunLog("");  // a usage error (docs/tools.md)
+  EXPECT_EQ(usage.exit_code, 2);
+  EXPECT_NE(usage.output.find("wbcd-log: "), std::string::npos) << usage.output;
+  EXPECT_NE(usage.output.find("(wbcd-log --help)"), std::string::npos) << usage.output;
 }
 
 }  // namespace

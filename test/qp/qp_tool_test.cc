@@ -69,23 +69,36 @@ TEST(QpTool, CompareAgrees) {
   EXPECT_TRUE(Contains(run.out, "agreement: yes")) << run.out;
 }
 
-TEST(QpTool, NonOptimalStatusExitsTwo) {
+// 3: the run worked and found no optimum (1 and 2 are the convention's errors, docs/tools.md).
+TEST(QpTool, NonOptimalStatusExitsThree) {
   const ToolRun infeasible = RunTool("solve " + kData + "infeasible.qp");
-  EXPECT_EQ(infeasible.exit_code, 2) << infeasible.out;
+  EXPECT_EQ(infeasible.exit_code, 3) << infeasible.out;
   EXPECT_TRUE(Contains(infeasible.out, "status: infeasible")) << infeasible.out;
   const ToolRun indefinite = RunTool("solve " + kData + "indefinite.qp");
-  EXPECT_EQ(indefinite.exit_code, 2) << indefinite.out;
+  EXPECT_EQ(indefinite.exit_code, 3) << indefinite.out;
   EXPECT_TRUE(Contains(indefinite.out, "status: invalid_input")) << indefinite.out;
   EXPECT_TRUE(Contains(indefinite.out, "not positive definite")) << indefinite.out;
 }
 
-TEST(QpTool, BadInputGivesOneLineAndExitOne) {
+TEST(QpTool, BadCommandLineGivesOneLineAndExitTwo) {
   const std::string cases[] = {
       "",
       "solve",
       "frobnicate " + kData + "small.qp",
       "solve " + kData + "small.qp --solver simplex",
       "solve " + kData + "small.qp --bogus",
+  };
+  for (const std::string& args : cases) {
+    SCOPED_TRACE(args);
+    const ToolRun run = RunTool(args);
+    EXPECT_EQ(run.exit_code, 2) << run.out;
+    EXPECT_EQ(Lines(run.out), 1) << run.out;
+    EXPECT_TRUE(Contains(run.out, "wbcd-qp: ")) << run.out;
+  }
+}
+
+TEST(QpTool, BadFileGivesOneLineAndExitOne) {
+  const std::string cases[] = {
       "solve " + kData + "missing.qp",
       "solve " + kData + "bad/truncated.qp",
       "solve " + kData + "bad/row_length.qp",

@@ -121,9 +121,10 @@ TEST(WbcdSimTool, OverridesAreValidatedLikeTheFile) {
   EXPECT_NE(run.output.find("drive.yaml:4: duration_s: expected a number"), std::string::npos)
       << run.output;
 
-  run = RunSim("run " + kDrive);  // no --out
-  EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find("usage: wbcd-sim run"), std::string::npos) << run.output;
+  run = RunSim("run " + kDrive);  // no --out: a usage error (docs/tools.md)
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("--out DIR is missing (wbcd-sim run --help)"), std::string::npos)
+      << run.output;
 
   run = RunSim("run " + kDrive + " --out " + out + " --set duration_s=");
   EXPECT_EQ(run.exit_code, 1) << run.output;

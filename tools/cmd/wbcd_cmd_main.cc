@@ -8,8 +8,8 @@
 // and the threat model").
 // It does not wait for the daemon's answer: watch wbc_status_t (wbcd-spy, or the daemon's log).
 // LCM only inside a private network namespace in tests (scripts/lcm-netns).
-// Exit 0 when every request was published, 1 for a bad command line or configuration, 2 when
-// LCM is not usable.
+// Exit (docs/tools.md) 0 when every request was published; 1 for a bad configuration, an
+// unusable LCM or a failed publication; 2 for a bad command line.
 
 #include <sys/random.h>
 #include <time.h>
@@ -19,11 +19,13 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <wbcd/command_t.hpp>
 
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 
 namespace {
@@ -34,16 +36,7 @@ std::int64_t MonotonicUs() {
   return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
 }
 
-int Usage() {
-  std::fprintf(stderr,
-               "usage: wbcd-cmd [--config FILE] [--source NAME] "
-               "enable|damp|estop|clear-fault|release-estop ...\n");
-  return 1;
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   const std::map<std::string, std::int8_t> kRequests = {
       {"enable", wbcd::command_t::REQUEST_ENABLE},
       {"damp", wbcd::command_t::REQUEST_DAMP},
@@ -53,33 +46,33 @@ int main(int argc, char** argv) {
   };
   std::string config_path = "config/wbcd.yaml";
   std::string source = "wbcd-cmd";
+  std::vector<std::string> words;
+  wbcd::cli::CommandLine line(
+      "wbcd-cmd", "[--config FILE] [--source NAME] REQUEST ...",
+      "Sends operator requests to the daemon over LCM (command_t on lcm.channels.command), in "
+      "order, 50 ms apart; an estop goes out three times. It does not wait for the daemon's "
+      "answer: watch wbc_status_t (wbcd-spy, or the daemon's journal). Each run is a session of "
+      "its own (docs/daemon.md, \"Commands and the threat model\").");
+  line.Rest("REQUEST", &words,
+            "enable | damp | estop | clear-fault | release-estop (the only way out of an E-stop)",
+            true, {"enable", "damp", "estop", "clear-fault", "release-estop"});
+  line.Text("--config", "FILE", &config_path,
+            "the daemon's configuration, for the LCM URL and channel; default config/wbcd.yaml "
+            "(on the robot: /etc/wbcd/wbcd.yaml)");
+  line.Text("--source", "NAME", &source,
+            "the sender's name in command_t.source (the daemon's journal shows it); default "
+            "wbcd-cmd");
+  line.Epilog(
+      "exit status: 0 when every request was published; 1 for a bad configuration, an unusable "
+      "LCM or a failed publication; 2 for a bad command line.");
+  if (line.Parse(argc, argv) != wbcd::cli::Outcome::kRun) return 0;
   std::vector<std::int8_t> requests;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--config" && i + 1 < argc) {
-      config_path = argv[++i];
-    } else if (arg == "--source" && i + 1 < argc) {
-      source = argv[++i];
-    } else if (kRequests.count(arg) != 0) {
-      requests.push_back(kRequests.at(arg));
-    } else {
-      std::fprintf(stderr, "wbcd-cmd: unknown argument '%s'\n", arg.c_str());
-      return Usage();
-    }
-  }
-  if (requests.empty()) return Usage();
-  wbcd::Config config;
-  try {
-    config = wbcd::LoadConfig(config_path);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd-cmd: %s\n", e.what());
-    return 1;
-  }
+  for (const std::string& w : words) requests.push_back(kRequests.at(w));
+  const wbcd::Config config = wbcd::LoadConfig(config_path);
   lcm::LCM lcm(config.lcm.url);
   if (!lcm.good()) {
-    std::fprintf(stderr, "wbcd-cmd: LCM at %s is not usable (no multicast route?)\n",
-                 config.lcm.url.c_str());
-    return 2;
+    throw std::runtime_error("LCM at " + config.lcm.url +
+                             " is not usable (no multicast route? scripts/lcm-netns)");
   }
   // The session: random, so that no earlier message (a spoofed seq = INT64_MAX among them) can
   // fall into it. Without entropy, the clock (still unlike any earlier run's).
@@ -108,11 +101,15 @@ int main(int argc, char** argv) {
       cmd.request = requests[k];
       cmd.source = source;
       if (lcm.publish(config.lcm.command_channel, &cmd) != 0) {
-        std::fprintf(stderr, "wbcd-cmd: publishing on %s failed\n",
-                     config.lcm.command_channel.c_str());
-        return 2;
+        throw std::runtime_error("publishing on " + config.lcm.command_channel + " failed");
       }
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return wbcd::cli::Main("wbcd-cmd", [&] { return Run(argc, argv); });
 }

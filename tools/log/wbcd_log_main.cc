@@ -1,16 +1,19 @@
-// wbcd-log LOG --out DIR [--config FILE] [--scenario SCENARIO.yaml]
+// wbcd-log LOG [INPUT_LOG] --out DIR [--config FILE] [--scenario SCENARIO.yaml]
 //
 // Turns an LCM log of wbcd (lcm-logger's file, e.g. /var/log/wbcd/wbcd.lcmlog.0 from
-// wbcd-logger.service) into the outputs of wbcd-sim: DIR/timeseries.csv, DIR/summary.json with a
-// "log" section (events per channel, undecodable events, tick-counter gaps) and the Fig. 6
-// plots (docs/logging.md lists what the log cannot give). Reads the file only, no network.
+// wbcd-logger.service, and the inputs' log of the same run from wbcd-input-logger.service,
+// merged by receive time: docs/daemon.md, "LCM URLs") into the outputs of wbcd-sim:
+// DIR/timeseries.csv, DIR/summary.json with a "log" section (events per channel, undecodable
+// events, tick-counter gaps) and the Fig. 6 plots (docs/logging.md lists what the log cannot give).
+// Reads the file only, no network.
 //
 // --config: the daemon's configuration (channel names, the model for the CoM and the end
 // effector); default /etc/wbcd/wbcd.yaml, the one wbcd.service runs with. --scenario: the
 // mission the planner ran (its phases and contact window); without it one phase "run".
-// Exit 0 when the log was read (also with undecodable events or tick gaps: see summary.json;
-// no event's content ends the run), 1 on a bad command line, configuration, a missing or
-// unreadable log or an output that cannot be written (one line on stderr).
+// Exit (docs/tools.md) 0 when the log was read (also with undecodable events or tick gaps: see
+// summary.json; no event's content ends the run); 1 on a bad configuration, a missing or
+// unreadable log or an output that cannot be written; 2 on a bad command line (one line on
+// stderr).
 
 #include <cstdio>
 #include <exception>
@@ -20,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "sim_backend/scenario.h"
 #include "tools/log/log_replay.h"
@@ -28,8 +32,6 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: wbcd-log LOG --out DIR [--config FILE] [--scenario SCENARIO.yaml]";
 constexpr const char* kDefaultConfig = "/etc/wbcd/wbcd.yaml";
 
 // SimReport, made when the mission starts (its setup comes from the first ACTIVE state).
@@ -48,19 +50,35 @@ class ReportSink final : public wbcd::log::RecordSink {
 };
 
 int Run(int argc, char** argv) {
-  std::string log_path, out_dir, config_path = kDefaultConfig, scenario_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--out" || arg == "--config" || arg == "--scenario") {
-      if (i + 1 >= argc) throw wbc::ConfigError(arg + " needs a value; " + kUsage);
-      (arg == "--out" ? out_dir : arg == "--config" ? config_path : scenario_path) = argv[++i];
-    } else if (log_path.empty() && arg.rfind("--", 0) != 0) {
-      log_path = arg;
-    } else {
-      throw wbc::ConfigError("unexpected argument " + arg + "; " + kUsage);
-    }
-  }
-  if (log_path.empty() || out_dir.empty()) throw wbc::ConfigError(kUsage);
+  std::vector<std::string> log_paths;
+  std::string log_path, input_log_path;
+  std::string out_dir, config_path = kDefaultConfig, scenario_path;
+  wbcd::cli::CommandLine line(
+      "wbcd-log", "LOG [INPUT_LOG] --out DIR [--config FILE] [--scenario SCENARIO.yaml]",
+      "Turns an LCM log of wbcd (lcm-logger's file, e.g. /var/log/wbcd/wbcd.lcmlog.0) into "
+      "wbcd-sim's outputs: DIR/timeseries.csv, DIR/summary.json with a \"log\" section (events "
+      "per channel, undecodable events, tick-counter gaps) and the Fig. 6 plots "
+      "(docs/logging.md). Reads the files only, no network.");
+  line.Positional("LOG", &log_path, "the LCM log of the daemon's outputs");
+  line.Positional("INPUT_LOG", &input_log_path,
+                  "the inputs' log of the same run (wbcd-input-logger.service), merged by "
+                  "receive time (docs/daemon.md, \"LCM URLs\"); default: none",
+                  false);
+  line.Text("--out", "DIR", &out_dir, "the output directory (created when missing)");
+  line.Require("--out");
+  line.Text("--config", "FILE", &config_path,
+            std::string("the daemon's configuration (channel names, the model); default ") +
+                kDefaultConfig + ", the one wbcd.service runs with");
+  line.Text("--scenario", "SCENARIO.yaml", &scenario_path,
+            "the mission the planner ran (its phases and contact window); default: one phase "
+            "\"run\"");
+  line.Epilog(
+      "exit status: 0 when the log was read (also with undecodable events or tick gaps: see "
+      "summary.json); 1 for a bad configuration, a missing or unreadable log or an output that "
+      "cannot be written; 2 for a bad command line.");
+  if (line.Parse(argc, argv) != wbcd::cli::Outcome::kRun) return 0;
+  log_paths.push_back(log_path);
+  if (!input_log_path.empty()) log_paths.push_back(input_log_path);
 
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(config_path);
   std::optional<wbcd::sim::Scenario> scenario;
@@ -68,7 +86,7 @@ int Run(int argc, char** argv) {
 
   wbcd::log::LogReplay replay(robot.model, robot.config, scenario ? &*scenario : nullptr);
   ReportSink sink(out_dir);
-  const wbcd::log::LogStats stats = replay.Run(log_path, &sink, stderr);
+  const wbcd::log::LogStats stats = replay.Run(log_paths, &sink, stderr);
   if (sink.report() == nullptr) {
     // No ACTIVE state: nothing to plot, but the log facts still go into summary.json.
     std::fprintf(stderr, "wbcd-log: warning: no robot_state_t in MODE_ACTIVE on %s: no mission\n",
@@ -84,7 +102,7 @@ int Run(int argc, char** argv) {
       stats.records > 0 ? stats.mission_s + robot.config.control_period_s : 0.0;
   const std::string summary = sink.report()->Finish(covered_s, 0.0, stats.torque_limit_ticks,
                                                     scenario ? scenario->file : "");
-  const std::string text = wbcd::log::AddLogSection(summary, stats, log_path);
+  const std::string text = wbcd::log::AddLogSection(summary, stats, log_paths);
   const std::string path = out_dir + "/summary.json";
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) throw wbc::ConfigError(path + ": cannot open for writing");
@@ -117,13 +135,5 @@ int Run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const wbc::ConfigError& e) {
-    std::fprintf(stderr, "wbcd-log: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd-log: error: %s\n", e.what());
-    return 1;
-  }
+  return wbcd::cli::Main("wbcd-log", [&] { return Run(argc, argv); });
 }

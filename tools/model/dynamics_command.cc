@@ -11,8 +11,6 @@ namespace wbcd::tools {
 
 namespace {
 
-constexpr const char* kUsage = "usage: wbcd-model dynamics URDF --state STATE.json [--json]\n";
-
 Eigen::VectorXd ReadArray(const nlohmann::json& doc, const std::string& path,
                           const std::string& key, int size) {
   if (!doc.contains(key)) throw wbc::ConfigError(path + ": missing key '" + key + "'");
@@ -100,26 +98,7 @@ nlohmann::json DynamicsJson(const wbc::Model& model, const Eigen::VectorXd& q,
   return doc;
 }
 
-int RunDynamicsCommand(const std::vector<std::string>& args) {
-  std::string urdf;
-  std::string state;
-  bool json = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--json") {
-      json = true;
-    } else if (args[i] == "--state" && i + 1 < args.size()) {
-      state = args[++i];
-    } else if (!args[i].empty() && args[i][0] != '-' && urdf.empty()) {
-      urdf = args[i];
-    } else {
-      std::cerr << "wbcd-model dynamics: unexpected argument '" << args[i] << "'\n" << kUsage;
-      return 2;
-    }
-  }
-  if (urdf.empty() || state.empty()) {
-    std::cerr << kUsage;
-    return 2;
-  }
+int RunDynamicsCommand(const std::string& urdf, const std::string& state, bool json) {
   const wbc::Model model = wbc::Model::FromUrdfFile(urdf);
   Eigen::VectorXd q;
   Eigen::VectorXd v;

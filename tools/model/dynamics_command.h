@@ -21,7 +21,8 @@ void LoadDynamicsState(const std::string& path, const wbc::Model& model, Eigen::
 nlohmann::json DynamicsJson(const wbc::Model& model, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& v);
 
-/// Runs the command on its arguments (after "dynamics"); returns the exit status (2 = usage).
-int RunDynamicsCommand(const std::vector<std::string>& args);
+/// Runs the command (its command line parsed by wbcd-model's main); returns the exit status.
+/// Throws wbc::ConfigError for a bad URDF or state file.
+int RunDynamicsCommand(const std::string& urdf, const std::string& state, bool json);
 
 }  // namespace wbcd::tools

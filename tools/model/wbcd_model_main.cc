@@ -1,14 +1,16 @@
 // wbcd-model: inspect the robot model.
-//   wbcd-model info URDF [--json] [--config YAML]
-// Exit status: 0 on success, 1 on a bad file (one-line message on stderr), 2 on bad usage.
+//   wbcd-model info URDF [--json] [--config YAML | --no-config] [--print-defaults]
+//   wbcd-model dynamics URDF --state STATE.json [--json]
+// Exit status (docs/tools.md): 0 on success, 1 on a bad file (one-line message on stderr), 2 on
+// bad usage.
 
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "tools/model/dynamics_command.h"
 #include "tools/model/model_info.h"
@@ -16,43 +18,25 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: wbcd-model info URDF [--json] [--config YAML | --no-config] [--print-defaults]\n"
-    "       wbcd-model dynamics URDF --state STATE.json [--json]\n"
-    "  info     bodies, joints (type, axis, limits), DOF, masses, and the quadruped CoM in the\n"
-    "           nominal posture of the configuration (--config, or wbcd.yaml beside the URDF);\n"
-    "           --print-defaults lists the defaults the configuration loader applied\n"
-    "  dynamics M, C+G, G, wheel contact and end-effector Jacobians, quadruped CoM and JG of\n"
-    "           one state (docs/dynamics.md: state file format)\n";
-
-int RunInfo(const std::vector<std::string>& args) {
+struct InfoArgs {
   std::string urdf;
   std::string config_path;
   bool json = false;
   bool no_config = false;
   bool print_defaults = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--json") {
-      json = true;
-    } else if (args[i] == "--no-config") {
-      no_config = true;
-    } else if (args[i] == "--print-defaults") {
-      print_defaults = true;
-    } else if (args[i] == "--config" && i + 1 < args.size()) {
-      config_path = args[++i];
-    } else if (!args[i].empty() && args[i][0] != '-' && urdf.empty()) {
-      urdf = args[i];
-    } else {
-      std::cerr << "wbcd-model info: unexpected argument '" << args[i] << "'\n" << kUsage;
-      return 2;
-    }
+};
+
+int RunInfo(InfoArgs a) {
+  std::string& config_path = a.config_path;
+  const std::string& urdf = a.urdf;
+  if (a.no_config && !config_path.empty()) {
+    throw wbcd::cli::UsageError("--config and --no-config exclude each other");
   }
-  if (urdf.empty()) {
-    std::cerr << kUsage;
-    return 2;
+  if (a.print_defaults && a.no_config) {
+    throw wbcd::cli::UsageError("--print-defaults needs a configuration, not --no-config");
   }
   // The installed layout keeps wbcd.yaml beside the URDF (config/): use it unless told otherwise.
-  if (config_path.empty() && !no_config) {
+  if (config_path.empty() && !a.no_config) {
     const std::filesystem::path beside = std::filesystem::path(urdf).parent_path() / "wbcd.yaml";
     if (std::filesystem::exists(beside)) config_path = beside.string();
   }
@@ -61,10 +45,10 @@ int RunInfo(const std::vector<std::string>& args) {
   if (!config_path.empty()) config = wbcd::LoadConfig(config_path, &defaults);
   const std::string arm_root = config ? config->robot.arm_root_joint : std::string("arm_1");
   const wbc::Model model = wbc::Model::FromUrdfFile(urdf, arm_root);
-  if (print_defaults) {
+  if (a.print_defaults) {
     if (!config) {
-      std::cerr << "wbcd-model info: --print-defaults needs a configuration\n";
-      return 2;
+      throw wbcd::cli::UsageError("--print-defaults needs a configuration (no wbcd.yaml beside " +
+                                  urdf + ": give --config)");
     }
     std::cerr << config_path << ": " << defaults.size() << " default(s) applied\n";
     for (const std::string& d : defaults) std::cerr << "  " << d << "\n";
@@ -76,7 +60,7 @@ int RunInfo(const std::vector<std::string>& args) {
                                                    config->robot.wheel_radius_m);
   }
   const wbcd::tools::StandingPosture* posture = standing ? &*standing : nullptr;
-  if (json) {
+  if (a.json) {
     std::cout << wbcd::tools::ModelInfoJson(model, posture).dump(2) << "\n";
   } else {
     wbcd::tools::PrintModelInfo(model, posture, std::cout);
@@ -84,25 +68,46 @@ int RunInfo(const std::vector<std::string>& args) {
   return 0;
 }
 
+int Run(int argc, char** argv) {
+  wbcd::cli::CommandSet tool("wbcd-model",
+                             "Inspects the robot model (docs/robot-model.md, "
+                             "docs/dynamics.md).");
+  InfoArgs info;
+  wbcd::cli::CommandLine& i = tool.Add(
+      "info", "URDF [--json] [--config YAML | --no-config] [--print-defaults]",
+      "bodies, joints (type, axis, limits), DOF, masses, and the quadruped CoM in the nominal "
+      "posture of the configuration");
+  i.Positional("URDF", &info.urdf, "the robot's URDF (config/towrisir.urdf)");
+  i.Flag("--json", &info.json, "print JSON instead of text");
+  i.Text("--config", "YAML", &info.config_path,
+         "the configuration whose nominal posture and arm root to use; default: wbcd.yaml beside "
+         "the URDF when there is one");
+  i.Flag("--no-config", &info.no_config, "use no configuration (the model alone)");
+  i.Flag("--print-defaults", &info.print_defaults,
+         "list on stderr the defaults the configuration loader applied");
+  std::string urdf, state;
+  bool json = false;
+  wbcd::cli::CommandLine& d =
+      tool.Add("dynamics", "URDF --state STATE.json [--json]",
+               "M, C+G, G, wheel contact and end-effector Jacobians, quadruped CoM and JG of one "
+               "state (docs/dynamics.md: state file format)");
+  d.Positional("URDF", &urdf, "the robot's URDF (config/towrisir.urdf)");
+  d.Text("--state", "STATE.json", &state,
+         "the state: base pose and twist, joint positions and "
+         "velocities (docs/dynamics.md)");
+  d.Require("--state");
+  d.Flag("--json", &json, "print JSON instead of text");
+  tool.Epilog(
+      "exit status: 0 on success; 1 for a bad file (one line on stderr); 2 for a bad "
+      "command line.");
+  std::string command;
+  if (tool.Parse(argc, argv, &command) != wbcd::cli::Outcome::kRun) return 0;
+  if (command == "info") return RunInfo(info);
+  return wbcd::tools::RunDynamicsCommand(urdf, state, json);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::cerr << kUsage;
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string command = argv[1];
-  const std::vector<std::string> args(argv + 2, argv + argc);
-  try {
-    if (command == "info") return RunInfo(args);
-    if (command == "dynamics") return wbcd::tools::RunDynamicsCommand(args);
-    std::cerr << "wbcd-model: unknown command '" << command << "'\n" << kUsage;
-    return 2;
-  } catch (const wbc::ConfigError& e) {
-    std::cerr << "wbcd-model: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "wbcd-model: error: " << e.what() << "\n";
-    return 1;
-  }
+  return wbcd::cli::Main("wbcd-model", [&] { return Run(argc, argv); });
 }

@@ -3,16 +3,17 @@
 //   wbcd-qp solve FILE [--solver active-set|ipopt] [--json]
 //   wbcd-qp compare FILE
 //
-// Exit status: 0 solved to optimality (compare: both optimal and objectives within 1e-6
-// relative: agreement); 2 the solver did not reach kOptimal (compare: one solved and the other
-// did not, or the objectives differ); 1 bad command line or bad file, or (compare) neither solver
-// reached kOptimal, with a one-line message on stderr.
+// Exit status (docs/tools.md): 0 solved to optimality (compare: both optimal and objectives
+// within 1e-6 relative: agreement); 3 the solver did not reach kOptimal (compare: one solved and
+// the other did not, or the objectives differ); 1 bad file, or (compare) neither solver reached
+// kOptimal; 2 bad command line; with a one-line message on stderr.
 #include <cstdio>
 #include <exception>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "daemon/config/command_line.h"
 #include "tools/qp/qp_report.h"
 #include "wbc/errors.h"
 #include "wbc/qp/active_set_solver.h"
@@ -21,15 +22,17 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: wbcd-qp solve FILE [--solver active-set|ipopt] [--json] | wbcd-qp compare FILE";
 constexpr double kAgreementTol = 1e-6;
+// The exit status of a run that worked but found no optimum (solve) or no agreement (compare):
+// 1 and 2 are the convention's runtime and usage errors (docs/tools.md).
+constexpr int kExitNotOptimal = 3;
 
 std::unique_ptr<wbc::qp::QpSolver> MakeSolver(const std::string& name,
                                               const wbc::qp::QpDimensions& dims) {
   if (name == "active-set") return std::make_unique<wbc::qp::ActiveSetSolver>(dims);
   if (name == "ipopt") return std::make_unique<wbc::qp::IpoptSolver>(dims);
-  throw wbc::ConfigError("--solver: unknown solver '" + name + "' (expected active-set or ipopt)");
+  throw wbcd::cli::UsageError("--solver: unknown solver '" + name +
+                              "' (expected active-set or ipopt)");
 }
 
 wbcd::tools::SolveReport Run(const std::string& solver_name, const wbc::qp::QpProblem& problem) {
@@ -41,32 +44,41 @@ wbcd::tools::SolveReport Run(const std::string& solver_name, const wbc::qp::QpPr
   return report;
 }
 
-int Main(const std::vector<std::string>& args) {
-  if (args.size() < 2) throw wbc::ConfigError(kUsage);
-  const std::string& command = args[0];
-  const std::string& file = args[1];
+int Main(int argc, char** argv) {
+  wbcd::cli::CommandSet tool("wbcd-qp", "Solves or compares QP instance files (docs/qp.md).");
+  std::string file;
+  std::string solver = "active-set";
+  bool json = false;
+  wbcd::cli::CommandLine& solve =
+      tool.Add("solve", "FILE [--solver active-set|ipopt] [--json]",
+               "solve one instance: solver, status, objective, iterations, time, KKT residuals, "
+               "active constraints and x");
+  solve.Positional("FILE", &file, "the QP instance file (docs/qp.md, \"Instance files\")");
+  solve.Text("--solver", "NAME", &solver,
+             "active-set (the real-time solver) or ipopt (the reference); default active-set");
+  solve.Flag("--json", &json, "one JSON object on one line instead of text");
+  wbcd::cli::CommandLine& compare =
+      tool.Add("compare", "FILE",
+               "solve with both solvers and print the differences (objective, x, multipliers, "
+               "active set, time ratio) and whether they agree");
+  compare.Positional("FILE", &file, "the QP instance file");
+  tool.Epilog(
+      "exit status: 0 solved to optimality (compare: both optimal and objectives within 1e-6 "
+      "relative); 3 the solver did not reach optimal (compare: one did and the other not, or the "
+      "objectives differ); 1 a bad file, or (compare) neither solver solved the problem; 2 a bad "
+      "command line.");
+  std::string command;
+  if (tool.Parse(argc, argv, &command) != wbcd::cli::Outcome::kRun) return 0;
   if (command == "solve") {
-    std::string solver = "active-set";
-    bool json = false;
-    for (std::size_t i = 2; i < args.size(); ++i) {
-      if (args[i] == "--json") {
-        json = true;
-      } else if (args[i] == "--solver" && i + 1 < args.size()) {
-        solver = args[++i];
-      } else {
-        throw wbc::ConfigError("unknown or incomplete option '" + args[i] + "'; " + kUsage);
-      }
-    }
     MakeSolver(solver, wbc::qp::QpDimensions{});  // Rejects a bad name before reading the file.
     const wbc::qp::QpProblem problem = wbc::qp::ReadQpFile(file);
     const wbcd::tools::SolveReport report = Run(solver, problem);
     const std::string text =
         json ? wbcd::tools::FormatSolveJson(report) : wbcd::tools::FormatSolveText(report);
     std::fputs(text.c_str(), stdout);
-    return report.result.status == wbc::qp::QpStatus::kOptimal ? 0 : 2;
+    return report.result.status == wbc::qp::QpStatus::kOptimal ? 0 : kExitNotOptimal;
   }
-  if (command == "compare") {
-    if (args.size() != 2) throw wbc::ConfigError(kUsage);
+  {
     const wbc::qp::QpProblem problem = wbc::qp::ReadQpFile(file);
     const wbcd::tools::SolveReport a = Run("active-set", problem);
     const wbcd::tools::SolveReport b = Run("ipopt", problem);
@@ -86,20 +98,12 @@ int Main(const std::vector<std::string>& args) {
     const bool agree =
         a_solved && b_solved && wbcd::tools::RelativeObjectiveGap(a, b) <= kAgreementTol;
     std::printf("agreement: %s\n", agree ? "yes" : "no");
-    return agree ? 0 : 2;
+    return agree ? 0 : kExitNotOptimal;
   }
-  throw wbc::ConfigError("unknown command '" + command + "'; " + kUsage);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Main(std::vector<std::string>(argv + 1, argv + argc));
-  } catch (const wbc::ConfigError& e) {
-    std::fprintf(stderr, "wbcd-qp: %s\n", e.what());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd-qp: error: %s\n", e.what());
-  }
-  return 1;
+  return wbcd::cli::Main("wbcd-qp", [&] { return Main(argc, argv); });
 }

@@ -4,9 +4,10 @@
 // wall; config/scenarios/) and writes DIR/timeseries.csv, DIR/summary.json and the gnuplot
 // figures. Lockstep (as fast as possible) unless the scenario says `realtime: true`, which paces
 // one tick per control period on CLOCK_MONOTONIC. Exit 0 on a completed run (even if the robot
-// fell: see summary.json), 1 with one line on stderr on a bad command line or configuration, or
-// when the loop broke (the backend refused I/O or the state became non-finite): a run that did
-// not complete is an error, and it writes no summary (timeseries.csv keeps the ticks before).
+// fell: see summary.json); 2 on a bad command line; 1 with one line on stderr on a bad
+// configuration, or when the loop broke (the backend refused I/O or the state became
+// non-finite): a run that did not complete is an error, and it writes no summary
+// (timeseries.csv keeps the ticks before). docs/tools.md: the command-line convention.
 
 #include <time.h>
 
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
@@ -29,10 +31,6 @@
 #include "wbc/errors.h"
 
 namespace {
-
-/// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
-
-constexpr const char* kUsage = "usage: wbcd-sim run SCENARIO.yaml --out DIR [--set key=value ...]";
 
 // Sleeps until `deadline` on CLOCK_MONOTONIC (absolute: no drift from the loop's own time).
 void SleepUntil(const timespec& deadline) {
@@ -65,22 +63,28 @@ timespec AddNs(timespec t, long ns) {
 }
 
 int Run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] != "run") throw wbc::ConfigError(kUsage);
   std::string scenario_path, out_dir;
   std::vector<std::string> overrides;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--out" || args[i] == "--set") {
-      if (i + 1 >= args.size()) throw wbc::ConfigError(args[i] + " needs a value; " + kUsage);
-      (args[i] == "--out" ? out_dir : overrides.emplace_back()) = args[i + 1];
-      ++i;
-    } else if (scenario_path.empty() && args[i].rfind("--", 0) != 0) {
-      scenario_path = args[i];
-    } else {
-      throw wbc::ConfigError("unexpected argument " + args[i] + "; " + kUsage);
-    }
-  }
-  if (scenario_path.empty() || out_dir.empty()) throw wbc::ConfigError(kUsage);
+  wbcd::cli::CommandSet tool(
+      "wbcd-sim",
+      "Runs wbc::Controller on the Bullet simulation backend in closed loop (docs/simulation.md).");
+  wbcd::cli::CommandLine& run = tool.Add(
+      "run", "SCENARIO.yaml --out DIR [--set KEY=VALUE ...]",
+      "run a scenario's mission (drive, door, wall: config/scenarios/) and write "
+      "DIR/timeseries.csv, DIR/summary.json and the figures; lockstep (as fast as possible) "
+      "unless the scenario says realtime: true");
+  run.Positional("SCENARIO.yaml", &scenario_path, "the scenario file (config/scenarios/)");
+  run.Text("--out", "DIR", &out_dir, "the output directory (created when missing)");
+  run.Require("--out");
+  run.List("--set", "KEY=VALUE", &overrides,
+           "override a key of the scenario, validated like the file; config.KEY reaches the "
+           "controller configuration (repeatable; e.g. --set drive.speed_m_s=0.5)");
+  tool.Epilog(
+      "exit status: 0 on a completed run (even if the robot fell: see summary.json); 1 for a bad "
+      "scenario or configuration, or when the loop broke (no summary written); 2 for a bad "
+      "command line.");
+  std::string command;
+  if (tool.Parse(argc, argv, &command) != wbcd::cli::Outcome::kRun) return 0;
   const long break_tick = TestBreakTick();
 
   const wbcd::sim::Scenario scenario = wbcd::sim::LoadScenario(scenario_path, overrides);
@@ -165,13 +169,5 @@ int Run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return Run(argc, argv);
-  } catch (const wbc::ConfigError& e) {
-    std::fprintf(stderr, "wbcd-sim: %s\n", e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wbcd-sim: error: %s\n", e.what());
-    return 1;
-  }
+  return wbcd::cli::Main("wbcd-sim", [&] { return Run(argc, argv); });
 }

@@ -1,0 +1,14 @@
+# The command-line convention of every tool (docs/tools.md): one gtest executable running the
+# built binaries, one ctest per tool (cli_TOOL) so that a failure names the tool.
+set(WBCD_CLI_TOOLS wbcd wbcd-planner wbcd-cmd wbcd-rig wbcd-sim wbcd-log wbcd-model wbcd-qp)
+add_executable(cli_convention_test cli/cli_convention_test.cc)
+wbcd_target_settings(cli_convention_test)
+target_link_libraries(cli_convention_test PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(cli_convention_test PRIVATE WBCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+foreach(tool IN LISTS WBCD_CLI_TOOLS)
+  string(REPLACE "-" "_" id ${tool})
+  add_dependencies(cli_convention_test ${tool})
+  target_compile_definitions(cli_convention_test PRIVATE WBCD_TOOL_${id}="$<TARGET_FILE:${tool}>")
+  add_test(NAME cli_${tool} COMMAND cli_convention_test --gtest_filter=Tools/CliConvention.*/${id})
+  set_tests_properties(cli_${tool} PROPERTIES TIMEOUT 60 LABELS cli)
+endforeach()

@@ -11,6 +11,9 @@ add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(wbcd_config PUBLIC wbcd::wbc wbcd::hal_can_map PRIVATE yaml-cpp)
+# --version (config/command_line.cc): the version and git commit, read at configure time.
+include(WbcdVersion)
+target_include_directories(wbcd_config PRIVATE ${WBCD_VERSION_DIR})
 
 # Lock-free primitives between the RT thread and the others (header-only; docs/daemon.md,
 # "Lock-free primitives").

@@ -50,8 +50,10 @@ add_library(wbcd_daemon
 add_library(wbcd::daemon ALIAS wbcd_daemon)
 wbcd_target_settings(wbcd_daemon)
 target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+# sim_backend PRIVATE: only backend_factory.cc builds a SimBackend; the daemon's headers and its
+# users never see Bullet (docs/architecture.md, "Layers").
 target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
-  wbcd::hal_can_backend wbcd::sim_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads)
+  wbcd::hal_can_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::sim_backend)
 
 add_executable(wbcd wbcd_main.cc)
 wbcd_target_settings(wbcd)

@@ -6,12 +6,9 @@
 
 #include "daemon/config/config.h"
 #include "hal/backend.h"
-#include "sim_backend/standing_robot.h"
 #include "wbc/model.h"
 
 namespace wbcd {
-
-using sim::kStandingBaseHeightM;
 
 /// `sim`: SimBackend with the robot standing in the nominal posture at the origin
 /// (sim::StandingRobotParams), on flat ground or in the world of the wbcd-sim scenario file

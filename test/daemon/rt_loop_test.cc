@@ -15,6 +15,7 @@
 #include "daemon/backend_factory.h"
 #include "daemon/sd_notify.h"
 #include "sim_backend/sim_backend.h"
+#include "sim_backend/standing_robot.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
@@ -78,7 +79,7 @@ class RtLoopTest : public ::testing::Test {
     // The end effector where the initial (standing, nominal) configuration puts it, relative to
     // the base: the references below keep it there while the base moves.
     Eigen::VectorXd q0 = robot_->model.NeutralConfiguration();
-    q0(2) = kStandingBaseHeightM;
+    q0(2) = sim::kStandingBaseHeightM;
     q0.tail(robot_->model.num_joints()) = robot_->config.robot.nominal_posture;
     wbc::Workspace ws(robot_->model);
     wbc::ForwardKinematics(robot_->model, q0, &ws);
@@ -109,7 +110,7 @@ class RtLoopTest : public ::testing::Test {
   // `wheel_rate` [rad/s], accepted now with a 50 ms horizon.
   void SendReference(double wheel_rate = 0.0) {
     const TickSnapshot& s = loop_->last_snapshot();
-    const Eigen::Vector3d p_WB0(s.state.p_WB[0], s.state.p_WB[1], kStandingBaseHeightM);
+    const Eigen::Vector3d p_WB0(s.state.p_WB[0], s.state.p_WB[1], sim::kStandingBaseHeightM);
     accepted_.ref.p_WG = p_WB0 + p_BG0_;
     accepted_.ref.R_WB.setIdentity();
     accepted_.ref.qd_wheel.setConstant(wheel_rate);
@@ -161,7 +162,7 @@ TEST_F(RtLoopTest, EnableWithoutReferenceHoldsTheRobotStanding) {
   EXPECT_EQ(s.transitions, 3);  // startup, enable, stale report
   Ticks(2000);
   EXPECT_EQ(mode(), Mode::kActive);
-  EXPECT_NEAR(BaseZ(), kStandingBaseHeightM, 0.03);
+  EXPECT_NEAR(BaseZ(), sim::kStandingBaseHeightM, 0.03);
   EXPECT_NEAR(loop_->last_snapshot().state.p_WB[0], 0.0, 0.02);
   for (int w = 0; w < 4; ++w) EXPECT_LT(std::abs(loop_->last_snapshot().state.qd[12 + w]), 0.05);
 }
@@ -204,7 +205,7 @@ TEST_F(RtLoopTest, FollowsAFreshReferenceAndHoldsAndBrakesWhenItGoesStale) {
   Ticks(1500);
   for (int w = 0; w < 4; ++w) EXPECT_LT(std::abs(loop_->last_snapshot().state.qd[12 + w]), 0.3);
   EXPECT_EQ(mode(), Mode::kActive);
-  EXPECT_NEAR(BaseZ(), kStandingBaseHeightM, 0.05);
+  EXPECT_NEAR(BaseZ(), sim::kStandingBaseHeightM, 0.05);
 }
 
 TEST_F(RtLoopTest, ReadFailureDampsThenFaultsAndClearsOnlyWhenReadsWork) {

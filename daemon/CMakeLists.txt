@@ -53,7 +53,8 @@ target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 # sim_backend PRIVATE: only backend_factory.cc builds a SimBackend; the daemon's headers and its
 # users never see Bullet (docs/architecture.md, "Layers").
 target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
-  wbcd::hal_can_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::sim_backend)
+  wbcd::hal_can_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation
+  wbcd::sim_backend)
 
 add_executable(wbcd wbcd_main.cc)
 wbcd_target_settings(wbcd)

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sim_backend/closed_loop.h"
+#include "estimation/state_from_sensors.h"
 
 namespace wbcd {
 
@@ -15,7 +15,7 @@ Estimator::Estimator(const wbc::Model& model, const EstimatorLimits& limits)
 Reason Estimator::Update(const hal::State& sensors, wbc::ControllerState* state,
                          int* joint) const noexcept {
   if (joint != nullptr) *joint = -1;
-  sim::StateFromSensors(sensors, &state->q, &state->v);
+  estimation::StateFromSensors(sensors, &state->q, &state->v);
   if (sensors.wheel_contact_known) state->wheel_in_contact = sensors.wheel_contact;
   if (!state->q.allFinite() || !state->v.allFinite()) return Reason::kInvalidState;
   if (std::abs(sensors.imu_orientation_WB.norm() - 1.0) > 1e-3) return Reason::kInvalidState;

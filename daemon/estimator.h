@@ -3,8 +3,8 @@
 // that state can be used at all (docs/daemon.md, "Faults and what the robot does": invalid_state,
 // joint_limit).
 //
-// The estimate is the trivial one of sim_backend/closed_loop.h (StateFromSensors): base pose
-// from the GPS-like position and the IMU, twist in base axes, joints from the encoders. The
+// The estimate is estimation/state_from_sensors.h's (the simulator's closed loop uses it too): base
+// pose from the GPS-like position and the IMU, twist in base axes, joints from the encoders. The
 // sim backend's sensors are ideal; a real one needs a filter here.
 
 #include <cstdint>

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "estimation/state_from_sensors.h"
 #include "wbc/controller/tasks.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
@@ -30,16 +31,6 @@ ClosedLoopSetup WithClock(ClosedLoopSetup setup) {
 }
 
 }  // namespace
-
-void StateFromSensors(const hal::State& s, Eigen::VectorXd* q, Eigen::VectorXd* v) noexcept {
-  const int na = static_cast<int>(s.joint_position.size());
-  q->head<3>() = s.base_position_W;
-  q->segment<4>(3) = s.imu_orientation_WB.coeffs();  // x y z w
-  q->tail(na) = s.joint_position;
-  v->head<3>() = s.imu_angular_velocity_B;
-  v->segment<3>(3) = s.imu_orientation_WB.conjugate() * s.base_velocity_W;
-  v->tail(na) = s.joint_velocity;
-}
 
 Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) noexcept {
   return Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
@@ -104,7 +95,7 @@ bool ClosedLoop::Step(TickRecord* rec) {
   const double t = backend_.world().time_s();
   const double t0 = HostSeconds();
   if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
-  StateFromSensors(sensors_, &state_.q, &state_.v);
+  estimation::StateFromSensors(sensors_, &state_.q, &state_.v);
   state_.wheel_in_contact = sensors_.wheel_contact;
   mission_->Reference(t, &ref_);
   rec->status = controller_.Update(state_, ref_, &out_);

@@ -78,11 +78,6 @@ struct TickRecord {
   double tick_s = 0.0;     ///< host time of read + controller + write (physics) [s]
 };
 
-/// q (nq) and v (nv) in wbc conventions (wbc/model.h) from the sensors: the base pose from the
-/// GPS and the IMU, the base twist in base axes, the joints in the model's order. Allocation-free
-/// for sized q and v. (With real sensors this is the daemon's estimator's job.)
-void StateFromSensors(const hal::State& sensors, Eigen::VectorXd* q, Eigen::VectorXd* v) noexcept;
-
 /// Roll, pitch, yaw (ZYX convention: R = Rz(yaw) Ry(pitch) Rx(roll)) [rad].
 Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& R) noexcept;
 

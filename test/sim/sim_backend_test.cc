@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "estimation/state_from_sensors.h"
 #include "test/sim/sim_test_util.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/centroidal.h"
@@ -73,7 +74,7 @@ TEST(SimBackendTest, SensorsReturnTheStateThatWasSet) {
   hal::State s = backend.MakeState();
   ASSERT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
   Eigen::VectorXd q(f.model.nq()), v(f.model.nv());
-  wbcd::sim::StateFromSensors(s, &q, &v);
+  wbcd::estimation::StateFromSensors(s, &q, &v);
   if (q(6) * p.initial_q(6) < 0) q.segment<4>(3) = -q.segment<4>(3);
   EXPECT_LT((q - p.initial_q).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((v - p.initial_v).cwiseAbs().maxCoeff(), 1e-12);
@@ -118,7 +119,7 @@ TEST(SimBackendTest, PassiveDropLandsOnTheWheels) {
   // No explosion: the kinetic energy is at most the potential energy given up by the whole
   // robot's CoM (contacts and joints only dissipate; 2 % + 1 J for the soft contact's slop).
   Eigen::VectorXd q(f.model.nq()), v(f.model.nv());
-  wbcd::sim::StateFromSensors(s, &q, &v);
+  wbcd::estimation::StateFromSensors(s, &q, &v);
   wbc::Workspace ws(f.model);
   const double mass = TotalMass(f.model);
   const double drop =

@@ -11,6 +11,7 @@
 #include <functional>
 #include <string>
 
+#include "estimation/state_from_sensors.h"
 #include "sim_backend/closed_loop.h"
 #include "sim_backend/sim_backend.h"
 #include "test/sim/sim_test_util.h"
@@ -393,7 +394,7 @@ TEST(WorldObjectsTest, EndEffectorPressedOnTheWallFeelsTheArmsPush) {
     cmd.joint_torque = 2000.0 * (q_nom - s.joint_position) - 60.0 * s.joint_velocity;
     cmd.joint_torque.segment<4>(12) = -5.0 * s.joint_velocity.segment<4>(12);
     // The arm: gravity compensation plus a softer PD, so the push is the PD's.
-    wbcd::sim::StateFromSensors(s, &q, &v);
+    wbcd::estimation::StateFromSensors(s, &q, &v);
     const Eigen::VectorXd& g_now = wbc::Gravity(model, q, &ws);
     for (int j = 0; j < 6; ++j) {
       const std::size_t vi = static_cast<std::size_t>(arm_v[static_cast<std::size_t>(j)]);

@@ -56,7 +56,7 @@ target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt 
   wbcd::hal_can_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation
   wbcd::sim_backend)
 
-add_executable(wbcd wbcd_main.cc)
+add_executable(wbcd wbcd_main.cc config_check.cc)
 wbcd_target_settings(wbcd)
 target_link_libraries(wbcd PRIVATE wbcd::daemon)
 

@@ -1,4 +1,5 @@
 // wbcd --config FILE [--set key=value ...] [--duration S] [--autostart] [--sim-world SCENARIO]
+// wbcd --check --config FILE [...]: load and cross-check everything, then exit (config_check.h)
 //
 // The whole-body control daemon (docs/daemon.md). Threads: this main thread (start-up, signals,
 // sd_notify READY and WATCHDOG), the RT thread (RtLoop: read -> estimate -> controller ->
@@ -26,6 +27,7 @@
 #include "daemon/backend_factory.h"
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
+#include "daemon/config_check.h"
 #include "daemon/lcm_bridge.h"
 #include "daemon/rt_loop.h"
 #include "daemon/rt_setup.h"
@@ -39,6 +41,7 @@ constexpr long kMainPollMs = 10;
 
 struct Args : wbcd::cli::SharedOptions {
   bool autostart = false;
+  bool check = false;
 };
 
 int Run(int argc, char** argv) {
@@ -52,11 +55,17 @@ int Run(int argc, char** argv) {
   line.Flag("--autostart", &args.autostart,
             "ENABLE right after start-up, without an operator's request (the demo and tests); "
             "default: wait for wbcd-cmd enable");
+  line.Flag("--check", &args.check,
+            "load and cross-check everything the daemon would load (the configuration, the URDF, "
+            "the CAN map and its bus-load budget, the reference limits, the real-time CPU, the "
+            "--sim-world scenario), print a summary and exit: 0 when all is well, 1 with each "
+            "error as FILE:LINE on stderr (wbcd.service's ExecStartPre=)");
   line.Epilog(
-      "exit status: 0 after SIGTERM, SIGINT or --duration (damping phase, then torque off); 1 for "
-      "a bad configuration, model, CAN map or real-time set-up (one line on stderr); 2 for a bad "
-      "command line.");
+      "exit status: 0 after SIGTERM, SIGINT or --duration (damping phase, then torque off), or a "
+      "--check without errors; 1 for a bad configuration, model, CAN map or real-time set-up (one "
+      "line on stderr), or a --check with errors; 2 for a bad command line.");
   if (line.Parse(argc, argv) != wbcd::cli::Outcome::kRun) return 0;
+  if (args.check) return wbcd::CheckConfiguration(args, stdout, stderr) == 0 ? 0 : 1;
   std::vector<std::string> defaults;
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config, &defaults, args.overrides);
   const wbcd::Config& config = robot.config;

@@ -12,3 +12,8 @@ foreach(tool IN LISTS WBCD_CLI_TOOLS)
   add_test(NAME cli_${tool} COMMAND cli_convention_test --gtest_filter=Tools/CliConvention.*/${id})
   set_tests_properties(cli_${tool} PROPERTIES TIMEOUT 60 LABELS cli)
 endforeach()
+
+# wbcd --check on the shipped files and broken ones (docs/deploy.md, "Checking a configuration").
+wbcd_add_gtest(wbcd_check_test SOURCES cli/wbcd_check_test.cc LABELS cli TIMEOUT 60)
+add_dependencies(wbcd_check_test wbcd)
+target_compile_definitions(wbcd_check_test PRIVATE WBCD_TOOL_wbcd="$<TARGET_FILE:wbcd>")

@@ -337,14 +337,12 @@ IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept 
       n.drive.set_goal(command != nullptr ? devices::Cia402Goal::kEnabled
                                           : devices::Cia402Goal::kDisabled);
       n.image.set_value(n.out[0], n.drive.Update(status));
-      n.image.set_value(n.out[1],
-                        n.drive.TargetTorque(devices::PermilleFromTorque(n.scaling, tau)));
+      n.image.set_value(n.out[1], n.drive.Setpoint(devices::PermilleFromTorque(n.scaling, tau)));
     } else if (d.profile == CanProfile::kHydraulicJoint) {
       n.hydraulic.set_goal(command != nullptr ? devices::HydraulicGoal::kActive
                                               : devices::HydraulicGoal::kHold);
       n.image.set_value(n.out[0], n.hydraulic.Update(status));
-      n.image.set_value(n.out[1],
-                        n.hydraulic.SetpointToSend(devices::Int16FromTorque(n.scaling, tau)));
+      n.image.set_value(n.out[1], n.hydraulic.Setpoint(devices::Int16FromTorque(n.scaling, tau)));
     }
     if (bus.state == can::BusState::kBusOff) continue;  // the controller sends nothing
     for (Pdo& p : n.rpdos) {

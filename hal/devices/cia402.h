@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hal/devices/device_master.h"
 #include "hal/devices/object_ref.h"
 
 namespace hal::devices {
@@ -107,69 +108,30 @@ enum class Cia402Goal : std::uint8_t {
   kQuickStop,  ///< QUICK STOP ACTIVE (or SWITCH ON DISABLED if the drive goes on there), no torque
 };
 
-/// Drives one CiA 402 drive to its goal, one state transition per cycle.
-///
-/// Each cycle: Update(latest statusword) returns the controlword to send, and
-/// TargetTorque(desired) gives the target torque to send with it (zero unless the drive reports
-/// OPERATION ENABLED and the goal is kEnabled, so that the drive never enables onto a stale
-/// torque). The commands are levels, so a statusword that lags the controlword by a cycle or two
-/// (synchronous RPDOs act at the next SYNC, CiA 301) only repeats the same command.
-///
-/// A FAULT is left only when RequestFaultReset() was called: the master then sends a fault reset
-/// edge (bit 7 low for one cycle, then high) and, once the drive has left FAULT, the enable
-/// sequence again. Without a request it sends disable voltage in FAULT, never enable.
-///
-/// Everything is noexcept and allocation-free; one instance per drive.
-class Cia402Master {
- public:
-  /// Cycles to keep bit 7 high after the edge while waiting for the drive to leave FAULT; after
-  /// that the request is dropped (reset_failed() becomes true) and a new request is needed.
-  static constexpr int kFaultResetTimeoutCycles = 50;
-
-  void set_goal(Cia402Goal goal) noexcept { goal_ = goal; }
-  Cia402Goal goal() const noexcept { return goal_; }
-
-  /// Asks for one fault reset (effective only while the drive reports FAULT).
-  void RequestFaultReset() noexcept;
-
-  /// Takes the latest statusword (0x6041) and returns the controlword (0x6040) to send.
-  std::uint16_t Update(std::uint16_t statusword) noexcept;
-
-  /// The target torque (0x6071, per-mille) to send with the last controlword: `desired_permille`
-  /// while torque_applied(), else 0.
-  std::int16_t TargetTorque(std::int16_t desired_permille) const noexcept {
-    return torque_applied() ? desired_permille : std::int16_t{0};
+/// The CiA 402 side of DeviceMaster (device_master.h): the commands of the state table in
+/// docs/can-devices.md, "The master (Cia402Master)".
+struct Cia402Traits {
+  using State = Cia402State;
+  using Goal = Cia402Goal;
+  static constexpr State kInitialState = Cia402State::kUnknown;
+  static constexpr Goal kInitialGoal = Cia402Goal::kDisabled;
+  static constexpr std::uint16_t kCmdDisable = cia402::kCmdDisableVoltage;
+  static constexpr std::uint16_t kCmdFaultReset = cia402::kCmdFaultReset;
+  static State Decode(std::uint16_t statusword) noexcept { return DecodeStatusword(statusword); }
+  static bool IsFault(State s) noexcept { return s == Cia402State::kFault; }
+  static bool IsFaultReaction(State s) noexcept { return s == Cia402State::kFaultReactionActive; }
+  static std::uint16_t Command(Goal goal, State state, std::uint16_t statusword) noexcept;
+  static bool GoalReached(Goal goal, State state) noexcept;
+  /// Torque passes only in OPERATION ENABLED with the goal kEnabled, so that the drive never
+  /// enables onto a stale torque: the enable command always goes out with a zero target.
+  static bool TorqueApplied(Goal goal, State state) noexcept {
+    return state == Cia402State::kOperationEnabled && goal == Cia402Goal::kEnabled;
   }
-
-  /// The state decoded from the last statusword.
-  Cia402State state() const noexcept { return state_; }
-  /// Whether the drive reports OPERATION ENABLED and the goal is kEnabled (torque passes).
-  bool torque_applied() const noexcept {
-    return state_ == Cia402State::kOperationEnabled && goal_ == Cia402Goal::kEnabled;
-  }
-  /// Whether the drive reports FAULT or FAULT REACTION ACTIVE.
-  bool in_fault() const noexcept {
-    return state_ == Cia402State::kFault || state_ == Cia402State::kFaultReactionActive;
-  }
-  /// Whether the goal is reached (the drive reports the goal's state).
-  bool goal_reached() const noexcept;
-  bool fault_reset_pending() const noexcept { return reset_phase_ != ResetPhase::kIdle; }
-  /// The last reset request timed out with the drive still in FAULT.
-  bool reset_failed() const noexcept { return reset_failed_; }
-  /// The last controlword returned by Update.
-  std::uint16_t controlword() const noexcept { return controlword_; }
-
- private:
-  enum class ResetPhase : std::uint8_t { kIdle, kRequested, kLow, kHigh };
-
-  std::uint16_t FaultCommand() noexcept;
-
-  Cia402Goal goal_ = Cia402Goal::kDisabled;
-  Cia402State state_ = Cia402State::kUnknown;
-  ResetPhase reset_phase_ = ResetPhase::kIdle;
-  int reset_wait_cycles_ = 0;
-  bool reset_failed_ = false;
-  std::uint16_t controlword_ = cia402::kCmdDisableVoltage;
+  static bool PassesSetpoint(Goal goal, State state) noexcept { return TorqueApplied(goal, state); }
 };
+
+/// Drives one CiA 402 drive to its goal, one state transition per cycle: Update(statusword)
+/// returns the controlword (0x6040), Setpoint(desired per-mille) the target torque (0x6071).
+using Cia402Master = DeviceMaster<Cia402Traits>;
 
 }  // namespace hal::devices

@@ -64,76 +64,36 @@ std::uint16_t HydraulicStateBit(HydraulicState state) noexcept {
   }
 }
 
-void HydraulicJointMaster::RequestFaultReset() noexcept {
-  if (reset_phase_ == ResetPhase::kIdle) reset_phase_ = ResetPhase::kRequested;
-  reset_failed_ = false;
-}
-
-bool HydraulicJointMaster::goal_reached() const noexcept {
-  switch (goal_) {
+bool HydraulicTraits::GoalReached(Goal goal, State state) noexcept {
+  switch (goal) {
     case HydraulicGoal::kDisabled:
-      return state_ == HydraulicState::kDisabled;
+      return state == HydraulicState::kDisabled;
     case HydraulicGoal::kHold:
-      return state_ == HydraulicState::kHold;
+      return state == HydraulicState::kHold;
     case HydraulicGoal::kActive:
-      return state_ == HydraulicState::kActive;
+      return state == HydraulicState::kActive;
   }
   return false;
 }
 
-std::uint16_t HydraulicJointMaster::Update(std::uint16_t status_word) noexcept {
-  state_ = DecodeHydraulicStatus(status_word);
-
-  if (state_ == HydraulicState::kFault) {
-    // Reset edge on bit 3: one cycle low, then high until the node leaves FAULT (or time-out).
-    switch (reset_phase_) {
-      case ResetPhase::kIdle:
-        control_word_ = hydraulic::kCmdDisable;
-        break;
-      case ResetPhase::kRequested:
-        reset_phase_ = ResetPhase::kLow;
-        control_word_ = hydraulic::kCmdDisable;
-        break;
-      case ResetPhase::kLow:
-        reset_phase_ = ResetPhase::kHigh;
-        reset_wait_cycles_ = 0;
-        control_word_ = hydraulic::kCmdFaultReset;
-        break;
-      case ResetPhase::kHigh:
-        if (++reset_wait_cycles_ > kFaultResetTimeoutCycles) {
-          reset_phase_ = ResetPhase::kIdle;
-          reset_failed_ = true;
-          control_word_ = hydraulic::kCmdDisable;
-        } else {
-          control_word_ = hydraulic::kCmdFaultReset;
-        }
-        break;
-    }
-    return control_word_;
-  }
-  // Out of FAULT: a finished reset ends; a stale request is dropped (see Cia402Master).
-  reset_phase_ = ResetPhase::kIdle;
-
-  const bool ready = (status_word & hydraulic::kSwReady) != 0;
-  switch (state_) {
-    case HydraulicState::kDisabled:
+std::uint16_t HydraulicTraits::Command(Goal goal, State state, std::uint16_t status_word) noexcept {
+  switch (state) {
+    case HydraulicState::kDisabled: {
       // Leave DISABLED only for a node that says it is ready.
-      control_word_ = (goal_ != HydraulicGoal::kDisabled && ready) ? hydraulic::kCmdHold
-                                                                   : hydraulic::kCmdDisable;
-      break;
+      const bool ready = (status_word & hydraulic::kSwReady) != 0;
+      return goal != HydraulicGoal::kDisabled && ready ? hydraulic::kCmdHold
+                                                       : hydraulic::kCmdDisable;
+    }
     case HydraulicState::kHold:
     case HydraulicState::kActive:
-      control_word_ = goal_ == HydraulicGoal::kActive ? hydraulic::kCmdActive
-                      : goal_ == HydraulicGoal::kHold ? hydraulic::kCmdHold
-                                                      : hydraulic::kCmdDisable;
-      break;
+      return goal == HydraulicGoal::kActive ? hydraulic::kCmdActive
+             : goal == HydraulicGoal::kHold ? hydraulic::kCmdHold
+                                            : hydraulic::kCmdDisable;
     default:
       // INIT (the node moves on by itself) or a corrupt status word: the command that locks the
       // joint in every state.
-      control_word_ = hydraulic::kCmdDisable;
-      break;
+      return hydraulic::kCmdDisable;
   }
-  return control_word_;
 }
 
 }  // namespace hal::devices

@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 
+#include "hal/devices/device_master.h"
 #include "hal/devices/object_ref.h"
 
 namespace hal::devices {
@@ -106,53 +107,37 @@ enum class HydraulicGoal : std::uint8_t {
   kActive,    ///< ACTIVE (torque follows the setpoint)
 };
 
-/// Drives one hydraulic joint node to its goal, one transition per cycle; the counterpart of
-/// Cia402Master (same contract: level commands, a FAULT is left only on RequestFaultReset(), by
-/// an edge 0x0000 then 0x0008, then the sequence again).
+/// The hydraulic side of DeviceMaster (device_master.h): the commands of the table in
+/// docs/can-devices.md, "The master (HydraulicJointMaster)". There is no fault-reaction state.
 ///
-/// Unlike the CiA 402 master, SetpointToSend() passes the desired torque in HOLD as well as in
-/// ACTIVE (when the goal is kActive): the node ignores the setpoint in HOLD, and the setpoint it
-/// finds when it enters ACTIVE is the controller's, not a zero that would drop a loaded leg.
-class HydraulicJointMaster {
- public:
-  static constexpr int kFaultResetTimeoutCycles = 50;
-
-  void set_goal(HydraulicGoal goal) noexcept { goal_ = goal; }
-  HydraulicGoal goal() const noexcept { return goal_; }
-
-  void RequestFaultReset() noexcept;
-
-  /// Takes the latest status word (0x2101) and returns the control word (0x2100) to send.
-  std::uint16_t Update(std::uint16_t status_word) noexcept;
-
-  /// The torque setpoint (0x2110) to send: `desired` when the goal is kActive and the node
-  /// reports HOLD or ACTIVE, else 0.
-  std::int16_t SetpointToSend(std::int16_t desired) const noexcept {
-    const bool pass = goal_ == HydraulicGoal::kActive &&
-                      (state_ == HydraulicState::kHold || state_ == HydraulicState::kActive);
-    return pass ? desired : std::int16_t{0};
+/// Unlike the CiA 402 master, the setpoint passes in HOLD as well as in ACTIVE (when the goal is
+/// kActive): the node ignores the setpoint in HOLD, and the setpoint it finds when it enters
+/// ACTIVE is the controller's, not a zero that would drop a loaded leg.
+struct HydraulicTraits {
+  using State = HydraulicState;
+  using Goal = HydraulicGoal;
+  static constexpr State kInitialState = HydraulicState::kUnknown;
+  static constexpr Goal kInitialGoal = HydraulicGoal::kDisabled;
+  static constexpr std::uint16_t kCmdDisable = hydraulic::kCmdDisable;
+  static constexpr std::uint16_t kCmdFaultReset = hydraulic::kCmdFaultReset;
+  static State Decode(std::uint16_t status_word) noexcept {
+    return DecodeHydraulicStatus(status_word);
   }
-
-  HydraulicState state() const noexcept { return state_; }
-  /// Whether the node reports ACTIVE with the goal kActive: its torque is the setpoint's.
-  bool torque_applied() const noexcept {
-    return state_ == HydraulicState::kActive && goal_ == HydraulicGoal::kActive;
+  static bool IsFault(State s) noexcept { return s == HydraulicState::kFault; }
+  static bool IsFaultReaction(State) noexcept { return false; }
+  static std::uint16_t Command(Goal goal, State state, std::uint16_t status_word) noexcept;
+  static bool GoalReached(Goal goal, State state) noexcept;
+  static bool TorqueApplied(Goal goal, State state) noexcept {
+    return state == HydraulicState::kActive && goal == HydraulicGoal::kActive;
   }
-  bool in_fault() const noexcept { return state_ == HydraulicState::kFault; }
-  bool goal_reached() const noexcept;
-  bool fault_reset_pending() const noexcept { return reset_phase_ != ResetPhase::kIdle; }
-  bool reset_failed() const noexcept { return reset_failed_; }
-  std::uint16_t control_word() const noexcept { return control_word_; }
-
- private:
-  enum class ResetPhase : std::uint8_t { kIdle, kRequested, kLow, kHigh };
-
-  HydraulicGoal goal_ = HydraulicGoal::kDisabled;
-  HydraulicState state_ = HydraulicState::kUnknown;
-  ResetPhase reset_phase_ = ResetPhase::kIdle;
-  int reset_wait_cycles_ = 0;
-  bool reset_failed_ = false;
-  std::uint16_t control_word_ = hydraulic::kCmdDisable;
+  static bool PassesSetpoint(Goal goal, State state) noexcept {
+    return goal == HydraulicGoal::kActive &&
+           (state == HydraulicState::kHold || state == HydraulicState::kActive);
+  }
 };
+
+/// Drives one hydraulic joint node to its goal, one transition per cycle: Update(status word
+/// 0x2101) returns the control word (0x2100), Setpoint(desired LSB) the torque setpoint (0x2110).
+using HydraulicJointMaster = DeviceMaster<HydraulicTraits>;
 
 }  // namespace hal::devices

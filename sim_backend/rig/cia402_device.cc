@@ -30,26 +30,12 @@ Command Decode(std::uint16_t cw) {
 
 }  // namespace
 
-Cia402Device::Cia402Device(const Config& config) noexcept : config_(config) {
+Cia402Device::Cia402Device(const Config& config) noexcept
+    : EmulatedJointNode(cia402::kCwFaultReset), config_(config) {
   config_.fault_reaction_cycles = std::max(config_.fault_reaction_cycles, 1);
   config_.quick_stop_ramp_cycles = std::max(config_.quick_stop_ramp_cycles, 0);
   // 0x6072 is UNSIGNED16 but the torques are INTEGER16: the limit cannot exceed INT16_MAX.
   config_.max_torque_permille = std::min<std::uint16_t>(config_.max_torque_permille, 32767);
-}
-
-void Cia402Device::OnControlword(std::uint16_t controlword) noexcept {
-  if (!(controlword_ & cia402::kCwFaultReset) && (controlword & cia402::kCwFaultReset)) {
-    reset_edge_ = true;
-  }
-  controlword_ = controlword;
-}
-
-void Cia402Device::SetPositionActual(std::int32_t counts) noexcept {
-  if (!sensor_stuck_) position_counts_ = counts;
-}
-
-void Cia402Device::SetVelocityActual(std::int32_t counts_per_s) noexcept {
-  if (!sensor_stuck_) velocity_counts_s_ = counts_per_s;
 }
 
 std::uint16_t Cia402Device::statusword() const noexcept {
@@ -77,18 +63,7 @@ bool Cia402Device::torque_enabled() const noexcept {
 }
 
 void Cia402Device::InjectFault(std::uint16_t error_code, FaultPersistence persistence) noexcept {
-  if (persistence == FaultPersistence::kLatched) fault_latched_ = true;
-  EnterFaultReaction(error_code);
-}
-
-void Cia402Device::ClearInjectedFaults() noexcept {
-  fault_latched_ = false;
-  sensor_stuck_ = false;
-}
-
-void Cia402Device::EnterFaultReaction(std::uint16_t error_code) noexcept {
-  error_code_ = error_code;
-  emcy_.Push(error_code);
+  RecordFault(error_code, persistence);
   // Transition 13 from any state; a fault during the reaction or in FAULT updates the code only.
   if (state_ != Cia402State::kFaultReactionActive && state_ != Cia402State::kFault) {
     state_ = Cia402State::kFaultReactionActive;
@@ -123,12 +98,12 @@ void Cia402Device::Step() noexcept {
       break;
   }
   if (!moved) ApplyCommand();
-  reset_edge_ = false;
+  EndStep();
   UpdateTorque();
 }
 
 void Cia402Device::ApplyCommand() noexcept {
-  const Command cmd = Decode(controlword_);
+  const Command cmd = Decode(command_word());
   switch (state_) {
     case Cia402State::kSwitchOnDisabled:
       if (cmd == Command::kShutdown) state_ = Cia402State::kReadyToSwitchOn;  // 2
@@ -172,16 +147,8 @@ void Cia402Device::ApplyCommand() noexcept {
       }
       break;
     case Cia402State::kFault:
-      if (reset_edge_) {
-        if (fault_latched_) {
-          // The cause is still present: the drive stays in FAULT and says so again.
-          emcy_.Push(error_code_);
-        } else {
-          state_ = Cia402State::kSwitchOnDisabled;  // 15
-          error_code_ = hal::devices::kErrorNone;
-          emcy_.Push(hal::devices::kErrorNone);
-        }
-      }
+      // A latched cause refuses the reset: the drive stays in FAULT and says so again.
+      if (TakeResetEdge()) state_ = Cia402State::kSwitchOnDisabled;  // 15
       break;
     default:
       break;

@@ -14,14 +14,11 @@
 
 #include "hal/devices/cia402.h"
 #include "hal/devices/emergency.h"
+#include "sim_backend/rig/emulated_joint_node.h"
 
 namespace rig {
 
-/// Whether an injected fault can be reset by the master (kTransient), or stays until the rig
-/// clears it (kLatched: a fault reset is then refused and the drive stays in FAULT).
-enum class FaultPersistence : std::uint8_t { kTransient, kLatched };
-
-class Cia402Device {
+class Cia402Device : public EmulatedJointNode {
  public:
   struct Config {
     /// Quick-stop option code 0x605A: 0..4 end in SWITCH ON DISABLED after the stop, 5..8 stay
@@ -42,7 +39,7 @@ class Cia402Device {
 
   // --- From the master (RPDO values, applied at the SYNC; 0x6060 by SDO) ---
   /// Controlword 0x6040. A 0 -> 1 change of bit 7 between two calls is a fault reset edge.
-  void OnControlword(std::uint16_t controlword) noexcept;
+  void OnControlword(std::uint16_t controlword) noexcept { TakeCommandWord(controlword); }
   /// Target torque 0x6071 [per-mille of rated].
   void OnTargetTorque(std::int16_t permille) noexcept { target_permille_ = permille; }
   /// Modes of operation 0x6060; the display 0x6061 follows at once.
@@ -52,24 +49,15 @@ class Cia402Device {
   /// one transition commanded by the latest controlword, then the applied torque.
   void Step() noexcept;
 
-  // --- From the rig's world (device sense, counts) ---
-  /// Position actual 0x6064 [counts]; ignored while the position sensor is stuck.
-  void SetPositionActual(std::int32_t counts) noexcept;
-  /// Velocity actual 0x606C [counts/s]; ignored while the position sensor is stuck.
-  void SetVelocityActual(std::int32_t counts_per_s) noexcept;
+  // From the rig's world (device sense, counts): SetPositionActual (0x6064) and
+  // SetVelocityActual (0x606C), EmulatedJointNode.
 
   // --- To the master (TPDO values, EMCY) ---
   std::uint16_t statusword() const noexcept;
   hal::devices::Cia402State state() const noexcept { return state_; }
   std::int8_t modes_of_operation_display() const noexcept { return mode_; }
-  std::int32_t position_actual() const noexcept { return position_counts_; }
-  std::int32_t velocity_actual() const noexcept { return velocity_counts_s_; }
   /// Torque actual 0x6077 [per-mille of rated]: the applied torque.
   std::int16_t torque_actual() const noexcept;
-  /// Error code 0x603F: the last fault's code, 0 after a successful fault reset.
-  std::uint16_t error_code() const noexcept { return error_code_; }
-  /// Pops the oldest pending EMCY (a fault's code; 0x0000 after a fault reset).
-  bool TakeEmcy(hal::devices::Emcy* out) noexcept { return emcy_.Take(out); }
   const Config& config() const noexcept { return config_; }
 
   // --- To the rig's world ---
@@ -87,22 +75,13 @@ class Cia402Device {
                    FaultPersistence persistence = FaultPersistence::kTransient) noexcept;
   /// The master's heartbeat timed out (0x1016 consumer): fault 0x8130.
   void OnMasterHeartbeatLost() noexcept { InjectFault(hal::devices::kErrorHeartbeat); }
-  /// Freezes (true) or releases the encoder: position and velocity stop updating.
-  void StickPositionSensor(bool stuck) noexcept { sensor_stuck_ = stuck; }
-  bool position_sensor_stuck() const noexcept { return sensor_stuck_; }
-  /// Clears what the rig injected: a latched fault condition and a stuck sensor. It does not
-  /// leave FAULT: the master's fault reset does.
-  void ClearInjectedFaults() noexcept;
 
  private:
-  void EnterFaultReaction(std::uint16_t error_code) noexcept;
   void ApplyCommand() noexcept;
   void UpdateTorque() noexcept;
 
   Config config_;
   hal::devices::Cia402State state_ = hal::devices::Cia402State::kNotReadyToSwitchOn;
-  std::uint16_t controlword_ = 0;
-  bool reset_edge_ = false;  ///< bit 7 rose since the last Step
   std::int16_t target_permille_ = 0;
   std::int8_t mode_ = 0;  ///< 0x6060 / 0x6061; 0 = no mode until the master sets one
   double applied_permille_ = 0.0;
@@ -110,12 +89,6 @@ class Cia402Device {
   int quick_stop_cycles_ = 0;    ///< cycles since QUICK STOP ACTIVE was entered
   int fault_reaction_left_ = 0;  ///< cycles left in FAULT REACTION ACTIVE
   bool limit_active_ = false;    ///< the target was clipped at 0x6072 (statusword bit 11)
-  std::uint16_t error_code_ = hal::devices::kErrorNone;
-  bool fault_latched_ = false;
-  bool sensor_stuck_ = false;
-  std::int32_t position_counts_ = 0;
-  std::int32_t velocity_counts_s_ = 0;
-  hal::devices::EmcyQueue emcy_;
 };
 
 }  // namespace rig

@@ -11,27 +11,13 @@ namespace rig {
 using hal::devices::HydraulicState;
 namespace hydraulic = hal::devices::hydraulic;
 
-HydraulicJointDevice::HydraulicJointDevice(const Config& config) noexcept : config_(config) {
+HydraulicJointDevice::HydraulicJointDevice(const Config& config) noexcept
+    : EmulatedJointNode(hydraulic::kCwFaultReset), config_(config) {
   config_.init_cycles = std::max(config_.init_cycles, 1);
   init_left_ = config_.init_cycles;
   // Exact discretisation of dtau/dt = 2 pi f (tau_sp - tau) over one cycle.
   alpha_ = 1.0 - std::exp(-2.0 * std::numbers::pi * config_.torque_bandwidth_hz * config_.cycle_s);
   UpdateActuator();
-}
-
-void HydraulicJointDevice::OnControlWord(std::uint16_t control_word) noexcept {
-  if (!(control_word_ & hydraulic::kCwFaultReset) && (control_word & hydraulic::kCwFaultReset)) {
-    reset_edge_ = true;
-  }
-  control_word_ = control_word;
-}
-
-void HydraulicJointDevice::SetPositionActual(std::int32_t counts) noexcept {
-  if (!sensor_stuck_) position_counts_ = counts;
-}
-
-void HydraulicJointDevice::SetVelocityActual(std::int32_t counts_per_s) noexcept {
-  if (!sensor_stuck_) velocity_counts_s_ = counts_per_s;
 }
 
 std::uint16_t HydraulicJointDevice::status_word() const noexcept {
@@ -60,9 +46,7 @@ std::uint16_t HydraulicJointDevice::supply_pressure() const noexcept {
 
 void HydraulicJointDevice::InjectFault(std::uint16_t error_code,
                                        FaultPersistence persistence) noexcept {
-  if (persistence == FaultPersistence::kLatched) fault_latched_ = true;
-  error_code_ = error_code;
-  emcy_.Push(error_code);
+  RecordFault(error_code, persistence);
   if (state_ != HydraulicState::kFault) {
     // The valve closes at once: no fault-reaction state (a closed valve is the safe state of a
     // loaded hydraulic joint, so there is nothing to ramp down). The hold starts from the torque
@@ -72,24 +56,20 @@ void HydraulicJointDevice::InjectFault(std::uint16_t error_code,
   }
 }
 
-void HydraulicJointDevice::ClearInjectedFaults() noexcept {
-  fault_latched_ = false;
-  sensor_stuck_ = false;
-}
-
 void HydraulicJointDevice::Step() noexcept {
   if (state_ == HydraulicState::kInit) {
     if (--init_left_ <= 0) state_ = HydraulicState::kDisabled;
   } else {
     ApplyCommand();
   }
-  reset_edge_ = false;
+  EndStep();
   UpdateActuator();
 }
 
 void HydraulicJointDevice::ApplyCommand() noexcept {
-  const bool hold = (control_word_ & hydraulic::kCwHoldEnable) != 0;
-  const bool active = hold && (control_word_ & hydraulic::kCwActiveEnable) != 0;
+  const std::uint16_t cw = command_word();
+  const bool hold = (cw & hydraulic::kCwHoldEnable) != 0;
+  const bool active = hold && (cw & hydraulic::kCwActiveEnable) != 0;
   switch (state_) {
     case HydraulicState::kDisabled:
       if (hold) state_ = HydraulicState::kHold;  // even with bit 2: one transition per cycle
@@ -110,15 +90,8 @@ void HydraulicJointDevice::ApplyCommand() noexcept {
       }
       break;
     case HydraulicState::kFault:
-      if (reset_edge_) {
-        if (fault_latched_) {
-          emcy_.Push(error_code_);  // the cause is still there: stay, and say so
-        } else {
-          state_ = HydraulicState::kDisabled;  // always DISABLED: the master re-runs the sequence
-          error_code_ = hal::devices::kErrorNone;
-          emcy_.Push(hal::devices::kErrorNone);
-        }
-      }
+      // Always to DISABLED: the master runs the sequence again. A latched cause refuses it.
+      if (TakeResetEdge()) state_ = HydraulicState::kDisabled;
       break;
     default:
       break;

@@ -16,11 +16,11 @@
 
 #include "hal/devices/emergency.h"
 #include "hal/devices/hydraulic_joint.h"
-#include "sim_backend/rig/cia402_device.h"  // FaultPersistence
+#include "sim_backend/rig/emulated_joint_node.h"
 
 namespace rig {
 
-class HydraulicJointDevice {
+class HydraulicJointDevice : public EmulatedJointNode {
  public:
   struct Config {
     double cycle_s = 1e-3;              ///< Step() period [s]
@@ -44,7 +44,7 @@ class HydraulicJointDevice {
 
   // --- From the master (RPDO values, applied at the SYNC) ---
   /// Control word 0x2100. A 0 -> 1 change of bit 3 between two calls is a fault reset edge.
-  void OnControlWord(std::uint16_t control_word) noexcept;
+  void OnControlWord(std::uint16_t control_word) noexcept { TakeCommandWord(control_word); }
   /// Torque setpoint 0x2110 [LSB of 0x2111], in the device's sense.
   void OnTorqueSetpoint(std::int16_t value) noexcept { setpoint_lsb_ = value; }
 
@@ -52,23 +52,18 @@ class HydraulicJointDevice {
   void Step() noexcept;
 
   // --- From the rig's world (device sense) ---
-  void SetPositionActual(std::int32_t counts) noexcept;        ///< ignored while stuck
-  void SetVelocityActual(std::int32_t counts_per_s) noexcept;  ///< ignored while stuck
+  // SetPositionActual (0x2120) and SetVelocityActual (0x2121): EmulatedJointNode.
   /// The torque the hold carries while kHeld [N m] (what the load cell then measures).
   void SetHeldTorque(double tau_nm) noexcept { held_torque_nm_ = tau_nm; }
 
   // --- To the master (TPDO values, EMCY) ---
   std::uint16_t status_word() const noexcept;
   hal::devices::HydraulicState state() const noexcept { return state_; }
-  std::int32_t position_actual() const noexcept { return position_counts_; }
-  std::int32_t velocity_actual() const noexcept { return velocity_counts_s_; }
   /// Load-cell joint torque 0x2122 [LSB of 0x2111], saturated at INT16.
   std::int16_t torque_actual() const noexcept;
-  std::uint16_t pressure_a() const noexcept;                         ///< 0x2130 [0.01 MPa]
-  std::uint16_t pressure_b() const noexcept;                         ///< 0x2131 [0.01 MPa]
-  std::uint16_t supply_pressure() const noexcept;                    ///< 0x2132 [0.01 MPa]
-  std::uint16_t error_code() const noexcept { return error_code_; }  ///< 0x2102
-  bool TakeEmcy(hal::devices::Emcy* out) noexcept { return emcy_.Take(out); }
+  std::uint16_t pressure_a() const noexcept;       ///< 0x2130 [0.01 MPa]
+  std::uint16_t pressure_b() const noexcept;       ///< 0x2131 [0.01 MPa]
+  std::uint16_t supply_pressure() const noexcept;  ///< 0x2132 [0.01 MPa]
   const Config& config() const noexcept { return config_; }
 
   // --- To the rig's world ---
@@ -86,10 +81,6 @@ class HydraulicJointDevice {
                    FaultPersistence persistence = FaultPersistence::kTransient) noexcept;
   /// The master's heartbeat timed out: fault 0x8130.
   void OnMasterHeartbeatLost() noexcept { InjectFault(hal::devices::kErrorHeartbeat); }
-  void StickPositionSensor(bool stuck) noexcept { sensor_stuck_ = stuck; }
-  bool position_sensor_stuck() const noexcept { return sensor_stuck_; }
-  /// Clears a latched fault condition and a stuck sensor (the node stays in FAULT until reset).
-  void ClearInjectedFaults() noexcept;
 
  private:
   void ApplyCommand() noexcept;
@@ -99,20 +90,12 @@ class HydraulicJointDevice {
   double alpha_ = 1.0;  ///< first-order lag factor per cycle, 1 - exp(-2 pi f dt)
   hal::devices::HydraulicState state_ = hal::devices::HydraulicState::kInit;
   int init_left_ = 1;
-  std::uint16_t control_word_ = 0;
-  bool reset_edge_ = false;
   std::int16_t setpoint_lsb_ = 0;
   bool limit_active_ = false;
   double torque_nm_ = 0.0;       ///< joint torque [N m]: the actuator's in ACTIVE, held otherwise
   double held_torque_nm_ = 0.0;  ///< from the rig while kHeld
   double pressure_a_mpa_ = 0.0;
   double pressure_b_mpa_ = 0.0;
-  std::uint16_t error_code_ = hal::devices::kErrorNone;
-  bool fault_latched_ = false;
-  bool sensor_stuck_ = false;
-  std::int32_t position_counts_ = 0;
-  std::int32_t velocity_counts_s_ = 0;
-  hal::devices::EmcyQueue emcy_;
 };
 
 }  // namespace rig

@@ -313,7 +313,7 @@ struct Loop {
     const std::uint16_t sw = history[std::min<std::size_t>(delay, history.size() - 1)];
     const std::uint16_t cw = master.Update(sw);
     sent.push_back(cw);
-    sent_torque.push_back(master.TargetTorque(desired_permille));
+    sent_torque.push_back(master.Setpoint(desired_permille));
     drive.OnControlword(cw);
     drive.OnTargetTorque(sent_torque.back());
     drive.Step();

@@ -215,7 +215,7 @@ struct Loop {
   void Cycle(std::int16_t desired) {
     const std::uint16_t cw = master.Update(node.status_word());
     sent.push_back(cw);
-    sent_setpoint.push_back(master.SetpointToSend(desired));
+    sent_setpoint.push_back(master.Setpoint(desired));
     node.OnControlWord(cw);
     node.OnTorqueSetpoint(sent_setpoint.back());
     node.Step();

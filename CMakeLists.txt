@@ -29,6 +29,7 @@ include(WbcdTargetSettings)
 include(WbcdDependencies)
 include(WbcdTesting)
 
+add_subdirectory(common)
 add_subdirectory(wbc)
 add_subdirectory(lcmtypes)
 add_subdirectory(hal)

@@ -1,16 +1,14 @@
 # daemon: the configuration loader, the lock-free primitives, and wbcd itself.
 find_package(Threads REQUIRED)
 add_library(wbcd_config
-  config/yaml_reader.cc
   config/config_loader.cc
-  config/yaml_overrides.cc
   config/can_map_loader.cc
   config/command_line.cc
 )
 add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(wbcd_config PUBLIC wbcd::wbc wbcd::hal_can_map PRIVATE yaml-cpp)
+target_link_libraries(wbcd_config PUBLIC wbcd::wbc wbcd::hal_can_map PRIVATE wbcd::common yaml-cpp)
 # --version (config/command_line.cc): the version and git commit, read at configure time.
 include(WbcdVersion)
 target_include_directories(wbcd_config PRIVATE ${WBCD_VERSION_DIR})

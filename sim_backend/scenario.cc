@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "daemon/config/yaml_overrides.h"
-#include "daemon/config/yaml_reader.h"
+#include "common/yaml_overrides.h"
+#include "common/yaml_reader.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"

@@ -7,8 +7,8 @@
 #include <set>
 #include <sstream>
 
-#include "daemon/config/yaml_overrides.h"
-#include "daemon/config/yaml_reader.h"
+#include "common/yaml_overrides.h"
+#include "common/yaml_reader.h"
 #include "hal/can/bus_load.h"
 #include "wbc/errors.h"
 

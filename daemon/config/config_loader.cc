@@ -9,8 +9,8 @@
 #include <set>
 
 #include "daemon/config/config.h"
-#include "daemon/config/yaml_overrides.h"
-#include "daemon/config/yaml_reader.h"
+#include "common/yaml_overrides.h"
+#include "common/yaml_reader.h"
 #include "wbc/errors.h"
 
 namespace wbcd {

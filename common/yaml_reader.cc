@@ -1,4 +1,4 @@
-#include "daemon/config/yaml_reader.h"
+#include "common/yaml_reader.h"
 
 #include <cmath>
 #include <sstream>

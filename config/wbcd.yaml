@@ -82,6 +82,7 @@ safety:
     max_vertical_speed_m_s: 0.1   # [m/s]
     max_tilt_rate_rad_s: 0.2      # roll and pitch rates of the quadruped [rad/s]
     max_wheel_disagreement_m_s: 0.3  # wheel rate x r from the CoM's forward velocity reference [m/s]
+    max_wheel_drift_m_s: 0.02     # the wheels' mean from it, a side's front from its hind wheel [m/s]
     max_tilt_rad: 0.1             # base roll/pitch reference from level [rad]
     max_yaw_error_rad: 0.3        # base heading reference from the measured heading [rad]
     max_angular_rate_rad_s: 1.0   # base and quadruped angular rates [rad/s]
@@ -89,6 +90,7 @@ safety:
     ee_max_error_m: 0.15          # hand reference from the measured hand [m]
     ee_max_reach_m: 0.80          # hand reference from the arm root joint [m]
     ee_max_rotation_error_rad: 0.8
+    ee_max_rotation_rate_rad_s: 3.0  # the governed hand orientation turns at most this fast [rad/s]
     ee_max_speed_m_s: 1.5
     ee_max_accel_m_s2: 5.0
     ee_max_angular_rate_rad_s: 2.0

@@ -79,6 +79,20 @@ bool LimitRotationError(const Eigen::Quaterniond& measured, double max_angle,
   return true;
 }
 
+// R at most `step` [rad] from `previous` (turned from it towards R by that much).
+bool SlewRotation(const Eigen::Quaterniond& previous, double step, Eigen::Quaterniond* R) noexcept {
+  const Eigen::AngleAxisd d(previous.conjugate() * *R);
+  double angle = d.angle();
+  Eigen::Vector3d axis = d.axis();
+  if (angle > kPi) {
+    angle = 2.0 * kPi - angle;
+    axis = -axis;
+  }
+  if (angle <= step) return false;
+  *R = (previous * Eigen::Quaterniond(Eigen::AngleAxisd(step, axis))).normalized();
+  return true;
+}
+
 // `p` within a ball of `radius` around `centre`.
 bool ClampToBall(const Eigen::Vector3d& centre, double radius, Eigen::Vector3d* p) noexcept {
   Eigen::Vector3d d = *p - centre;
@@ -163,6 +177,7 @@ void ReferenceGovernor::Reset(const GovernorMeasurement& m,
                               const wbc::ControllerReference& ref) noexcept {
   v_WG_ = m.v_WG;
   v_WE_.setZero();
+  R_WE_ = m.R_WE;
   qd_wheel_ = m.qd_wheel;
   suspension0_ = ref.suspension_x_B;
   suspension_ = ref.suspension_x_B;
@@ -246,6 +261,9 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   limited |= Slew(v_WE_, l_.ee_max_accel_m_s2 * dt_, &r.v_WE);
   v_WE_ = r.v_WE;
   limited |= ClampNorm(&r.a_WE, l_.ee_max_accel_m_s2);
+  // The orientation moves from the last governed one at a bounded rate (a reference that jumps
+  // to a far orientation is turned towards at that rate), and stays near the measured one.
+  limited |= SlewRotation(R_WE_, l_.ee_max_rotation_rate_rad_s * dt_, &r.R_WE);
   limited |= LimitRotationError(m.R_WE, l_.ee_max_rotation_error_rad, &r.R_WE);
   limited |= ClampNorm(&r.w_WE, l_.ee_max_angular_rate_rad_s);
   limited |= ClampNorm(&r.dw_WE, l_.ee_max_angular_accel_rad_s2);
@@ -269,6 +287,7 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   v_WG_ = r.v_WG;
   v_WE_ = r.v_WE;
   qd_wheel_ = r.qd_wheel;
+  R_WE_ = r.R_WE;
   return limited;
 }
 
@@ -291,6 +310,35 @@ bool LimitRate(double band, const V& v, V* v_ref) noexcept {
   return limited;
 }
 
+// The CoM velocity reference along the measured heading [m/s].
+double ForwardSpeed(const Eigen::Quaterniond& R_WB, const Eigen::Vector3d& v_WG) noexcept {
+  const double yaw = Yaw(R_WB);
+  return std::cos(yaw) * v_WG.x() + std::sin(yaw) * v_WG.y();
+}
+
+// The wheel rates (LF RF LH RH) [rad/s] agree with the rate `c` that rolls at the CoM's forward
+// velocity reference: their mean within `drift` of it, the front and hind wheel of each side within
+// 2 `drift` of each other, the two sides' difference (a turn) within `turn` of it. The wheels
+// roll where the hubs go: a mean that disagrees with the CoM (or a front wheel with its hind
+// wheel) is a CoM that moves over its wheels, the legs sweeping until they reach their limits
+// (the property test's CoM-velocity and wheel-rate streams fell that way with a 0.3 m/s band).
+// Unchanged (bit for bit) when they agree.
+bool AgreeWithCom(double c, double drift, double turn, Eigen::Vector4d* qd) noexcept {
+  const Eigen::Vector4d d = qd->array() - c;
+  const double left = 0.5 * (d(0) + d(2)), right = 0.5 * (d(1) + d(3));
+  double mean = 0.5 * (left + right), half_diff = 0.5 * (right - left);
+  double left_split = 0.5 * (d(0) - d(2)), right_split = 0.5 * (d(1) - d(3));
+  bool cut = ClampScalar(&mean, -drift, drift);
+  cut |= ClampScalar(&half_diff, -turn, turn);
+  cut |= ClampScalar(&left_split, -drift, drift);
+  cut |= ClampScalar(&right_split, -drift, drift);
+  if (!cut) return false;
+  const double l = mean - half_diff, r = mean + half_diff;
+  *qd = Eigen::Vector4d(c + l + left_split, c + r + right_split, c + l - left_split,
+                        c + r - right_split);
+  return true;
+}
+
 bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
                                      wbc::ControllerReference* ref) noexcept {
   wbc::ControllerReference& r = *ref;
@@ -304,6 +352,8 @@ bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
   for (int i = 0; i < 4; ++i) {
     limited |= ClampRateBand(m.qd_wheel_rolling(i), l_.wheel_max_rate_error_rad_s, &r.qd_wheel(i));
   }
+  limited |= AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
+                          l_.max_wheel_disagreement_m_s / r_, &r.qd_wheel);
   // CoM (eq. 26): linear rows; angular rows (the base orientation, no feed-forward).
   Eigen::Vector3d no_feed_forward = Eigen::Vector3d::Zero();
   limited |=

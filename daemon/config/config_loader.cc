@@ -162,6 +162,7 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   read("max_vertical_speed_m_s", &g.max_vertical_speed_m_s, 0.0, 10.0);
   read("max_tilt_rate_rad_s", &g.max_tilt_rate_rad_s, 0.0, 20.0);
   read("max_wheel_disagreement_m_s", &g.max_wheel_disagreement_m_s, 0.0, 10.0);
+  read("max_wheel_drift_m_s", &g.max_wheel_drift_m_s, 0.0, 10.0);
   read("max_tilt_rad", &g.max_tilt_rad, 0.0, 1.5);
   read("max_yaw_error_rad", &g.max_yaw_error_rad, 0.0, 3.2);
   read("max_angular_rate_rad_s", &g.max_angular_rate_rad_s, 0.0, 20.0);
@@ -169,6 +170,7 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   read("ee_max_error_m", &g.ee_max_error_m, 0.0, 2.0);
   read("ee_max_reach_m", &g.ee_max_reach_m, 0.0, 3.0);
   read("ee_max_rotation_error_rad", &g.ee_max_rotation_error_rad, 0.0, 3.2);
+  read("ee_max_rotation_rate_rad_s", &g.ee_max_rotation_rate_rad_s, 0.0, 100.0);
   read("ee_max_speed_m_s", &g.ee_max_speed_m_s, 0.0, 10.0);
   read("ee_max_accel_m_s2", &g.ee_max_accel_m_s2, 0.0, 100.0);
   read("ee_max_angular_rate_rad_s", &g.ee_max_angular_rate_rad_s, 0.0, 50.0);

@@ -24,6 +24,10 @@ struct GovernorLimits {
   double max_tilt_rate_rad_s = 0.2;
   /// Each driven wheel's rate times r within this of the CoM's forward velocity reference [m/s].
   double max_wheel_disagreement_m_s = 0.3;
+  /// The wheels' mean rate times r from the CoM's forward velocity reference, and half the
+  /// difference of the front and hind wheel of one side [m/s]: beyond it the CoM moves over its
+  /// wheels and the legs sweep (docs/daemon.md, "Reference governor").
+  double max_wheel_drift_m_s = 0.02;
   double max_accel_m_s2 = 2.0;  ///< |a_WG| and the slew of v_WG [m/s^2]; wheels / r
   // Base orientation (eq. 30).
   double max_tilt_rad = 0.1;               ///< roll/pitch of R_WB from level [rad]
@@ -35,6 +39,8 @@ struct GovernorLimits {
   double ee_max_reach_m = 0.80;  ///< |p_WE - arm root joint origin| [m]
   /// angle of R_WE from the measured hand orientation [rad]
   double ee_max_rotation_error_rad = 0.8;
+  /// how fast the governed hand orientation turns from the last governed one [rad/s]
+  double ee_max_rotation_rate_rad_s = 3.0;
   double ee_max_speed_m_s = 1.5;              ///< |v_WE| [m/s]
   double ee_max_accel_m_s2 = 5.0;             ///< |a_WE| and the slew of v_WE [m/s^2]
   double ee_max_angular_rate_rad_s = 2.0;     ///< |w_WE| [rad/s]

@@ -20,7 +20,7 @@
 #include "daemon/reference_convert.h"
 #include "daemon/reference_validator.h"
 #include "daemon/rt_loop.h"
-#include "sim_backend/standing_robot.h"
+#include "scenario/standing_robot.h"
 
 namespace wbcd {
 namespace {
@@ -100,11 +100,59 @@ TEST(ReferenceGovernor, EachLimitHolds) {
   EXPECT_NEAR(r.qd_wheel(0), l.max_accel_m_s2 / 0.1 * kPeriodS, 1e-12);
   EXPECT_NEAR(r.q_wheel(0), l.max_wheel_angle_error_rad, 1e-12);
   EXPECT_NEAR((r.p_WE - m.p_WE).norm(), l.ee_max_error_m, 1e-12);
-  EXPECT_NEAR(Eigen::AngleAxisd(m.R_WE.conjugate() * r.R_WE).angle(), l.ee_max_rotation_error_rad,
-              1e-9);
+  // Turned towards the far orientation at the rotation rate (the error limit: below).
+  EXPECT_NEAR(Eigen::AngleAxisd(m.R_WE.conjugate() * r.R_WE).angle(),
+              l.ee_max_rotation_rate_rad_s * kPeriodS, 1e-9);
   EXPECT_NEAR(r.posture(16), 2.0 - l.posture_limit_margin_rad, 1e-12);
   EXPECT_EQ(r.posture(0), 6.0);  // the legs' posture is the configuration's, not limited here
   EXPECT_NEAR(r.suspension_x_B(0), l.max_suspension_rate_m_s * kPeriodS, 1e-12);
+}
+
+TEST(ReferenceGovernor, TheHandTurnsAtItsRateAndStaysNearTheMeasuredOrientation) {
+  ReferenceGovernor g = MakeGovernor();
+  const GovernorLimits l;
+  const GovernorMeasurement m = Standing();  // the hand does not follow
+  wbc::ControllerReference r = Matching(m);
+  g.Reset(m, r);
+  const Eigen::Quaterniond far(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
+  double previous = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    r.R_WE = far;
+    g.Apply(m, &r);
+    const double angle = Eigen::AngleAxisd(m.R_WE.conjugate() * r.R_WE).angle();
+    EXPECT_LE(angle - previous, l.ee_max_rotation_rate_rad_s * kPeriodS + 1e-9);
+    EXPECT_LE(angle, l.ee_max_rotation_error_rad + 1e-9);
+    previous = angle;
+  }
+  EXPECT_NEAR(previous, l.ee_max_rotation_error_rad, 1e-9);
+}
+
+TEST(ReferenceGovernor, TheWheelsRollWithTheCom) {
+  ReferenceGovernor g = MakeGovernor();
+  const GovernorLimits l;
+  GovernorMeasurement m = Standing();
+  m.v_WG = Eigen::Vector3d(1.0, 0.0, 0.0);  // driving at 1 m/s, the wheels rolling (r 0.1 m)
+  m.qd_wheel.setConstant(10.0);
+  m.qd_wheel_rolling.setConstant(10.0);
+  wbc::ControllerReference r = Matching(m);
+  r.v_WG = m.v_WG;
+  r.qd_wheel = m.qd_wheel;
+  g.Reset(m, r);
+  // The planner's own reference (wheels at v / r) passes bit for bit.
+  wbc::ControllerReference same = r;
+  EXPECT_FALSE(g.Apply(m, &same));
+  EXPECT_EQ(same.qd_wheel, r.qd_wheel);
+  // Wheels asked to roll slower than the CoM: their mean is brought to the CoM's rate; a turn
+  // (right faster than left) within its band stays.
+  // (The wheels already turn at those rates: the slew does not limit them.)
+  r.qd_wheel = Eigen::Vector4d(9.9, 10.1, 9.9, 10.1).array() - 0.3;
+  m.qd_wheel = r.qd_wheel;
+  g.Reset(m, r);
+  EXPECT_TRUE(g.Apply(m, &r));
+  const double c = 10.0;
+  EXPECT_NEAR(r.qd_wheel.mean(), c - l.max_wheel_drift_m_s / 0.1, 1e-9);
+  EXPECT_NEAR(r.qd_wheel(1) - r.qd_wheel(0), 0.2, 1e-9);
+  EXPECT_NEAR(r.qd_wheel(0), r.qd_wheel(2), 1e-9);
 }
 
 TEST(ReferenceGovernor, TheHandStaysInsideTheReach) {
@@ -359,7 +407,7 @@ RunResult RunStream(unsigned seed, unsigned families, double seconds, double gap
   return result;
 }
 
-// Bounds of "did not fall": the base origin stands at 0.5785 m (sim_backend/standing_robot.h);
+// Bounds of "did not fall": the base origin stands at 0.5785 m (scenario/standing_robot.h);
 // a base below 0.35 m or tilted by more than 0.3 rad (17 deg) is a robot that no longer stands.
 constexpr double kMinBaseZM = 0.35;
 constexpr double kMaxTiltRad = 0.3;
@@ -398,6 +446,9 @@ const FamilyCase kFamilies[] = {
     {"wheel_accelerations", kWheelAccelerations},
     {"hand_position", kHandPosition},
     {"arm_posture", kArmPosture},
+    {"com_velocity", kComVelocity},
+    {"wheel_rates", kWheelRates},
+    {"hand_motion", kHandMotion},
     {"poses", kComPosition | kBaseOrientation | kHandPosition | kArmPosture},
 };
 
@@ -412,15 +463,11 @@ INSTANTIATE_TEST_SUITE_P(Families, GovernedStreams,
                          CaseName);
 
 // Where the governor does not deliver yet (docs/daemon.md, "Reference governor", what is open):
-// random CoM velocities and wheel rates (with the velocity bands the door mission needs), hand
-// orientations drawn over the whole sphere, random quadruped angular rates, the CoM's and the
-// wheels' families together, and every family at once tip the robot or end in a joint-limit or
-// QP fault in some seeds (docs/daemon.md has the counts). Kept runnable
-// (--gtest_also_run_disabled_tests) so that the next fix is measured the same way.
+// random quadruped angular rates, the CoM's and the wheels' families together, and every family
+// at once tip the robot or end in a joint-limit or QP fault in some seeds (docs/daemon.md has the
+// counts). Kept runnable (--gtest_also_run_disabled_tests) so that the next fix is measured the
+// same way.
 const FamilyCase kOpenFamilies[] = {
-    {"com_velocity", kComVelocity},
-    {"wheel_rates", kWheelRates},
-    {"hand_motion", kHandMotion},
     {"com_angular_rate", kComAngularRate},
     {"com_and_wheels", kComPosition | kComVelocity | kComAcceleration | kWheelRates |
                            kWheelAccelerations | kWheelModes},

@@ -14,6 +14,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/log/log.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/status/status.cmake)
 
 # The controller tick.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)

@@ -1,6 +1,7 @@
 # The command-line convention of every tool (docs/tools.md): one gtest executable running the
 # built binaries, one ctest per tool (cli_TOOL) so that a failure names the tool.
-set(WBCD_CLI_TOOLS wbcd wbcd-planner wbcd-cmd wbcd-rig wbcd-sim wbcd-log wbcd-model wbcd-qp)
+set(WBCD_CLI_TOOLS wbcd wbcd-planner wbcd-cmd wbcd-rig wbcd-sim wbcd-log wbcd-model wbcd-qp
+  wbcd-status)
 add_executable(cli_convention_test cli/cli_convention_test.cc)
 wbcd_target_settings(cli_convention_test)
 target_link_libraries(cli_convention_test PRIVATE GTest::gtest GTest::gtest_main)
@@ -17,3 +18,9 @@ endforeach()
 wbcd_add_gtest(wbcd_check_test SOURCES cli/wbcd_check_test.cc LABELS cli TIMEOUT 60)
 add_dependencies(wbcd_check_test wbcd)
 target_compile_definitions(wbcd_check_test PRIVATE WBCD_TOOL_wbcd="$<TARGET_FILE:wbcd>")
+
+# wbcd-status in tmux against the running daemon, in a private network namespace (about 6 s).
+add_test(NAME status_view_test
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/lcm-netns ${CMAKE_CURRENT_SOURCE_DIR}/cli/status_view_test.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(status_view_test PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS "cli;realtime")

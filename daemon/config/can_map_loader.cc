@@ -10,19 +10,13 @@
 #include "common/yaml_overrides.h"
 #include "common/yaml_reader.h"
 #include "hal/can/bus_load.h"
+#include "hal/can_backend/can_profile.h"
 #include "wbc/errors.h"
 
 namespace wbcd {
 namespace {
 
 using wbc::ConfigError;
-
-const std::map<std::string, hal::CanProfile> kProfiles = {
-    {"cia402_drive", hal::CanProfile::kCia402Drive},
-    {"hydraulic_joint", hal::CanProfile::kHydraulicJoint},
-    {"imu", hal::CanProfile::kImu},
-    {"base_position", hal::CanProfile::kBasePosition},
-};
 
 // "0x6041:0 u16": index, sub-index and type of one mapped object.
 hal::PdoEntryConfig ParseEntry(const std::string& text, const std::string& where) {
@@ -97,6 +91,55 @@ hal::CanBusConfig ReadBus(YamlReader r) {
   return bus;
 }
 
+// A joint node's scaling: the keys every joint has, then its profile's own.
+void ReadJointScaling(YamlReader& d, const hal::CanProfile& profile, hal::JointScalingConfig* s) {
+  s->counts_per_rad = d.RequiredDouble("counts_per_rad", 1.0, 1e9);
+  s->direction = d.RequiredInt("direction", -1, 1);
+  if (s->direction == 0) d.Fail("direction", "must be 1 or -1");
+  s->offset_rad = d.OptionalDouble("offset_rad", 0.0, -2.0 * M_PI, 2.0 * M_PI);
+  for (const hal::CanProfileKey& k : profile.keys) {
+    s->*k.field = d.RequiredDouble(k.key, k.min, k.max);
+  }
+}
+
+// One entry of devices: name, profile, bus, node id, the profile's PDO layout and keys.
+hal::CanDeviceConfig ReadDevice(YamlReader& d, const hal::CanMap& map,
+                                const std::map<std::string, int>& bus_index,
+                                const std::vector<std::string>& profile_names,
+                                const std::map<std::string, ProfileLayout>& layouts,
+                                const std::map<std::string, int>& joint_index) {
+  hal::CanDeviceConfig dev;
+  dev.name = d.RequiredString("name");
+  const std::string profile = d.RequiredChoice("profile", profile_names);
+  dev.profile = hal::FindCanProfile(profile);
+  const std::string bus = d.RequiredString("bus");
+  const auto b = bus_index.find(bus);
+  if (b == bus_index.end()) d.Fail("bus", "no bus named '" + bus + "' in buses");
+  dev.bus = b->second;
+  dev.node_id = static_cast<std::uint8_t>(d.RequiredInt("node", 1, 127));
+  const auto layout = layouts.find(profile);
+  if (layout == layouts.end()) d.Fail("profile", "profiles has no PDO layout for " + profile);
+  dev.rpdos = layout->second.rpdos;
+  dev.tpdos = layout->second.tpdos;
+  for (const auto* list : {&dev.rpdos, &dev.tpdos}) {
+    for (const hal::PdoConfig& p : *list) {
+      if (p.bytes() > 8 && !map.buses[static_cast<std::size_t>(dev.bus)].fd) {
+        d.Fail("bus", "profile " + profile + " has a " + std::to_string(p.bytes()) +
+                          "-byte PDO, but bus '" + bus + "' is not CAN FD");
+      }
+    }
+  }
+  if (dev.profile->joint) {
+    const auto j = joint_index.find(dev.name);
+    if (j == joint_index.end()) d.Fail("name", "'" + dev.name + "' is not a joint of robot.joints");
+    dev.joint = j->second;
+    ReadJointScaling(d, *dev.profile, &dev.scaling);
+  } else if (dev.name != profile) {
+    d.Fail("name", "the " + profile + " node must be named '" + profile + "'");
+  }
+  return dev;
+}
+
 }  // namespace
 
 hal::CanMap LoadCanMap(const std::string& path, const std::vector<std::string>& joints,
@@ -137,11 +180,13 @@ hal::CanMap LoadCanMap(const std::string& path, const std::vector<std::string>& 
   }
   if (map.buses.empty()) root.Fail("buses", "the map has no bus");
 
+  // The PDO layouts, one per registered profile (hal/can_backend/can_profiles.cc).
   std::map<std::string, ProfileLayout> layouts;
+  std::vector<std::string> profile_names;
   YamlReader profiles = root.RequiredMap("profiles");
-  for (const auto& [name, profile] : kProfiles) {
-    (void)profile;
-    if (profiles.Has(name)) layouts[name] = ReadLayout(profiles.RequiredMap(name), true);
+  for (const hal::CanProfile* p : hal::CanProfiles()) {
+    profile_names.push_back(p->name);
+    if (profiles.Has(p->name)) layouts[p->name] = ReadLayout(profiles.RequiredMap(p->name), true);
   }
   profiles.Finish();
 
@@ -150,53 +195,11 @@ hal::CanMap LoadCanMap(const std::string& path, const std::vector<std::string>& 
   std::set<std::string> names;
   std::set<std::pair<int, int>> bus_nodes;
   for (YamlReader d : root.RequiredMapList("devices")) {
-    hal::CanDeviceConfig dev;
-    dev.name = d.RequiredString("name");
-    const std::string profile =
-        d.RequiredChoice("profile", {"cia402_drive", "hydraulic_joint", "imu", "base_position"});
-    dev.profile = kProfiles.at(profile);
-    const std::string bus = d.RequiredString("bus");
-    const auto b = bus_index.find(bus);
-    if (b == bus_index.end()) d.Fail("bus", "no bus named '" + bus + "' in buses");
-    dev.bus = b->second;
-    dev.node_id = static_cast<std::uint8_t>(d.RequiredInt("node", 1, 127));
+    hal::CanDeviceConfig dev = ReadDevice(d, map, bus_index, profile_names, layouts, joint_index);
     if (!names.insert(dev.name).second) d.Fail("name", "device '" + dev.name + "' is listed twice");
     if (!bus_nodes.insert({dev.bus, dev.node_id}).second) {
-      d.Fail("node",
-             "node id " + std::to_string(dev.node_id) + " is used twice on bus '" + bus + "'");
-    }
-    const auto layout = layouts.find(profile);
-    if (layout == layouts.end()) d.Fail("profile", "profiles has no PDO layout for " + profile);
-    dev.rpdos = layout->second.rpdos;
-    dev.tpdos = layout->second.tpdos;
-    for (const auto* list : {&dev.rpdos, &dev.tpdos}) {
-      for (const hal::PdoConfig& p : *list) {
-        if (p.bytes() > 8 && !map.buses[dev.bus].fd) {
-          d.Fail("bus", "profile " + profile + " has a " + std::to_string(p.bytes()) +
-                            "-byte PDO, but bus '" + bus + "' is not CAN FD");
-        }
-      }
-    }
-    const bool is_joint = dev.profile == hal::CanProfile::kCia402Drive ||
-                          dev.profile == hal::CanProfile::kHydraulicJoint;
-    if (is_joint) {
-      const auto j = joint_index.find(dev.name);
-      if (j == joint_index.end()) {
-        d.Fail("name", "'" + dev.name + "' is not a joint of robot.joints");
-      }
-      dev.joint = j->second;
-      hal::JointScalingConfig& s = dev.scaling;
-      s.counts_per_rad = d.RequiredDouble("counts_per_rad", 1.0, 1e9);
-      s.direction = d.RequiredInt("direction", -1, 1);
-      if (s.direction == 0) d.Fail("direction", "must be 1 or -1");
-      s.offset_rad = d.OptionalDouble("offset_rad", 0.0, -2.0 * M_PI, 2.0 * M_PI);
-      if (dev.profile == hal::CanProfile::kCia402Drive) {
-        s.rated_torque_nm = d.RequiredDouble("rated_torque_nm", 1e-3, 1e4);
-      } else {
-        s.torque_lsb_nm = d.RequiredDouble("torque_lsb_nm", 1e-5, 10.0);
-      }
-    } else if (dev.name != profile) {
-      d.Fail("name", "the " + profile + " node must be named '" + profile + "'");
+      d.Fail("node", "node id " + std::to_string(dev.node_id) + " is used twice on bus '" +
+                         map.buses[static_cast<std::size_t>(dev.bus)].name + "'");
     }
     d.Finish();
     map.devices.push_back(dev);
@@ -212,9 +215,10 @@ hal::CanMap LoadCanMap(const std::string& path, const std::vector<std::string>& 
       throw ConfigError(path + ": devices: joint '" + joints[j] + "' has no node");
     }
   }
-  for (const char* needed : {"imu", "base_position"}) {
-    if (names.count(needed) == 0) {
-      throw ConfigError(path + ": devices: no '" + std::string(needed) +
+  // Every sensor profile has its node: the state must come over the bus.
+  for (const hal::CanProfile* p : hal::CanProfiles()) {
+    if (!p->joint && names.count(p->name) == 0) {
+      throw ConfigError(path + ": devices: no '" + std::string(p->name) +
                         "' node (the state must come over the bus)");
     }
   }

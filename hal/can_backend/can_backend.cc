@@ -11,15 +11,12 @@
 #include "hal/canopen/cob_id.h"
 #include "hal/canopen/emcy.h"
 #include "hal/canopen/nmt.h"
-#include "hal/devices/base_position_node.h"
-#include "hal/devices/imu_node.h"
 
 namespace hal {
 
 using can_backend_internal::kIds;
 using can_backend_internal::kKindEmcy;
 using can_backend_internal::kKindHeartbeat;
-using canopen::ProcessImage;
 
 CanBackend::CanBackend(CanBackendOptions options)
     : options_(std::move(options)),
@@ -57,6 +54,43 @@ std::vector<std::string> CanBackend::bus_names() const {
 
 // ------------------------------------------------------------------------- the tick ----
 
+void CanBackend::OnTpdo(BusRuntime& bus, Node& n, int pdo, const can::Frame& f, std::int64_t now_us,
+                        bool* decoded) noexcept {
+  *decoded = n.tpdos[static_cast<std::size_t>(pdo)].binding.Unpack(f, &n.image);
+  if (!*decoded) return;
+  n.tpdo_mask |= 1u << pdo;
+  if (n.tpdo_mask == (1u << n.tpdos.size()) - 1) {
+    n.sync_of_last_rx = bus.syncs;  // the node answered the latest SYNC in full
+    n.tpdo_mask = 0;
+  }
+  n.last_rx_us = f.stamp_us != 0 ? f.stamp_us : now_us;
+}
+
+void CanBackend::OnEmcy(Node& n, const can::Frame& f, bool* decoded) noexcept {
+  canopen::NodeId node = 0;
+  canopen::EmcyMessage emcy;
+  *decoded = canopen::DecodeEmcy(f, &node, &emcy);
+  if (!*decoded) return;
+  n.emcy_code = emcy.error_code;
+  ++n.report.emcy_count;
+  if (emcy.error_code != 0) n.report.error_code = emcy.error_code;
+}
+
+void CanBackend::OnHeartbeat(BusRuntime& bus, Node& n, const can::Frame& f, std::int64_t now_us,
+                             bool* decoded) noexcept {
+  can::Frame stamped = f;
+  if (stamped.stamp_us == 0) stamped.stamp_us = now_us;  // a bus without receive stamps
+  *decoded = bus.heartbeats.Observe(stamped);
+  if (*decoded && (f.data[0] & 0x7F) == static_cast<std::uint8_t>(canopen::NmtState::kBootUp)) {
+    // A boot-up after the start-up configured the node (power loss, watchdog, someone else's
+    // NMT reset): it has its default PDO mapping (a drive its default mode). Started as it
+    // is, it would read the RPDOs with another layout: it stays pre-operational (no NMT
+    // start, not even in the fault-reset window) until the daemon's next start configures it.
+    n.lost_configuration = true;
+    ++n.report.resets;
+  }
+}
+
 void CanBackend::OnFrame(BusRuntime& bus, const can::Frame& f, std::int64_t now_us) noexcept {
   if (f.error) {
     can::ErrorFrameInfo info;
@@ -72,37 +106,11 @@ void CanBackend::OnFrame(BusRuntime& bus, const can::Frame& f, std::int64_t now_
   ++n.report.rx_frames;
   bool decoded = true;
   if (kind >= 0 && kind < kKindEmcy) {
-    Pdo& p = n.tpdos[static_cast<std::size_t>(kind)];
-    decoded = p.binding.Unpack(f, &n.image);
-    if (decoded) {
-      n.tpdo_mask |= 1u << kind;
-      if (n.tpdo_mask == (1u << n.tpdos.size()) - 1) {
-        n.sync_of_last_rx = bus.syncs;  // the node answered the latest SYNC in full
-        n.tpdo_mask = 0;
-      }
-      n.last_rx_us = f.stamp_us != 0 ? f.stamp_us : now_us;
-    }
+    OnTpdo(bus, n, kind, f, now_us, &decoded);
   } else if (kind == kKindEmcy) {
-    canopen::NodeId node = 0;
-    canopen::EmcyMessage emcy;
-    decoded = canopen::DecodeEmcy(f, &node, &emcy);
-    if (decoded) {
-      n.emcy_code = emcy.error_code;
-      ++n.report.emcy_count;
-      if (emcy.error_code != 0) n.report.error_code = emcy.error_code;
-    }
+    OnEmcy(n, f, &decoded);
   } else if (kind == kKindHeartbeat) {
-    can::Frame stamped = f;
-    if (stamped.stamp_us == 0) stamped.stamp_us = now_us;  // a bus without receive stamps
-    decoded = bus.heartbeats.Observe(stamped);
-    if (decoded && (f.data[0] & 0x7F) == static_cast<std::uint8_t>(canopen::NmtState::kBootUp)) {
-      // A boot-up after the start-up configured the node (power loss, watchdog, someone else's
-      // NMT reset): it has its default PDO mapping (a drive its default mode). Started as it
-      // is, it would read the RPDOs with another layout: it stays pre-operational (no NMT
-      // start, not even in the fault-reset window) until the daemon's next start configures it.
-      n.lost_configuration = true;
-      ++n.report.resets;
-    }
+    OnHeartbeat(bus, n, f, now_us, &decoded);
   }
   // kKindSdo: a late SDO response after start-up; counted in rx_frames, nothing to do.
   if (!decoded) {
@@ -150,16 +158,6 @@ void CanBackend::SetFault(FaultKind kind, int device, int bus, std::uint32_t cod
   fault_ = {kind, static_cast<std::int16_t>(device), static_cast<std::int16_t>(bus), code};
 }
 
-bool CanBackend::SensorStale(Node& n, const BusRuntime& bus, std::uint8_t sequence) noexcept {
-  // A sensor node counts its samples; the same count for more than pdo_timeout_periods SYNCs
-  // means it repeats an old sample (a stuck sensor), however fresh its PDOs are.
-  if (sequence != n.sequence) {
-    n.sequence = sequence;
-    n.sync_of_new_sample = bus.syncs;
-  }
-  return bus.syncs - n.sync_of_new_sample > options_.map.pdo_timeout_periods;
-}
-
 bool CanBackend::AllAnswered() const noexcept {
   // Only the nodes that answered the SYNC before are waited for: a node already late (silent,
   // its bus off) costs the window once, not every tick.
@@ -170,11 +168,8 @@ bool CanBackend::AllAnswered() const noexcept {
   return true;
 }
 
-IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
+std::int64_t CanBackend::DrainWithinWindow(std::int64_t now_us) noexcept {
   const CanMap& map = options_.map;
-  std::int64_t now_us = clock_.NowUs();
-  fault_ = {};
-  bool usable = true;
   for (BusRuntime& bus : buses_) Drain(bus, now_us);
   // The synchronous window: wait (on the sockets, bounded) for the answers to the last SYNC
   // that are still out, so that a late node costs time, not a period of staleness.
@@ -189,6 +184,11 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
     now_us = clock_.NowUs();
     for (BusRuntime& bus : buses_) Drain(bus, now_us);
   }
+  return now_us;
+}
+
+bool CanBackend::CheckBuses(std::int64_t now_us) noexcept {
+  bool usable = true;
   for (std::size_t b = 0; b < buses_.size(); ++b) {
     BusRuntime& bus = buses_[b];
     bus.heartbeats.Check(now_us);
@@ -199,160 +199,86 @@ IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
       SetFault(FaultKind::kBusErrorPassive, -1, static_cast<int>(b), 0);
     }
   }
+  return usable;
+}
+
+bool CanBackend::ReadNode(int i, std::int64_t now_us, State* state) noexcept {
+  const CanMap& map = options_.map;
+  Node& n = nodes_[static_cast<std::size_t>(i)];
+  BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
+  bool usable = true;
+  // PDO age in SYNCs: the node's TPDOs answer each SYNC; more than pdo_timeout_periods SYNCs
+  // without a complete answer is a timeout (time-free: a slow first tick is no timeout).
+  const bool pdo_late = bus.syncs - n.sync_of_last_rx > map.pdo_timeout_periods;
+  if (pdo_late && !n.pdo_timed_out) ++n.report.timeouts;
+  n.pdo_timed_out = pdo_late;
+  const canopen::NodeHeartbeat* hb = bus.heartbeats.Find(n.config->node_id);
+  const bool silent = hb != nullptr && hb->timed_out;
+  if (pdo_late || silent) {
+    SetFault(FaultKind::kDeviceTimeout, i, n.bus, 0);
+    usable = false;
+  }
+  if (n.lost_configuration) {
+    SetFault(FaultKind::kDeviceReset, i, n.bus, 0);
+    usable = false;
+  }
+  n.report.age_us = n.last_rx_us > 0 ? now_us - n.last_rx_us : 0;
+  const CanDeviceReading r =
+      n.device->Decode({bus.syncs, map.pdo_timeout_periods, n.emcy_code}, state);
+  n.report.state = r.health;
+  if (pdo_late || silent) n.report.state = DeviceHealth::kOffline;
+  if (n.lost_configuration) n.report.state = DeviceHealth::kPreoperational;
+  if (r.stale && !pdo_late && !silent) {
+    SetFault(FaultKind::kSensorStale, i, n.bus, 0);
+    usable = false;
+  }
+  if (r.fault) SetFault(FaultKind::kDeviceFault, i, n.bus, n.emcy_code);
+  return usable;
+}
+
+IoStatus CanBackend::OnRead(TimeUs time_us, State* state) noexcept {
+  fault_ = {};
+  const std::int64_t now_us = DrainWithinWindow(clock_.NowUs());
+  bool usable = CheckBuses(now_us);
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
-    Node& n = nodes_[i];
-    const CanDeviceConfig& d = *n.config;
-    BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
-    const ProcessImage& im = n.image;
-    // PDO age in SYNCs: the node's TPDOs answer each SYNC; more than pdo_timeout_periods SYNCs
-    // without a complete answer is a timeout (time-free: a slow first tick is no timeout).
-    const bool pdo_late = bus.syncs - n.sync_of_last_rx > map.pdo_timeout_periods;
-    if (pdo_late && !n.pdo_timed_out) ++n.report.timeouts;
-    n.pdo_timed_out = pdo_late;
-    const canopen::NodeHeartbeat* hb = bus.heartbeats.Find(d.node_id);
-    const bool silent = hb != nullptr && hb->timed_out;
-    if (pdo_late || silent) {
-      SetFault(FaultKind::kDeviceTimeout, static_cast<int>(i), n.bus, 0);
-      usable = false;
-    }
-    if (n.lost_configuration) {
-      SetFault(FaultKind::kDeviceReset, static_cast<int>(i), n.bus, 0);
-      usable = false;
-    }
-    n.report.age_us = n.last_rx_us > 0 ? now_us - n.last_rx_us : 0;
-    bool in_fault = false;
-    bool stale = false;
-    switch (d.profile) {
-      case CanProfile::kCia402Drive: {
-        const auto j = static_cast<Eigen::Index>(d.joint);
-        state->joint_position(j) =
-            devices::PositionFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[1])));
-        // n.in follows cia402::kTpdoObjects: statusword, position, velocity, torque.
-        state->joint_velocity(j) =
-            devices::VelocityFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[2])));
-        state->joint_torque(j) =
-            devices::TorqueFromPermille(n.scaling, static_cast<std::int16_t>(im.value(n.in[3])));
-        const devices::Cia402State s =
-            devices::DecodeStatusword(static_cast<std::uint16_t>(im.value(n.in[0])));
-        in_fault =
-            s == devices::Cia402State::kFault || s == devices::Cia402State::kFaultReactionActive;
-        n.report.state = in_fault                                       ? DeviceHealth::kFault
-                         : s == devices::Cia402State::kOperationEnabled ? DeviceHealth::kEnabled
-                                                                        : DeviceHealth::kDisabled;
-        break;
-      }
-      case CanProfile::kHydraulicJoint: {
-        const auto j = static_cast<Eigen::Index>(d.joint);
-        state->joint_position(j) =
-            devices::PositionFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[1])));
-        // n.in follows hydraulic::kTpdoObjects: status, position, torque, velocity, pA, pB.
-        state->joint_torque(j) =
-            devices::TorqueFromInt16(n.scaling, static_cast<std::int16_t>(im.value(n.in[2])));
-        state->joint_velocity(j) =
-            devices::VelocityFromCounts(n.scaling, static_cast<std::int32_t>(im.value(n.in[3])));
-        const devices::HydraulicState s =
-            devices::DecodeHydraulicStatus(static_cast<std::uint16_t>(im.value(n.in[0])));
-        in_fault = s == devices::HydraulicState::kFault;
-        n.report.state = in_fault                                ? DeviceHealth::kFault
-                         : s == devices::HydraulicState::kActive ? DeviceHealth::kEnabled
-                                                                 : DeviceHealth::kDisabled;
-        break;
-      }
-      case CanProfile::kImu: {
-        devices::ImuObjects o;
-        for (int k = 0; k < 4; ++k) o.q_WB_wxyz[k] = static_cast<std::int16_t>(im.value(n.in[k]));
-        for (int k = 0; k < 3; ++k) o.w_WB_B[k] = static_cast<std::int16_t>(im.value(n.in[4 + k]));
-        o.status = static_cast<std::uint16_t>(im.value(n.in[7]));
-        const devices::ImuSample s = devices::DecodeImu(o);
-        state->imu_orientation_WB =
-            Eigen::Quaterniond(s.q_WB_wxyz[0], s.q_WB_wxyz[1], s.q_WB_wxyz[2], s.q_WB_wxyz[3]);
-        state->imu_angular_velocity_B = {s.w_WB_B[0], s.w_WB_B[1], s.w_WB_B[2]};
-        in_fault = (s.status.flags & devices::kSensorValid) == 0 ||
-                   (s.status.flags & devices::kSensorError) != 0 || n.emcy_code != 0;
-        n.report.state = in_fault ? DeviceHealth::kFault : DeviceHealth::kEnabled;
-        stale = SensorStale(n, bus, s.status.sequence);
-        break;
-      }
-      case CanProfile::kBasePosition: {
-        devices::BasePositionObjects o;
-        for (int k = 0; k < 3; ++k) o.p_WBo_W[k] = static_cast<std::int32_t>(im.value(n.in[k]));
-        for (int k = 0; k < 3; ++k) {
-          o.v_WBo_W[k] = static_cast<std::int16_t>(im.value(n.in[3 + k]));
-        }
-        o.status = static_cast<std::uint16_t>(im.value(n.in[6]));
-        const devices::BasePositionSample s = devices::DecodeBasePosition(o);
-        state->base_position_W = {s.p_WBo_W[0], s.p_WBo_W[1], s.p_WBo_W[2]};
-        state->base_velocity_W = {s.v_WBo_W[0], s.v_WBo_W[1], s.v_WBo_W[2]};
-        in_fault = (s.status.flags & devices::kSensorValid) == 0 ||
-                   (s.status.flags & devices::kSensorError) != 0 || n.emcy_code != 0;
-        n.report.state = in_fault ? DeviceHealth::kFault : DeviceHealth::kEnabled;
-        stale = SensorStale(n, bus, s.status.sequence);
-        break;
-      }
-    }
-    if (pdo_late || silent) n.report.state = DeviceHealth::kOffline;
-    if (n.lost_configuration) n.report.state = DeviceHealth::kPreoperational;
-    if (stale && !pdo_late && !silent) {
-      SetFault(FaultKind::kSensorStale, static_cast<int>(i), n.bus, 0);
-      usable = false;
-    }
-    if (in_fault) SetFault(FaultKind::kDeviceFault, static_cast<int>(i), n.bus, n.emcy_code);
+    usable = ReadNode(static_cast<int>(i), now_us, state) && usable;
   }
   state->stamp_us = time_us;
   state->wheel_contact_known = false;
   return usable ? IoStatus::kOk : IoStatus::kError;
 }
 
-IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept {
-  const std::int64_t now = clock_.NowUs();
-  if (now < fault_reset_until_us_) {
-    // A node whose master heartbeat timed out (a bus-off, a stall) fell back to
-    // pre-operational (CiA 301 0x1029 default) and keeps its PDO mapping: NMT start it again
-    // (once per node heartbeat period). A drive in FAULT gets its reset edge once its statuswords
-    // flow again.
-    for (Node& n : nodes_) {
-      BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
-      const canopen::NodeHeartbeat* hb = bus.heartbeats.Find(n.config->node_id);
-      if (hb != nullptr && hb->state == canopen::NmtState::kPreOperational &&
-          !n.lost_configuration && bus.state != can::BusState::kBusOff &&
-          now - n.nmt_start_sent_us > options_.map.node_heartbeat_ms * 1000LL) {
-        n.nmt_start_sent_us = now;
-        bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart, n.config->node_id));
-      }
-      if (n.drive.in_fault() && !n.drive.fault_reset_pending()) n.drive.RequestFaultReset();
-      if (n.hydraulic.in_fault() && !n.hydraulic.fault_reset_pending()) {
-        n.hydraulic.RequestFaultReset();
-      }
-    }
-  }
+void CanBackend::FaultResetWindow(std::int64_t now) noexcept {
+  // A node whose master heartbeat timed out (a bus-off, a stall) fell back to pre-operational
+  // (CiA 301 0x1029 default) and keeps its PDO mapping: NMT start it again (once per node
+  // heartbeat period). A master in FAULT gets its reset edge once its status words flow again.
   for (Node& n : nodes_) {
     BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
-    const CanDeviceConfig& d = *n.config;
-    // Sensor nodes have no joint (joint -1) and no command.
-    const double tau = command != nullptr && d.joint >= 0
-                           ? command->joint_torque(static_cast<Eigen::Index>(d.joint))
-                           : 0.0;
-    const auto status = static_cast<std::uint16_t>(n.image.value(n.in[0]));
-    if (d.profile == CanProfile::kCia402Drive) {
-      n.drive.set_goal(command != nullptr ? devices::Cia402Goal::kEnabled
-                                          : devices::Cia402Goal::kDisabled);
-      n.image.set_value(n.out[0], n.drive.Update(status));
-      n.image.set_value(n.out[1], n.drive.Setpoint(devices::PermilleFromTorque(n.scaling, tau)));
-    } else if (d.profile == CanProfile::kHydraulicJoint) {
-      n.hydraulic.set_goal(command != nullptr ? devices::HydraulicGoal::kActive
-                                              : devices::HydraulicGoal::kHold);
-      n.image.set_value(n.out[0], n.hydraulic.Update(status));
-      n.image.set_value(n.out[1], n.hydraulic.Setpoint(devices::Int16FromTorque(n.scaling, tau)));
+    const canopen::NodeHeartbeat* hb = bus.heartbeats.Find(n.config->node_id);
+    if (hb != nullptr && hb->state == canopen::NmtState::kPreOperational && !n.lost_configuration &&
+        bus.state != can::BusState::kBusOff &&
+        now - n.nmt_start_sent_us > options_.map.node_heartbeat_ms * 1000LL) {
+      n.nmt_start_sent_us = now;
+      bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart, n.config->node_id));
     }
-    if (bus.state == can::BusState::kBusOff) continue;  // the controller sends nothing
-    for (Pdo& p : n.rpdos) {
-      can::Frame f;
-      p.binding.Pack(n.image, &f);
-      f.fd = f.len > can::kMaxClassicLength || bus.bus->fd();
-      f.brs = f.fd && options_.map.buses[static_cast<std::size_t>(n.bus)].data_bitrate_bps > 0;
-      bus.bus->Send(f);  // a full queue is counted in the bus counters (tx_dropped)
-    }
+    n.device->OnFaultResetWindow();
   }
+}
+
+void CanBackend::SendRpdos(Node& n) noexcept {
+  BusRuntime& bus = buses_[static_cast<std::size_t>(n.bus)];
+  if (bus.state == can::BusState::kBusOff) return;  // the controller sends nothing
+  const bool brs = options_.map.buses[static_cast<std::size_t>(n.bus)].data_bitrate_bps > 0;
+  for (Pdo& p : n.rpdos) {
+    can::Frame f;
+    p.binding.Pack(n.image, &f);
+    f.fd = f.len > can::kMaxClassicLength || bus.bus->fd();
+    f.brs = f.fd && brs;
+    bus.bus->Send(f);  // a full queue is counted in the bus counters (tx_dropped)
+  }
+}
+
+void CanBackend::SendSyncs(std::int64_t now) noexcept {
   for (BusRuntime& bus : buses_) {
     if (bus.state == can::BusState::kBusOff) continue;
     const can::SendStatus s = bus.bus->Send(canopen::MakeSync());
@@ -360,6 +286,16 @@ IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept 
     if (s == can::SendStatus::kDown) bus.state = can::BusState::kStopped;
     if (const auto hb = bus.heartbeat->Due(now)) bus.bus->Send(*hb);
   }
+}
+
+IoStatus CanBackend::Cycle(TimeUs /*time_us*/, const Command* command) noexcept {
+  const std::int64_t now = clock_.NowUs();
+  if (now < fault_reset_until_us_) FaultResetWindow(now);
+  for (Node& n : nodes_) {
+    n.device->Encode(command);
+    SendRpdos(n);
+  }
+  SendSyncs(now);
   return IoStatus::kOk;
 }
 

@@ -1,20 +1,22 @@
 #pragma once
 // CanBackend: hal::Backend over SocketCAN and CANopen (docs/can.md). It owns one Bus per map bus,
 // a CANopen master per bus (SYNC producer, heartbeat producer and consumer) and, per node, the
-// PDO bindings and the device driver (CiA 402 drive, hydraulic joint, IMU, base position).
+// PDO bindings and the driver its profile makes (can_profile.h: CiA 402 drive, hydraulic joint,
+// IMU, base position, each registered once in CanProfiles()).
 //
 // Configure() is the start-up (blocking, may throw, names the node and object on error):
 //   1. open every bus (exact-id filters: the TPDO, EMCY, heartbeat and SDO-response ids);
 //   2. NMT reset communication, then wait for every node's boot-up;
 //   3. per node by SDO: heartbeat producer time (0x1017), consumer of the master's heartbeat
-//      (0x1016:1), the PDO layout of the map (CiA 301 remapping sequence), the drive's mode of
-//      operation CST (0x6060 = 10, read back from 0x6061) and the scaling objects it reports
-//      (0x6076 rated torque, hydraulic 0x2111 torque LSB), checked against the map;
+//      (0x1016:1), the PDO layout of the map (CiA 301 remapping sequence), then its profile's
+//      configuration (CanDevice::Configure: a drive's mode of operation CST, the scaling objects
+//      it reports, checked against the map);
 //   4. NMT start, one SYNC, and every node's TPDOs within enable_timeout_ms.
 // The tick (Read, Write, Idle) is noexcept and allocation-free:
 //   Read   drains every bus, decodes TPDOs, EMCYs, heartbeats and error frames, checks each
-//          node's PDO age (in SYNCs) and heartbeat, and assembles the State in model order;
-//   Write  runs the drives' state machines towards "enabled", scales the torques, sends the
+//          node's PDO age (in SYNCs) and heartbeat, and has each node's driver decode its values
+//          into the State in model order;
+//   Write  has each driver run its master towards "enabled" and encode the torques, sends the
 //          RPDOs, then the SYNC and (when due) the heartbeat on every bus;
 //   Idle   the same with the drives held (402 switch-on-disabled with the brake, hydraulic HOLD)
 //          and zero torque.
@@ -34,12 +36,10 @@
 #include "hal/can/bus.h"
 #include "hal/can/error_frame.h"
 #include "hal/can_backend/can_map.h"
+#include "hal/can_backend/can_profile.h"
 #include "hal/canopen/heartbeat.h"
 #include "hal/canopen/pdo.h"
 #include "hal/clock.h"
-#include "hal/devices/cia402.h"
-#include "hal/devices/hydraulic_joint.h"
-#include "hal/devices/joint_scaling.h"
 
 namespace hal {
 
@@ -98,21 +98,14 @@ class CanBackend final : public Backend {
     canopen::ProcessImage image;
     std::vector<Pdo> rpdos;
     std::vector<Pdo> tpdos;
-    devices::JointScaling scaling;
-    devices::Cia402Master drive;
-    devices::HydraulicJointMaster hydraulic;
-    // Process image slots of the objects the driver reads and writes.
-    std::array<canopen::ProcessImage::Slot, 8> in{};   // TPDO objects, by profile order
-    std::array<canopen::ProcessImage::Slot, 2> out{};  // RPDO objects, by profile order
-    std::uint32_t tpdo_mask = 0;                       // TPDOs received since the last SYNC
-    std::int64_t sync_of_last_rx = 0;  // bus SYNC count when the node's TPDOs last arrived
+    std::unique_ptr<CanDevice> device;  // its profile's driver, on `image`
+    std::uint32_t tpdo_mask = 0;        // TPDOs received since the last SYNC
+    std::int64_t sync_of_last_rx = 0;   // bus SYNC count when the node's TPDOs last arrived
     std::int64_t last_rx_us = 0;
     bool pdo_timed_out = false;
-    bool lost_configuration = false;      // it reset after operational (kDeviceReset), latched
-    std::uint16_t emcy_code = 0;          // last EMCY error code (0: none / reset)
-    std::uint8_t sequence = 0;            // sensor nodes: last new-sample counter
-    std::int64_t sync_of_new_sample = 0;  // sensor nodes: bus SYNC count when it last changed
-    std::int64_t nmt_start_sent_us = 0;   // the last NMT start for it (fault reset window)
+    bool lost_configuration = false;     // it reset after operational (kDeviceReset), latched
+    std::uint16_t emcy_code = 0;         // last EMCY error code (0: none / reset)
+    std::int64_t nmt_start_sent_us = 0;  // the last NMT start for it (fault reset window)
     DeviceReport report;
   };
   // One bus at run time.
@@ -129,15 +122,30 @@ class CanBackend final : public Backend {
     std::int64_t unknown_frames = 0;
   };
 
+  // Start-up (can_backend_startup.cc).
+  void MakeNodes();
+  void BindPdos(Node& node);
   void OpenBuses();
   void StartNodes();
+  void AwaitBootUps();
   void ConfigureNode(Node& node);
   void FirstCycle();
+  // The tick (can_backend.cc).
   void Drain(BusRuntime& bus, std::int64_t now_us) noexcept;
   bool AllAnswered() const noexcept;
   void OnFrame(BusRuntime& bus, const can::Frame& frame, std::int64_t now_us) noexcept;
+  void OnTpdo(BusRuntime& bus, Node& node, int pdo, const can::Frame& frame, std::int64_t now_us,
+              bool* decoded) noexcept;
+  void OnEmcy(Node& node, const can::Frame& frame, bool* decoded) noexcept;
+  void OnHeartbeat(BusRuntime& bus, Node& node, const can::Frame& frame, std::int64_t now_us,
+                   bool* decoded) noexcept;
+  std::int64_t DrainWithinWindow(std::int64_t now_us) noexcept;
+  bool CheckBuses(std::int64_t now_us) noexcept;
+  bool ReadNode(int index, std::int64_t now_us, State* state) noexcept;
+  void FaultResetWindow(std::int64_t now_us) noexcept;
+  void SendRpdos(Node& node) noexcept;
+  void SendSyncs(std::int64_t now_us) noexcept;
   IoStatus Cycle(TimeUs time_us, const Command* command) noexcept;
-  bool SensorStale(Node& node, const BusRuntime& bus, std::uint8_t sequence) noexcept;
   void SetFault(FaultKind kind, int device, int bus, std::uint32_t code) noexcept;
 
   CanBackendOptions options_;

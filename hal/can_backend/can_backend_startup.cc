@@ -12,8 +12,6 @@
 #include "hal/canopen/cob_id.h"
 #include "hal/canopen/nmt.h"
 #include "hal/canopen/sdo_client.h"
-#include "hal/devices/base_position_node.h"
-#include "hal/devices/imu_node.h"
 
 namespace hal {
 
@@ -34,35 +32,6 @@ std::string NodeName(const CanDeviceConfig& d, const CanMap& map) {
          map.buses[static_cast<std::size_t>(d.bus)].name;
 }
 
-// The objects a profile's driver reads (TPDO) and writes (RPDO), in the order of Node::in / out.
-std::span<const devices::ObjectRef> InObjects(CanProfile p) {
-  switch (p) {
-    case CanProfile::kCia402Drive:
-      return devices::cia402::kTpdoObjects;
-    case CanProfile::kHydraulicJoint:
-      return devices::hydraulic::kTpdoObjects;
-    case CanProfile::kImu:
-      return devices::imu::kTpdoObjects;
-    case CanProfile::kBasePosition:
-      return devices::base_position::kTpdoObjects;
-  }
-  return {};
-}
-
-std::span<const devices::ObjectRef> OutObjects(CanProfile p) {
-  switch (p) {
-    case CanProfile::kCia402Drive:
-      return devices::cia402::kRpdoObjects;
-    case CanProfile::kHydraulicJoint:
-      return devices::hydraulic::kRpdoObjects;
-    case CanProfile::kImu:
-      return devices::imu::kRpdoObjects;
-    case CanProfile::kBasePosition:
-      return devices::base_position::kRpdoObjects;
-  }
-  return {};
-}
-
 canopen::PdoMapping MappingOf(const PdoConfig& pdo, std::uint32_t cob_id) {
   canopen::PdoMapping m;
   m.cob_id = cob_id;
@@ -70,13 +39,16 @@ canopen::PdoMapping MappingOf(const PdoConfig& pdo, std::uint32_t cob_id) {
   return m;
 }
 
-bool IsJoint(CanProfile p) {
-  return p == CanProfile::kCia402Drive || p == CanProfile::kHydraulicJoint;
-}
-
 }  // namespace
 
 void CanBackend::OnConfigure() {
+  MakeNodes();
+  OpenBuses();
+  StartNodes();
+  FirstCycle();
+}
+
+void CanBackend::MakeNodes() {
   const CanMap& map = options_.map;
   nodes_.clear();
   nodes_.resize(map.devices.size());
@@ -86,52 +58,34 @@ void CanBackend::OnConfigure() {
       throw std::runtime_error(map.source + ": " + NodeName(d, map) + ": node id " +
                                std::to_string(kMasterNodeId) + " is the master's");
     }
+    if (d.profile == nullptr) {
+      throw std::runtime_error(map.source + ": " + NodeName(d, map) + ": no profile");
+    }
     Node& n = nodes_[i];
     n.config = &d;
     n.bus = d.bus;
-    for (const PdoConfig& p : d.tpdos) {
-      n.tpdos.push_back(
-          {canopen::PdoBinding(MappingOf(p, canopen::TpdoCobId(p.number, d.node_id)), &n.image),
-           p.number});
-    }
-    for (const PdoConfig& p : d.rpdos) {
-      n.rpdos.push_back(
-          {canopen::PdoBinding(MappingOf(p, canopen::RpdoCobId(p.number, d.node_id)), &n.image),
-           p.number});
-    }
-    // The driver's objects must be mapped (in the direction it needs them).
-    const auto resolve = [&](std::span<const devices::ObjectRef> objects, auto* slots,
-                             const char* dir) {
-      for (std::size_t k = 0; k < objects.size(); ++k) {
-        const auto slot = n.image.Find(objects[k].index, objects[k].sub);
-        if (!slot) {
-          char obj[16];
-          std::snprintf(obj, sizeof(obj), "0x%04X:%u", objects[k].index, objects[k].sub);
-          throw std::runtime_error(map.source + ": " + NodeName(d, map) + ": profile " +
-                                   ToString(d.profile) + " needs object " + obj + " in a " + dir +
-                                   ", which the map's layout lacks");
-        }
-        (*slots)[k] = *slot;
-      }
-    };
-    resolve(InObjects(d.profile), &n.in, "TPDO");
-    resolve(OutObjects(d.profile), &n.out, "RPDO");
-    if (IsJoint(d.profile)) {
-      n.scaling.counts_per_rad = d.scaling.counts_per_rad;
-      n.scaling.direction = d.scaling.direction < 0 ? -1 : 1;
-      n.scaling.offset_rad = d.scaling.offset_rad;
-      n.scaling.rated_torque_nm = d.scaling.rated_torque_nm;
-      n.scaling.nm_per_lsb = d.scaling.torque_lsb_nm;
-      const auto j = static_cast<std::size_t>(d.joint);
-      n.scaling.max_torque_nm = j < options_.max_torque_nm.size() ? options_.max_torque_nm[j] : 1e9;
-      if (!devices::IsValid(n.scaling)) {
-        throw std::runtime_error(map.source + ": " + NodeName(d, map) + ": invalid scaling");
-      }
-    }
+    BindPdos(n);
+    // The profile's driver finds its objects in the image (they must be mapped in the direction
+    // it needs them) and takes the joint's effort limit.
+    const auto j = static_cast<std::size_t>(d.joint);
+    const double max_torque_nm =
+        d.joint >= 0 && j < options_.max_torque_nm.size() ? options_.max_torque_nm[j] : 1e9;
+    n.device = d.profile->make({d, n.image, max_torque_nm, map.source + ": " + NodeName(d, map)});
   }
-  OpenBuses();
-  StartNodes();
-  FirstCycle();
+}
+
+void CanBackend::BindPdos(Node& n) {
+  const CanDeviceConfig& d = *n.config;
+  for (const PdoConfig& p : d.tpdos) {
+    n.tpdos.push_back(
+        {canopen::PdoBinding(MappingOf(p, canopen::TpdoCobId(p.number, d.node_id)), &n.image),
+         p.number});
+  }
+  for (const PdoConfig& p : d.rpdos) {
+    n.rpdos.push_back(
+        {canopen::PdoBinding(MappingOf(p, canopen::RpdoCobId(p.number, d.node_id)), &n.image),
+         p.number});
+  }
 }
 
 void CanBackend::OpenBuses() {
@@ -174,13 +128,25 @@ void CanBackend::OpenBuses() {
 void CanBackend::StartNodes() {
   const CanMap& map = options_.map;
   // NMT reset communication on every bus: every node answers with its boot-up.
-  std::vector<bool> booted(nodes_.size(), false);
   for (BusRuntime& bus : buses_) {
     if (bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kResetCommunication,
                                               canopen::kBroadcastNodeId)) != can::SendStatus::kOk) {
       throw std::runtime_error(map.source + ": sending NMT reset communication failed");
     }
   }
+  AwaitBootUps();
+  for (Node& n : nodes_) ConfigureNode(n);
+  for (BusRuntime& bus : buses_) {
+    if (bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart,
+                                              canopen::kBroadcastNodeId)) != can::SendStatus::kOk) {
+      throw std::runtime_error(map.source + ": sending NMT start failed");
+    }
+  }
+}
+
+void CanBackend::AwaitBootUps() {
+  const CanMap& map = options_.map;
+  std::vector<bool> booted(nodes_.size(), false);
   const std::int64_t deadline = clock_.NowUs() + map.enable_timeout_ms * 1000LL;
   std::size_t pending = nodes_.size();
   while (pending > 0) {
@@ -212,13 +178,6 @@ void CanBackend::StartNodes() {
     if (options_.startup_idle) options_.startup_idle();
     SleepUs(200);
   }
-  for (Node& n : nodes_) ConfigureNode(n);
-  for (BusRuntime& bus : buses_) {
-    if (bus.bus->Send(canopen::MakeNmtCommand(canopen::NmtCommand::kStart,
-                                              canopen::kBroadcastNodeId)) != can::SendStatus::kOk) {
-      throw std::runtime_error(map.source + ": sending NMT start failed");
-    }
-  }
 }
 
 void CanBackend::ConfigureNode(Node& n) {
@@ -248,32 +207,11 @@ void CanBackend::ConfigureNode(Node& n) {
                                                           canopen::PdoDirection::kTpdo);
       canopen::SdoWriteAll(bus, d.node_id, writes, sdo);
     }
-    if (d.profile == CanProfile::kCia402Drive) {
-      canopen::SdoWriteI8(bus, d.node_id, devices::cia402::kModesOfOperation, 0,
-                          devices::cia402::kModeCst, sdo);
-      const std::int8_t mode =
-          canopen::SdoReadI8(bus, d.node_id, devices::cia402::kModesOfOperationDisplay, 0, sdo);
-      if (mode != devices::cia402::kModeCst) {
-        throw std::runtime_error(who + "mode of operation display 0x6061 is " +
-                                 std::to_string(mode) + " after writing 10 (CST) to 0x6060");
-      }
-      const double rated_nm =
-          canopen::SdoReadU32(bus, d.node_id, devices::cia402::kRatedTorque, 0, sdo) * 1e-3;
-      if (std::abs(rated_nm - d.scaling.rated_torque_nm) > 1e-3 * d.scaling.rated_torque_nm) {
-        throw std::runtime_error(who + "the drive's rated torque 0x6076 is " +
-                                 std::to_string(rated_nm) + " N m, the map says " +
-                                 std::to_string(d.scaling.rated_torque_nm));
-      }
-    } else if (d.profile == CanProfile::kHydraulicJoint) {
-      const double lsb_nm =
-          canopen::SdoReadU16(bus, d.node_id, devices::hydraulic::kTorqueLsb, 0, sdo) * 1e-3;
-      if (std::abs(lsb_nm - d.scaling.torque_lsb_nm) > 1e-6) {
-        throw std::runtime_error(who + "the node's torque LSB 0x2111 is " + std::to_string(lsb_nm) +
-                                 " N m, the map says " + std::to_string(d.scaling.torque_lsb_nm));
-      }
-    }
+    n.device->Configure({bus, d.node_id, sdo});
   } catch (const canopen::SdoError& e) {
     throw std::runtime_error(who + "start-up configuration failed: " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(who + e.what());  // the profile's check of a read-back
   }
 }
 

@@ -4,20 +4,6 @@
 
 namespace hal {
 
-const char* ToString(CanProfile profile) noexcept {
-  switch (profile) {
-    case CanProfile::kCia402Drive:
-      return "cia402_drive";
-    case CanProfile::kHydraulicJoint:
-      return "hydraulic_joint";
-    case CanProfile::kImu:
-      return "imu";
-    case CanProfile::kBasePosition:
-      return "base_position";
-  }
-  return "?";
-}
-
 std::vector<can::FrameShape> CycleFrames(const CanMap& map, int bus) {
   const bool fd = map.buses[static_cast<std::size_t>(bus)].fd;
   std::vector<can::FrameShape> frames = {{0, false, false}};  // SYNC (no counter), classical

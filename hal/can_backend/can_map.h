@@ -12,14 +12,7 @@
 
 namespace hal {
 
-enum class CanProfile : std::uint8_t {
-  kCia402Drive,     ///< electric drive, CiA 402 cyclic synchronous torque (wheels, arm)
-  kHydraulicJoint,  ///< hydraulic joint node (docs/can-devices.md)
-  kImu,             ///< IMU on the base
-  kBasePosition,    ///< base position and velocity in the world frame (the paper's GPS)
-};
-
-const char* ToString(CanProfile profile) noexcept;
+struct CanProfile;  // can_profile.h: the profile of a node, registered by name
 
 /// One object in a PDO: CiA 301 mapping entry 0xIIIISSLL.
 struct PdoEntryConfig {
@@ -59,9 +52,9 @@ struct JointScalingConfig {
 };
 
 struct CanDeviceConfig {
-  std::string name;  ///< joint name for joint nodes, or "imu", "base_position"
-  CanProfile profile = CanProfile::kCia402Drive;
-  int bus = 0;  ///< index into CanMap::buses
+  std::string name;                     ///< joint name for joint nodes, or "imu", "base_position"
+  const CanProfile* profile = nullptr;  ///< one of CanProfiles(), by the map's name
+  int bus = 0;                          ///< index into CanMap::buses
   std::uint8_t node_id = 1;
   std::vector<PdoConfig> rpdos;  ///< master -> node
   std::vector<PdoConfig> tpdos;  ///< node -> master

@@ -1,8 +1,9 @@
 #pragma once
 // RigNode: one node of the CAN map as wbcd-rig emulates it: a CANopen slave (NMT, SDO, PDOs,
-// heartbeat, EMCY) with the profile's objects in its dictionary, and behind them the device: a
-// CiA 402 drive, a hydraulic joint node, the IMU or the base-position node (docs/can.md, "The
-// rig"; docs/can-devices.md for the objects).
+// heartbeat, EMCY) with the profile's objects in its dictionary, and behind them the device its
+// profile's node side makes (node_device.h, registered by name in RigProfiles(): a CiA 402
+// drive, a hydraulic joint node, the IMU or the base-position node; docs/can.md, "The rig";
+// docs/can-devices.md for the objects).
 //
 // Each control cycle (one SYNC round) the rig calls Actuate() before the physics step (the RPDO
 // values go into the device, which runs one cycle and says what the joint gets) and Measure()
@@ -16,17 +17,10 @@
 #include "hal/can_backend/can_map.h"
 #include "hal/devices/joint_scaling.h"
 #include "sim_backend/rig/canopen_slave.h"
-#include "sim_backend/rig/cia402_device.h"
 #include "sim_backend/rig/gated_bus.h"
-#include "sim_backend/rig/hydraulic_joint_device.h"
+#include "sim_backend/rig/node_device.h"
 
 namespace rig {
-
-/// What a joint gets this cycle.
-struct Actuation {
-  bool torque = false;  ///< true: `tau_nm`; false: held (brake, closed valve), the rig holds it
-  double tau_nm = 0.0;  ///< joint torque, model sense [N m]
-};
 
 class RigNode {
  public:
@@ -63,18 +57,12 @@ class RigNode {
   bool enabled() const;
 
  private:
-  void AddProfileObjects();
-
   hal::CanDeviceConfig config_;
-  hal::devices::JointScaling scaling_;
   GatedBus gate_;
   std::unique_ptr<CanopenSlave> slave_;
-  std::unique_ptr<Cia402Device> drive_;
-  std::unique_ptr<HydraulicJointDevice> hydraulic_;
+  std::unique_ptr<NodeDevice> device_;
   bool silent_ = false;
   bool bus_off_ = false;
-  bool stuck_ = false;
-  std::uint8_t sequence_ = 0;  // sensor nodes' new-sample counter
 };
 
 }  // namespace rig

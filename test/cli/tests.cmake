@@ -24,3 +24,9 @@ add_test(NAME status_view_test
   COMMAND ${PROJECT_SOURCE_DIR}/scripts/lcm-netns ${CMAKE_CURRENT_SOURCE_DIR}/cli/status_view_test.sh
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(status_view_test PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS "cli;realtime")
+
+# wbcd-sim's progress line on a terminal, and none in a pipe (about 1 s).
+add_test(NAME sim_progress_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_progress_test.sh $<TARGET_FILE:wbcd-sim>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(sim_progress_test PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS cli)

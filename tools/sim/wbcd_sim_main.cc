@@ -10,6 +10,7 @@
 // (timeseries.csv keeps the ticks before). docs/tools.md: the command-line convention.
 
 #include <time.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -52,6 +53,45 @@ long TestBreakTick() {
   }
   return tick;
 }
+
+// One line on stderr, rewritten in place, while a run goes (docs/tools.md, "Progress"): the
+// simulated time, the real-time factor so far and the wall time left. Only on a terminal: in a
+// pipe or a log (scripts/missions, the tests) it prints nothing. It reads the host clock for
+// the display only; the simulation never sees it.
+class ProgressLine {
+ public:
+  explicit ProgressLine(double duration_s)
+      : on_(isatty(STDERR_FILENO) != 0),
+        duration_s_(duration_s),
+        start_(std::chrono::steady_clock::now()),
+        last_(start_) {}
+  void Update(double t_s) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(200)) return;  // 5 Hz: cheap, and readable
+    last_ = now;
+    const double wall_s = std::chrono::duration<double>(now - start_).count();
+    const double factor = wall_s > 0.0 ? t_s / wall_s : 0.0;
+    const double left_s = factor > 0.0 ? (duration_s_ - t_s) / factor : 0.0;
+    std::fprintf(stderr,
+                 "\rwbcd-sim: t %.1f of %.1f s (%.0f %%), %.1fx real time, %.0f s left\033[K", t_s,
+                 duration_s_, 100.0 * t_s / duration_s_, factor, left_s);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  /// Clears the line (before the summary, an error or the end).
+  void Done() {
+    if (shown_) std::fputs("\r\033[K", stderr);
+    shown_ = false;
+  }
+  ~ProgressLine() { Done(); }
+
+ private:
+  bool on_;
+  double duration_s_;
+  std::chrono::steady_clock::time_point start_, last_;
+  bool shown_ = false;
+};
 
 timespec AddNs(timespec t, long ns) {
   t.tv_nsec += ns;
@@ -130,6 +170,7 @@ int Run(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);
+  ProgressLine progress(scenario.duration_s);
   for (long k = 0; k < steps; ++k) {
     if (scenario.realtime) {
       next = AddNs(next, period_ns);
@@ -142,6 +183,7 @@ int Run(int argc, char** argv) {
       }
     }
     if (k == break_tick || !loop.Step(&record)) {
+      progress.Done();
       // No summary (and no plots, whose gnuplot warnings would add lines on stderr): the run
       // did not complete. A summary.json of an earlier run in DIR would pass for this one.
       std::error_code ignored;
@@ -153,11 +195,14 @@ int Run(int argc, char** argv) {
       return 1;
     }
     report.Add(record);
+    progress.Update(record.t_s);
     if (report.fell()) {
+      progress.Done();
       std::fprintf(stderr, "wbcd-sim: the robot fell at t = %.3f s; run stopped\n", record.t_s);
       break;
     }
   }
+  progress.Done();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string summary = report.Finish(loop.backend().world().time_s(), wall_s,

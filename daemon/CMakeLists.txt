@@ -52,7 +52,7 @@ target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 # users never see Bullet (docs/architecture.md, "Layers").
 target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
   wbcd::hal_can_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation
-  wbcd::sim_backend)
+  wbcd::sim_backend wbcd::scenario)
 
 add_executable(wbcd wbcd_main.cc config_check.cc)
 wbcd_target_settings(wbcd)
@@ -68,7 +68,7 @@ install(TARGETS wbcd RUNTIME DESTINATION lib/wbcd)
 add_executable(wbcd-planner ${PROJECT_SOURCE_DIR}/planner/wbcd_planner_main.cc)
 wbcd_target_settings(wbcd-planner)
 target_include_directories(wbcd-planner PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::sim_backend)
+target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::scenario)
 install(TARGETS wbcd-planner RUNTIME DESTINATION lib/wbcd)
 
 # wbcd-cmd: operator requests (enable, damp, estop, clear-fault) over LCM.

@@ -4,8 +4,8 @@
 
 #include "daemon/config/can_map_loader.h"
 #include "hal/can_backend/can_backend.h"
+#include "scenario/standing_robot.h"
 #include "sim_backend/sim_backend.h"
-#include "sim_backend/standing_robot.h"
 #include "wbc/errors.h"
 
 namespace wbcd {

@@ -1,7 +1,7 @@
 #pragma once
 // The controller's state from one sensor reading, as every consumer of hal::State builds it: the
 // daemon's estimator (daemon/estimator.h, which adds the checks) and the simulator's closed loop
-// (sim_backend/closed_loop.h, ideal estimation). One description of the conversion
+// (scenario/closed_loop.h, ideal estimation). One description of the conversion
 // (docs/architecture.md, "Layers": the estimation layer, below the daemon and the simulator).
 
 #include <Eigen/Core>

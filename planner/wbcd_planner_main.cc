@@ -47,7 +47,7 @@
 #include "planner/door_plan.h"
 #include "planner/mission.h"
 #include "planner/wall_plan.h"
-#include "sim_backend/scenario.h"
+#include "scenario/scenario.h"
 #include "wbc/errors.h"
 
 namespace {

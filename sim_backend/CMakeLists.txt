@@ -5,6 +5,5 @@ add_library(sim_backend ${SIM_BACKEND_SOURCES})
 add_library(wbcd::sim_backend ALIAS sim_backend)
 wbcd_target_settings(sim_backend)
 target_include_directories(sim_backend PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(sim_backend PUBLIC wbcd::wbc wbcd::hal wbcd::planner PkgConfig::BULLET
-  PRIVATE wbcd::estimation wbcd::common yaml-cpp)
+target_link_libraries(sim_backend PUBLIC wbcd::wbc wbcd::hal PkgConfig::BULLET)
 add_subdirectory(rig)

@@ -1,5 +1,5 @@
-# The Bullet simulation backend: the btMultiBody builder, the world and the backend
-# (docs/simulation.md).
+# The Bullet simulation backend: the btMultiBody builder, the world and the backend, a pure
+# hal::Backend (docs/simulation.md); what runs a mission against it is scenario/'s.
 # Paths relative to sim_backend/.
 list(APPEND SIM_BACKEND_SOURCES
   multibody_builder.cc
@@ -9,7 +9,4 @@ list(APPEND SIM_BACKEND_SOURCES
   door.cc
   sensor_model.cc
   sim_backend.cc
-  closed_loop.cc
-  scenario.cc
-  standing_robot.cc
 )

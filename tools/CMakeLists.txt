@@ -22,7 +22,7 @@ list(APPEND WBCD_BENCH_LIBS wbcd::wbc wbcd::config)
 
 # The simulated closed loop: its real-time factor.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/closed_loop_bench.cc)
-list(APPEND WBCD_BENCH_LIBS wbcd::sim_backend)
+list(APPEND WBCD_BENCH_LIBS wbcd::scenario)
 
 # The CAN backend's cycle against the rig's nodes.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/can_backend_bench.cc)

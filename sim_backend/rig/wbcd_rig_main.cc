@@ -34,9 +34,9 @@
 #include "hal/can/error_frame.h"
 #include "hal/can/socketcan_bus.h"
 #include "hal/clock.h"
+#include "scenario/standing_robot.h"
 #include "sim_backend/rig/fault_script.h"
 #include "sim_backend/rig/rig.h"
-#include "sim_backend/standing_robot.h"
 #include "wbc/errors.h"
 
 namespace {

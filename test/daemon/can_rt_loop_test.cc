@@ -11,7 +11,7 @@
 #include "daemon/tick_io.h"
 #include "hal/canopen/nmt.h"
 #include "planner/mission.h"
-#include "sim_backend/scenario.h"
+#include "scenario/scenario.h"
 #include "test/hal/can_backend/rig_fixture.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"

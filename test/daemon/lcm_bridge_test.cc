@@ -16,8 +16,8 @@ namespace {
 class LcmBridgeTest : public ::testing::Test {
  protected:
   LcmBridgeTest()
-      : robot_(
-            LoadConfigAndModel(WBCD_SOURCE_DIR "/config/wbcd.yaml", nullptr, {"lcm.url=memq://"})) {
+      : robot_(LoadConfigAndModel(WBCD_SOURCE_DIR "/config/wbcd.yaml", nullptr,
+                                  {"lcm.url=memq://", "lcm.state_url=memq://"})) {
     AcceptedReference prototype;
     prototype.ref.posture = robot_.config.robot.nominal_posture;
     channels_ = std::make_unique<DaemonChannels>(prototype);

@@ -14,8 +14,8 @@
 
 #include "daemon/backend_factory.h"
 #include "daemon/sd_notify.h"
+#include "scenario/standing_robot.h"
 #include "sim_backend/sim_backend.h"
-#include "sim_backend/standing_robot.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"

@@ -39,7 +39,7 @@
 
 #include "daemon/config/config.h"
 #include "lcmtypes/decode.h"
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 #include "test/support/run_tool.h"
 #include "tools/sim/sim_report.h"
 

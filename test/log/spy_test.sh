@@ -68,9 +68,12 @@ if [ -n "$wbcd" ]; then
   # "undecodable" once the probe opens the structure viewer (reproducible here), at 100 Hz
   # rarely (1 of 225 once, in a CI rehearsal on 2026-12-14), and wbcd-log's C++ decode of a
   # 1 kHz log none of 11000. Not understood yet (docs/logging.md): up to 1 % is tolerated
-  # and reported below; a type mismatch makes every message undecodable.
+  # and reported below; a type mismatch makes every message undecodable. The daemon's state on
+  # the inputs' URL too (lcm.state_url = lcm.url, the one-port set-up): one lcm-spy sees all
+  # five channels (docs/daemon.md, "LCM URLs").
   "$wbcd" --config "$config" --autostart --duration 40 --set realtime.enabled=false \
-    --set safety.overrun_streak=10000 --set control_period_s=0.01 >"$out/wbcd.log" 2>&1 &
+    --set safety.overrun_streak=10000 --set control_period_s=0.01 \
+    --set "lcm.state_url=$url" >"$out/wbcd.log" 2>&1 &
   pids+=($!)
   echo "spy_test: wbcd running (sim backend), spy_publisher sends reference_t and command_t"
 fi

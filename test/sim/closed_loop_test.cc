@@ -10,7 +10,7 @@
 #include <cstdio>
 
 #include "daemon/config/config.h"
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 #include "test/sim/sim_test_util.h"
 
 namespace {

@@ -3,7 +3,7 @@
 // allocation-free tick.
 
 #include "sim_backend/sim_backend.h"
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 
 #include <gtest/gtest.h>
 

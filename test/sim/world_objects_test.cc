@@ -12,7 +12,7 @@
 #include <string>
 
 #include "estimation/state_from_sensors.h"
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 #include "sim_backend/sim_backend.h"
 #include "test/sim/sim_test_util.h"
 #include "test/support/no_alloc_guard.h"

@@ -7,7 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "daemon/config/config.h"
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 
 namespace {
 

@@ -7,7 +7,7 @@ add_library(wbcd_log_replay STATIC log/log_replay.cc)
 wbcd_target_settings(wbcd_log_replay)
 target_include_directories(wbcd_log_replay PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(wbcd_log_replay
-  PUBLIC wbcd_sim_report wbcd::sim_backend wbcd::planner wbcd::config wbcd::lcmtypes
+  PUBLIC wbcd_sim_report wbcd::scenario wbcd::planner wbcd::config wbcd::lcmtypes
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 add_executable(wbcd-log log/wbcd_log_main.cc)

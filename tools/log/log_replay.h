@@ -41,8 +41,8 @@
 
 #include "daemon/config/config.h"
 #include "planner/end_effector_plan.h"
-#include "sim_backend/closed_loop.h"
-#include "sim_backend/scenario.h"
+#include "scenario/closed_loop.h"
+#include "scenario/scenario.h"
 #include "tools/sim/sim_report.h"
 #include "wbc/dynamics/workspace.h"
 #include "wbc/model.h"

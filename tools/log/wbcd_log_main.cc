@@ -25,7 +25,7 @@
 
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
-#include "sim_backend/scenario.h"
+#include "scenario/scenario.h"
 #include "tools/log/log_replay.h"
 #include "tools/sim/sim_report.h"
 #include "wbc/errors.h"

@@ -4,12 +4,12 @@
 add_library(wbcd_sim_report STATIC sim/sim_report.cc)
 wbcd_target_settings(wbcd_sim_report)
 target_include_directories(wbcd_sim_report PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd_sim_report PUBLIC wbcd::sim_backend PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(wbcd_sim_report PUBLIC wbcd::scenario PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(wbcd-sim
   sim/wbcd_sim_main.cc
 )
 wbcd_target_settings(wbcd-sim)
 target_include_directories(wbcd-sim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-sim PRIVATE wbcd_sim_report wbcd::sim_backend wbcd::config yaml-cpp
+target_link_libraries(wbcd-sim PRIVATE wbcd_sim_report wbcd::scenario wbcd::config yaml-cpp
   nlohmann_json::nlohmann_json)

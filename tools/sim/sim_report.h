@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "planner/end_effector_plan.h"
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 
 namespace wbcd::sim {
 

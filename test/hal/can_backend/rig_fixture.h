@@ -19,8 +19,8 @@
 #include "hal/can/memory_bus.h"
 #include "hal/can_backend/can_backend.h"
 #include "hal/clock.h"
+#include "scenario/standing_robot.h"
 #include "sim_backend/rig/rig.h"
-#include "sim_backend/standing_robot.h"
 
 namespace wbcd::test {
 

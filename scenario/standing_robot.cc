@@ -1,6 +1,6 @@
-#include "sim_backend/standing_robot.h"
+#include "scenario/standing_robot.h"
 
-#include "sim_backend/scenario.h"
+#include "scenario/scenario.h"
 
 namespace wbcd::sim {
 

@@ -1,4 +1,4 @@
-#include "sim_backend/scenario.h"
+#include "scenario/scenario.h"
 
 #include <yaml-cpp/yaml.h>
 

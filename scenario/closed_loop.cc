@@ -1,4 +1,4 @@
-#include "sim_backend/closed_loop.h"
+#include "scenario/closed_loop.h"
 
 #include <algorithm>
 #include <chrono>

@@ -15,6 +15,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/log/log.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/status/status.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/completion/completion.cmake)
 
 # The controller tick.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)

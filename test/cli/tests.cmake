@@ -30,3 +30,10 @@ add_test(NAME sim_progress_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sim_progress_test.sh $<TARGET_FILE:wbcd-sim>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(sim_progress_test PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS cli)
+
+# Bash completion from the tools' own --help (tools/completion/wbcd.bash).
+add_test(NAME completion_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/completion_test.sh
+          ${PROJECT_SOURCE_DIR}/tools/completion/wbcd.bash
+          $<TARGET_FILE_DIR:wbcd> $<TARGET_FILE_DIR:wbcd-model>)
+set_tests_properties(completion_test PROPERTIES TIMEOUT 60 LABELS cli)

@@ -25,9 +25,9 @@
 #include "daemon/config/config.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
-#include "sim_backend/closed_loop.h"
-#include "sim_backend/scenario.h"
-#include "sim_backend/standing_robot.h"
+#include "scenario/closed_loop.h"
+#include "scenario/scenario.h"
+#include "scenario/standing_robot.h"
 #include "tools/sim/sim_report.h"
 #include "wbc/errors.h"
 

@@ -3,6 +3,7 @@ find_package(Threads REQUIRED)
 add_library(wbcd_config
   config/config_loader.cc
   config/can_map_loader.cc
+  config/controller_setup.cc
   config/command_line.cc
 )
 add_library(wbcd::config ALIAS wbcd_config)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "daemon/config/controller_setup.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
@@ -39,12 +40,7 @@ Reason ToReason(hal::FaultKind kind) noexcept {
 double MonotonicSeconds() noexcept { return static_cast<double>(MonotonicUs()) * 1e-6; }
 
 wbc::ControllerSetup MakeControllerSetup(const Config& c, bool host_clock) {
-  wbc::ControllerSetup s;
-  s.config = c.controller;
-  s.wheel_radius_m = c.robot.wheel_radius_m;
-  s.end_effector_frame = c.robot.end_effector_frame;
-  s.control_period_s = c.control_period_s;
-  s.damping_nms = c.safety.joint_damping_nms;
+  wbc::ControllerSetup s = ControllerSetupFrom(c);
   // The QP's time budget needs a clock; CLOCK_MONOTONIC through the vDSO costs no system call.
   s.clock = host_clock ? &MonotonicSeconds : nullptr;
   return s;

@@ -38,6 +38,7 @@
 #include <wbcd/wbc_status_t.hpp>
 
 #include "daemon/config/config.h"
+#include "daemon/config/controller_setup.h"
 #include "lcmtypes/decode.h"
 #include "scenario/closed_loop.h"
 #include "test/support/run_tool.h"
@@ -148,10 +149,7 @@ const DriveRun& Drive() {
     const wbc::Model& model = robot.model;
     const wbcd::LcmConfig& ch = robot.config.lcm;
     wbcd::sim::ClosedLoopSetup setup;
-    setup.controller.config = robot.config.controller;
-    setup.controller.wheel_radius_m = robot.config.robot.wheel_radius_m;
-    setup.controller.end_effector_frame = robot.config.robot.end_effector_frame;
-    setup.controller.control_period_s = robot.config.control_period_s;
+    setup.controller = wbcd::ControllerSetupFrom(robot.config);
     setup.nominal_posture = robot.config.robot.nominal_posture;
     setup.backend.initial_q = model.NeutralConfiguration();
     setup.backend.initial_q(2) = 0.5785;  // standing base height, docs/robot-model.md [m]

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "daemon/config/config.h"
+#include "daemon/config/controller_setup.h"
 #include "scenario/closed_loop.h"
 #include "test/sim/sim_test_util.h"
 
@@ -35,9 +36,7 @@ struct LoopResult {
 LoopResult RunClosedLoop(double seconds, const wbcd::planner::DriveProfile& drive) {
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(wbcd::test::kSimConfig);
   wbcd::sim::ClosedLoopSetup setup;
-  setup.controller.config = robot.config.controller;
-  setup.controller.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  setup.controller.end_effector_frame = robot.config.robot.end_effector_frame;
+  setup.controller = wbcd::ControllerSetupFrom(robot.config);
   setup.nominal_posture = robot.config.robot.nominal_posture;
   setup.backend.initial_q = wbcd::test::NominalStandingQ(robot);
   setup.backend.world.wheel_radius_m = robot.config.robot.wheel_radius_m;

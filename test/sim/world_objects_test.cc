@@ -11,6 +11,7 @@
 #include <functional>
 #include <string>
 
+#include "daemon/config/controller_setup.h"
 #include "estimation/state_from_sensors.h"
 #include "scenario/closed_loop.h"
 #include "sim_backend/sim_backend.h"
@@ -138,9 +139,7 @@ std::array<double, 4> WheelCentreHeights(const SimWorld& world, wbc::Workspace* 
 wbcd::sim::ClosedLoopSetup DriveSetup(double speed_m_s, double accel_m_s2) {
   const wbcd::LoadedRobot& robot = Robot();
   wbcd::sim::ClosedLoopSetup setup;
-  setup.controller.config = robot.config.controller;
-  setup.controller.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  setup.controller.end_effector_frame = robot.config.robot.end_effector_frame;
+  setup.controller = wbcd::ControllerSetupFrom(robot.config);
   setup.nominal_posture = robot.config.robot.nominal_posture;
   setup.backend.initial_q = wbcd::test::NominalStandingQ(robot);
   setup.backend.world.wheel_radius_m = robot.config.robot.wheel_radius_m;

@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include "daemon/config/config.h"
+#include "daemon/config/controller_setup.h"
 #include "scenario/closed_loop.h"
 
 namespace {
@@ -15,9 +16,7 @@ void BM_ClosedLoopTick(benchmark::State& bench) {
   const wbcd::LoadedRobot robot =
       wbcd::LoadConfigAndModel(std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml");
   wbcd::sim::ClosedLoopSetup setup;
-  setup.controller.config = robot.config.controller;
-  setup.controller.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  setup.controller.end_effector_frame = robot.config.robot.end_effector_frame;
+  setup.controller = wbcd::ControllerSetupFrom(robot.config);
   setup.nominal_posture = robot.config.robot.nominal_posture;
   setup.backend.initial_q = robot.model.NeutralConfiguration();
   setup.backend.initial_q(2) = 0.5785;

@@ -23,6 +23,7 @@
 
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
+#include "daemon/config/controller_setup.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
 #include "scenario/closed_loop.h"
@@ -133,10 +134,7 @@ int Run(int argc, char** argv) {
   const wbc::Model& model = robot.model;
 
   wbcd::sim::ClosedLoopSetup setup;
-  setup.controller.config = robot.config.controller;
-  setup.controller.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  setup.controller.end_effector_frame = robot.config.robot.end_effector_frame;
-  setup.controller.control_period_s = robot.config.control_period_s;
+  setup.controller = wbcd::ControllerSetupFrom(robot.config);
   setup.nominal_posture = robot.config.robot.nominal_posture;
   setup.backend.initial_q = model.NeutralConfiguration();
   setup.backend.initial_q(2) = wbcd::sim::kStandingBaseHeightM;

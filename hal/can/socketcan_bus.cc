@@ -36,6 +36,60 @@ std::int64_t RealtimeMinusMonotonicUs() noexcept {
   return Us(rt) - Us(mono);
 }
 
+// Exact-id receive filters, and the error frames the bus state needs.
+void SetFilters(int fd, const SocketCanOptions& o) {
+  std::vector<can_filter> filters;
+  for (std::uint32_t id : o.accept_ids) {
+    filters.push_back({id, CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK});
+  }
+  if (!o.accept_ids.empty() &&
+      setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                 static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
+    Fail(o.interface, "setsockopt(CAN_RAW_FILTER)", errno);
+  }
+  if (o.receive_errors) {
+    // Not CAN_ERR_BUSERROR: it may flood (one frame per bus error).
+    const can_err_mask_t mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX |
+                                CAN_ERR_ACK | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
+    if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof(mask)) != 0) {
+      Fail(o.interface, "setsockopt(CAN_RAW_ERR_FILTER)", errno);
+    }
+  }
+}
+
+// FD frames, own frames, kernel receive stamps, the kernel's drop counter, the receive buffer.
+void SetOptions(int fd, const SocketCanOptions& o) {
+  const int on = 1;
+  if (o.fd && setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on)) != 0) {
+    Fail(o.interface, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
+  }
+  if (o.receive_own && setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &on, sizeof(on)) != 0) {
+    Fail(o.interface, "setsockopt(CAN_RAW_RECV_OWN_MSGS)", errno);
+  }
+  if (setsockopt(fd, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof(on)) != 0) {
+    Fail(o.interface, "setsockopt(SO_TIMESTAMP)", errno);
+  }
+  if (setsockopt(fd, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) != 0) {
+    Fail(o.interface, "setsockopt(SO_RXQ_OVFL)", errno);
+  }
+  if (o.receive_buffer_bytes > 0 && setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &o.receive_buffer_bytes,
+                                               sizeof(o.receive_buffer_bytes)) != 0) {
+    Fail(o.interface, "setsockopt(SO_RCVBUF)", errno);
+  }
+}
+
+// An FD bus needs the interface's MTU of 72 (CANFD_MTU): say how to set it.
+void CheckFdMtu(int fd, const std::string& name) {
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, name.c_str(), IFNAMSIZ - 1);
+  if (ioctl(fd, SIOCGIFMTU, &ifr) != 0) Fail(name, "ioctl(SIOCGIFMTU)", errno);
+  if (ifr.ifr_mtu != CANFD_MTU) {
+    throw CanOpenError("CAN interface " + name + ": configured for CAN FD but its MTU is " +
+                       std::to_string(ifr.ifr_mtu) + ", not " + std::to_string(CANFD_MTU) +
+                       " (ip link set " + name + " mtu 72)");
+  }
+}
+
 }  // namespace
 
 SocketCanBus::SocketCanBus(SocketCanOptions options) : options_(std::move(options)) {
@@ -43,74 +97,25 @@ SocketCanBus::SocketCanBus(SocketCanOptions options) : options_(std::move(option
   if (name.empty() || name.size() >= IFNAMSIZ) {
     throw CanOpenError("CAN interface \"" + name + "\": not a valid interface name");
   }
-  fd_ = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (fd_ < 0) Fail(name, "socket(PF_CAN, SOCK_RAW, CAN_RAW)", errno);
-  try {
-    const unsigned index = if_nametoindex(name.c_str());
-    if (index == 0) Fail(name, "if_nametoindex", errno);
-    // Filters before bind, so no unfiltered frame is queued in between.
-    std::vector<can_filter> filters;
-    for (std::uint32_t id : options_.accept_ids) {
-      filters.push_back({id, CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_SFF_MASK});
-    }
-    if (!options_.accept_ids.empty() &&
-        setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
-                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
-      Fail(name, "setsockopt(CAN_RAW_FILTER)", errno);
-    }
-    if (options_.receive_errors) {
-      // Not CAN_ERR_BUSERROR: it may flood (one frame per bus error).
-      const can_err_mask_t mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL | CAN_ERR_PROT | CAN_ERR_TRX |
-                                  CAN_ERR_ACK | CAN_ERR_BUSOFF | CAN_ERR_RESTARTED;
-      if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &mask, sizeof(mask)) != 0) {
-        Fail(name, "setsockopt(CAN_RAW_ERR_FILTER)", errno);
-      }
-    }
-    const int on = 1;
-    if (options_.fd && setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on)) != 0) {
-      Fail(name, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
-    }
-    if (options_.receive_own &&
-        setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &on, sizeof(on)) != 0) {
-      Fail(name, "setsockopt(CAN_RAW_RECV_OWN_MSGS)", errno);
-    }
-    if (setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof(on)) != 0) {
-      Fail(name, "setsockopt(SO_TIMESTAMP)", errno);
-    }
-    if (setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) != 0) {
-      Fail(name, "setsockopt(SO_RXQ_OVFL)", errno);
-    }
-    if (options_.receive_buffer_bytes > 0 &&
-        setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options_.receive_buffer_bytes,
-                   sizeof(options_.receive_buffer_bytes)) != 0) {
-      Fail(name, "setsockopt(SO_RCVBUF)", errno);
-    }
-    if (options_.fd) {
-      ifreq ifr{};
-      std::strncpy(ifr.ifr_name, name.c_str(), IFNAMSIZ - 1);
-      if (ioctl(fd_, SIOCGIFMTU, &ifr) != 0) Fail(name, "ioctl(SIOCGIFMTU)", errno);
-      if (ifr.ifr_mtu != CANFD_MTU) {
-        throw CanOpenError("CAN interface " + name + ": configured for CAN FD but its MTU is " +
-                           std::to_string(ifr.ifr_mtu) + ", not " + std::to_string(CANFD_MTU) +
-                           " (ip link set " + name + " mtu 72)");
-      }
-    }
-    sockaddr_can addr{};
-    addr.can_family = AF_CAN;
-    addr.can_ifindex = static_cast<int>(index);
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-      Fail(name, "bind", errno);
-    }
-  } catch (...) {
-    close(fd_);
-    fd_ = -1;
-    throw;
+  // fd_ closes the socket if a later step throws (a member constructed before the throw is
+  // destroyed with it).
+  fd_ = UniqueFd(socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW));
+  if (!fd_.valid()) Fail(name, "socket(PF_CAN, SOCK_RAW, CAN_RAW)", errno);
+  const unsigned index = if_nametoindex(name.c_str());
+  if (index == 0) Fail(name, "if_nametoindex", errno);
+  // Filters before bind, so no unfiltered frame is queued in between.
+  SetFilters(fd_.get(), options_);
+  SetOptions(fd_.get(), options_);
+  if (options_.fd) CheckFdMtu(fd_.get(), name);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(index);
+  if (bind(fd_.get(), reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
+    Fail(name, "bind", errno);
   }
 }
 
-SocketCanBus::~SocketCanBus() {
-  if (fd_ >= 0) close(fd_);
-}
+SocketCanBus::~SocketCanBus() = default;
 
 SendStatus SocketCanBus::Send(const Frame& frame) noexcept {
   if (frame.error || !IsValidLength(frame.len, frame.fd) || (frame.fd && !options_.fd) ||
@@ -123,7 +128,7 @@ SendStatus SocketCanBus::Send(const Frame& frame) noexcept {
   if (frame.fd && frame.brs) out.flags = CANFD_BRS;
   std::memcpy(out.data, frame.data.data(), frame.len);
   const std::size_t size = frame.fd ? CANFD_MTU : CAN_MTU;
-  const ssize_t n = write(fd_, &out, size);
+  const ssize_t n = write(fd_.get(), &out, size);
   if (n == static_cast<ssize_t>(size)) {
     ++counters_.tx_frames;
     return SendStatus::kOk;
@@ -141,7 +146,7 @@ SendStatus SocketCanBus::InjectErrorFrame(const Frame& error_frame) noexcept {
   out.can_id = CAN_ERR_FLAG | (error_frame.id & CAN_ERR_MASK);
   out.len = CAN_ERR_DLC;
   std::memcpy(out.data, error_frame.data.data(), CAN_ERR_DLC);
-  const ssize_t n = write(fd_, &out, CAN_MTU);
+  const ssize_t n = write(fd_.get(), &out, CAN_MTU);
   if (n == static_cast<ssize_t>(CAN_MTU)) return SendStatus::kOk;
   return (n < 0 && (errno == ENOBUFS || errno == EAGAIN)) ? SendStatus::kDropped
                                                           : SendStatus::kError;
@@ -156,7 +161,7 @@ ReceiveStatus SocketCanBus::Receive(Frame* frame) noexcept {
     msg.msg_iovlen = 1;
     msg.msg_control = control_;
     msg.msg_controllen = sizeof(control_);
-    const ssize_t n = recvmsg(fd_, &msg, MSG_DONTWAIT);
+    const ssize_t n = recvmsg(fd_.get(), &msg, MSG_DONTWAIT);
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return ReceiveStatus::kEmpty;
       if (errno == EINTR) continue;

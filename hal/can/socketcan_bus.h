@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hal/can/bus.h"
+#include "hal/can/unique_fd.h"
 
 namespace hal::can {
 
@@ -48,14 +49,14 @@ class SocketCanBus final : public Bus {
   SendStatus InjectErrorFrame(const Frame& error_frame) noexcept;
   const BusCounters& counters() const noexcept override { return counters_; }
   bool fd() const noexcept override { return options_.fd; }
-  int poll_fd() const noexcept override { return fd_; }
+  int poll_fd() const noexcept override { return fd_.get(); }
   const std::string& interface() const { return options_.interface; }
   /// The socket, for poll() by processes that wait for frames (the rig).
-  int fd_handle() const { return fd_; }
+  int fd_handle() const { return fd_.get(); }
 
  private:
   SocketCanOptions options_;
-  int fd_ = -1;
+  UniqueFd fd_;
   BusCounters counters_;
   std::uint32_t kernel_drops_ = 0;  // last SO_RXQ_OVFL value
   alignas(8) unsigned char control_[128];

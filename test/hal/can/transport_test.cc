@@ -1,10 +1,15 @@
 // The transport layer without a kernel: the in-memory bus, error-frame decoding and the
 // bus-load budget (hal/can).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <utility>
 
 #include "hal/can/bus_load.h"
 #include "hal/can/error_frame.h"
 #include "hal/can/memory_bus.h"
+#include "hal/can/unique_fd.h"
 
 namespace hal::can {
 namespace {
@@ -169,3 +174,21 @@ TEST(BusLoadTest, LoadIsTheSumOverThePeriod) {
 
 }  // namespace
 }  // namespace hal::can
+
+// The socket of SocketCanBus is a UniqueFd: closed when its owner goes, including when the
+// bus's constructor throws after socket() (hal/can/socketcan_bus.cc).
+TEST(UniqueFdTest, ClosesOnDestructionAndMovesOwnership) {
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  close(fds[1]);
+  {
+    hal::can::UniqueFd a(fds[0]);
+    EXPECT_TRUE(a.valid());
+    hal::can::UniqueFd b(std::move(a));
+    EXPECT_FALSE(a.valid());  // NOLINT(bugprone-use-after-move): moved-from holds -1
+    EXPECT_EQ(b.get(), fds[0]);
+    EXPECT_NE(fcntl(fds[0], F_GETFD), -1);  // still open: b owns it
+  }
+  EXPECT_EQ(fcntl(fds[0], F_GETFD), -1);  // closed with b
+  EXPECT_EQ(errno, EBADF);
+}

@@ -190,10 +190,10 @@ void CanBackend::ConfigureNode(Node& n) {
   sdo.clock = &clock_;
   const std::string who = map.source + ": " + NodeName(d, map) + ": ";
   try {
-    canopen::SdoWriteU16(bus, d.node_id, 0x1017, 0,
-                         static_cast<std::uint16_t>(map.node_heartbeat_ms), sdo);
+    canopen::SdoWriteValue<std::uint16_t>(bus, d.node_id, 0x1017, 0,
+                                          static_cast<std::uint16_t>(map.node_heartbeat_ms), sdo);
     // 0x1016:1 consumer heartbeat time: the master's node id in bits 16-23, the time in ms.
-    canopen::SdoWriteU32(
+    canopen::SdoWriteValue<std::uint32_t>(
         bus, d.node_id, 0x1016, 1,
         (std::uint32_t{kMasterNodeId} << 16) | static_cast<std::uint32_t>(map.heartbeat_timeout_ms),
         sdo);

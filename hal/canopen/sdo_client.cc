@@ -313,26 +313,6 @@ void CheckNode(const char* op, NodeId node, std::uint16_t index, std::uint8_t su
   }
 }
 
-template <typename T>
-void WriteInt(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub, T value,
-              const SdoOptions& options) {
-  std::uint8_t bytes[sizeof(T)];
-  StoreLittleEndian(static_cast<std::uint64_t>(value), bytes, sizeof(T));
-  SdoWrite(bus, node, index, sub, bytes, options);
-}
-
-template <typename T>
-T ReadInt(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-          const SdoOptions& options) {
-  const std::vector<std::uint8_t> bytes = SdoRead(bus, node, index, sub, options);
-  if (bytes.size() != sizeof(T)) {
-    throw SdoError(Where("read", node, index, sub) + ": expected " + std::to_string(sizeof(T)) +
-                       " bytes, the node sent " + std::to_string(bytes.size()),
-                   node, index, sub, 0, false);
-  }
-  return static_cast<T>(LoadLittleEndian(bytes.data(), sizeof(T)));
-}
-
 }  // namespace
 
 void SdoWrite(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
@@ -357,30 +337,6 @@ std::vector<std::uint8_t> SdoRead(hal::can::Bus& bus, NodeId node, std::uint16_t
   return {client.data().begin(), client.data().end()};
 }
 
-void SdoWriteU8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                std::uint8_t value, const SdoOptions& options) {
-  WriteInt(bus, node, index, sub, value, options);
-}
-void SdoWriteU16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::uint16_t value, const SdoOptions& options) {
-  WriteInt(bus, node, index, sub, value, options);
-}
-void SdoWriteU32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::uint32_t value, const SdoOptions& options) {
-  WriteInt(bus, node, index, sub, value, options);
-}
-void SdoWriteI8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                std::int8_t value, const SdoOptions& options) {
-  WriteInt(bus, node, index, sub, value, options);
-}
-void SdoWriteI16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::int16_t value, const SdoOptions& options) {
-  WriteInt(bus, node, index, sub, value, options);
-}
-void SdoWriteI32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::int32_t value, const SdoOptions& options) {
-  WriteInt(bus, node, index, sub, value, options);
-}
 void SdoWriteString(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
                     const std::string& value, const SdoOptions& options) {
   SdoWrite(bus, node, index, sub,
@@ -389,30 +345,40 @@ void SdoWriteString(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::u
            options);
 }
 
-std::uint8_t SdoReadU8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                       const SdoOptions& options) {
-  return ReadInt<std::uint8_t>(bus, node, index, sub, options);
+template <typename T>
+void SdoWriteValue(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub, T value,
+                   const SdoOptions& options) {
+  std::uint8_t bytes[sizeof(T)];
+  StoreLittleEndian(static_cast<std::uint64_t>(value), bytes, sizeof(T));
+  SdoWrite(bus, node, index, sub, bytes, options);
 }
-std::uint16_t SdoReadU16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                         const SdoOptions& options) {
-  return ReadInt<std::uint16_t>(bus, node, index, sub, options);
+
+template <typename T>
+T SdoReadValue(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
+               const SdoOptions& options) {
+  const std::vector<std::uint8_t> bytes = SdoRead(bus, node, index, sub, options);
+  if (bytes.size() != sizeof(T)) {
+    throw SdoError(Where("read", node, index, sub) + ": expected " + std::to_string(sizeof(T)) +
+                       " bytes, the node sent " + std::to_string(bytes.size()),
+                   node, index, sub, 0, false);
+  }
+  return static_cast<T>(LoadLittleEndian(bytes.data(), sizeof(T)));
 }
-std::uint32_t SdoReadU32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                         const SdoOptions& options) {
-  return ReadInt<std::uint32_t>(bus, node, index, sub, options);
-}
-std::int8_t SdoReadI8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                      const SdoOptions& options) {
-  return ReadInt<std::int8_t>(bus, node, index, sub, options);
-}
-std::int16_t SdoReadI16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                        const SdoOptions& options) {
-  return ReadInt<std::int16_t>(bus, node, index, sub, options);
-}
-std::int32_t SdoReadI32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                        const SdoOptions& options) {
-  return ReadInt<std::int32_t>(bus, node, index, sub, options);
-}
+
+// The integer types of CiA 301's UNSIGNED8..INTEGER32.
+#define WBCD_SDO_VALUE_TYPE(T)                                                           \
+  template void SdoWriteValue<T>(hal::can::Bus&, NodeId, std::uint16_t, std::uint8_t, T, \
+                                 const SdoOptions&);                                     \
+  template T SdoReadValue<T>(hal::can::Bus&, NodeId, std::uint16_t, std::uint8_t,        \
+                             const SdoOptions&);
+WBCD_SDO_VALUE_TYPE(std::uint8_t)
+WBCD_SDO_VALUE_TYPE(std::uint16_t)
+WBCD_SDO_VALUE_TYPE(std::uint32_t)
+WBCD_SDO_VALUE_TYPE(std::int8_t)
+WBCD_SDO_VALUE_TYPE(std::int16_t)
+WBCD_SDO_VALUE_TYPE(std::int32_t)
+#undef WBCD_SDO_VALUE_TYPE
+
 std::string SdoReadString(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
                           const SdoOptions& options) {
   const std::vector<std::uint8_t> bytes = SdoRead(bus, node, index, sub, options);

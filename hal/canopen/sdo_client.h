@@ -160,34 +160,19 @@ void SdoWrite(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t
 std::vector<std::uint8_t> SdoRead(hal::can::Bus& bus, NodeId node, std::uint16_t index,
                                   std::uint8_t sub, const SdoOptions& options = {});
 
-void SdoWriteU8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                std::uint8_t value, const SdoOptions& options = {});
-void SdoWriteU16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::uint16_t value, const SdoOptions& options = {});
-void SdoWriteU32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::uint32_t value, const SdoOptions& options = {});
-void SdoWriteI8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                std::int8_t value, const SdoOptions& options = {});
-void SdoWriteI16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::int16_t value, const SdoOptions& options = {});
-void SdoWriteI32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                 std::int32_t value, const SdoOptions& options = {});
+/// Writes an integer object (UNSIGNED8..INTEGER32, `T` its C++ type: std::uint8_t ..
+/// std::int32_t) as sizeof(T) little-endian bytes. Throws SdoError.
+template <typename T>
+void SdoWriteValue(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub, T value,
+                   const SdoOptions& options = {});
 void SdoWriteString(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
                     const std::string& value, const SdoOptions& options = {});
 
-/// Typed reads: the server must send exactly the type's size, else SdoError (length mismatch).
-std::uint8_t SdoReadU8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                       const SdoOptions& options = {});
-std::uint16_t SdoReadU16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                         const SdoOptions& options = {});
-std::uint32_t SdoReadU32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                         const SdoOptions& options = {});
-std::int8_t SdoReadI8(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                      const SdoOptions& options = {});
-std::int16_t SdoReadI16(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                        const SdoOptions& options = {});
-std::int32_t SdoReadI32(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
-                        const SdoOptions& options = {});
+/// Reads an integer object: the server must send exactly sizeof(T) bytes, else SdoError (length
+/// mismatch).
+template <typename T>
+T SdoReadValue(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
+               const SdoOptions& options = {});
 std::string SdoReadString(hal::can::Bus& bus, NodeId node, std::uint16_t index, std::uint8_t sub,
                           const SdoOptions& options = {});
 

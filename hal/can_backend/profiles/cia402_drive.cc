@@ -24,16 +24,17 @@ class Cia402Drive final : public JointCanDevice<devices::Cia402Master> {
   // CST (0x6060 = 10, read back from 0x6061) and the rated torque 0x6076 the map's per-mille
   // values refer to.
   void Configure(const CanSdo& sdo) const override {
-    canopen::SdoWriteI8(sdo.bus, sdo.node_id, cia402::kModesOfOperation, 0, cia402::kModeCst,
-                        sdo.options);
-    const std::int8_t mode =
-        canopen::SdoReadI8(sdo.bus, sdo.node_id, cia402::kModesOfOperationDisplay, 0, sdo.options);
+    canopen::SdoWriteValue<std::int8_t>(sdo.bus, sdo.node_id, cia402::kModesOfOperation, 0,
+                                        cia402::kModeCst, sdo.options);
+    const std::int8_t mode = canopen::SdoReadValue<std::int8_t>(
+        sdo.bus, sdo.node_id, cia402::kModesOfOperationDisplay, 0, sdo.options);
     if (mode != cia402::kModeCst) {
       throw std::runtime_error("mode of operation display 0x6061 is " + std::to_string(mode) +
                                " after writing 10 (CST) to 0x6060");
     }
-    const double rated_nm =
-        canopen::SdoReadU32(sdo.bus, sdo.node_id, cia402::kRatedTorque, 0, sdo.options) * 1e-3;
+    const double rated_nm = canopen::SdoReadValue<std::uint32_t>(
+                                sdo.bus, sdo.node_id, cia402::kRatedTorque, 0, sdo.options) *
+                            1e-3;
     if (std::abs(rated_nm - rated_torque_nm_) > 1e-3 * rated_torque_nm_) {
       throw std::runtime_error("the drive's rated torque 0x6076 is " + std::to_string(rated_nm) +
                                " N m, the map says " + std::to_string(rated_torque_nm_));

@@ -26,8 +26,9 @@ class HydraulicJoint final : public JointCanDevice<devices::HydraulicJointMaster
 
   // The torque LSB 0x2111 the map's torques assume.
   void Configure(const CanSdo& sdo) const override {
-    const double lsb_nm =
-        canopen::SdoReadU16(sdo.bus, sdo.node_id, hydraulic::kTorqueLsb, 0, sdo.options) * 1e-3;
+    const double lsb_nm = canopen::SdoReadValue<std::uint16_t>(
+                              sdo.bus, sdo.node_id, hydraulic::kTorqueLsb, 0, sdo.options) *
+                          1e-3;
     if (std::abs(lsb_nm - torque_lsb_nm_) > 1e-6) {
       throw std::runtime_error("the node's torque LSB 0x2111 is " + std::to_string(lsb_nm) +
                                " N m, the map says " + std::to_string(torque_lsb_nm_));

@@ -175,8 +175,8 @@ TEST_F(HeartbeatRigTest, SlaveDetectsLostMasterHeartbeat) {
   slave_.set_on_master_heartbeat_lost([&] { ++lost_calls; });
   slave_.PowerOn(0);
   // 0x1016 sub 1: master node 0x7F, 50 ms.
-  hc::SdoWriteU32(*master_, kSlaveNode, 0x1016, 1, (std::uint32_t{kMasterNode} << 16) | 50,
-                  options_);
+  hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x1016, 1,
+                                   (std::uint32_t{kMasterNode} << 16) | 50, options_);
   // Not monitored before the master's first heartbeat.
   RunUntil(200'000, false);
   EXPECT_FALSE(slave_.master_heartbeat_lost());

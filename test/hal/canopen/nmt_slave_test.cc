@@ -80,15 +80,16 @@ TEST_F(NmtSlaveTest, StoppedNodeAnswersNoSdo) {
   Command(NmtCommand::kStop);
   Drain();
   options_.timeout_ms = 10;
-  EXPECT_THROW(hc::SdoReadU32(*master_, kSlaveNode, 0x2000, 0, options_), hc::SdoError);
+  EXPECT_THROW(hc::SdoReadValue<std::uint32_t>(*master_, kSlaveNode, 0x2000, 0, options_),
+               hc::SdoError);
   Command(NmtCommand::kEnterPreOperational);
-  EXPECT_EQ(hc::SdoReadU32(*master_, kSlaveNode, 0x2000, 0, options_), 1u);
+  EXPECT_EQ(hc::SdoReadValue<std::uint32_t>(*master_, kSlaveNode, 0x2000, 0, options_), 1u);
 }
 
 TEST_F(NmtSlaveTest, ResetCommunicationRestoresOnlyTheCommunicationArea) {
   slave_.PowerOn(0);
-  hc::SdoWriteU16(*master_, kSlaveNode, 0x1017, 0, 20, options_);
-  hc::SdoWriteU32(*master_, kSlaveNode, 0x2000, 0, 99, options_);
+  hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x1017, 0, 20, options_);
+  hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x2000, 0, 99, options_);
   Command(NmtCommand::kStart);
   Drain();
   Command(NmtCommand::kResetCommunication);
@@ -105,8 +106,8 @@ TEST_F(NmtSlaveTest, ResetCommunicationRestoresOnlyTheCommunicationArea) {
 
 TEST_F(NmtSlaveTest, ResetNodeRestoresEverything) {
   slave_.PowerOn(0);
-  hc::SdoWriteU32(*master_, kSlaveNode, 0x2000, 0, 99, options_);
-  hc::SdoWriteU16(*master_, kSlaveNode, 0x1017, 0, 20, options_);
+  hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x2000, 0, 99, options_);
+  hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x1017, 0, 20, options_);
   Command(NmtCommand::kResetNode);
   EXPECT_EQ(slave_.od().Get(0x2000, 0), 1);
   EXPECT_EQ(slave_.od().Get(0x1017, 0), 100);
@@ -169,7 +170,8 @@ TEST_F(NmtSlaveTest, EmcyProducerUsesObject1014AndIsSilentWhenStopped) {
   slave_.SendEmcy(0x2310, 0x03);
   EXPECT_TRUE(Drain().empty());
   Command(NmtCommand::kEnterPreOperational);
-  hc::SdoWriteU32(*master_, kSlaveNode, 0x1014, 0, 0x80000085, options_);  // bit 31: disabled
+  hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x1014, 0, 0x80000085,
+                                   options_);  // bit 31: disabled
   slave_.SendEmcy(0x2310, 0x03);
   EXPECT_TRUE(Drain().empty());
   EXPECT_EQ(slave_.counters().emcys, 1);

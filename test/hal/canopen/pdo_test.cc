@@ -313,15 +313,18 @@ TEST_F(PdoExchangeTest, MappingAbortsOfTheSlave) {
   });
   // The mapping of a valid PDO cannot change: enable, then write sub 0 directly.
   Configure(rpdo_, 1, PdoDirection::kRpdo);
-  expect_abort(hc::kSdoAbortDeviceState,
-               [&] { hc::SdoWriteU8(*master_, kSlaveNode, 0x1600, 0, 1, options_); });
+  expect_abort(hc::kSdoAbortDeviceState, [&] {
+    hc::SdoWriteValue<std::uint8_t>(*master_, kSlaveNode, 0x1600, 0, 1, options_);
+  });
   // Entries change only while sub 0 is 0.
-  hc::SdoWriteU32(*master_, kSlaveNode, 0x1400, 1, 0x80000205, options_);
-  expect_abort(hc::kSdoAbortDeviceState,
-               [&] { hc::SdoWriteU32(*master_, kSlaveNode, 0x1600, 1, 0x60400010, options_); });
+  hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x1400, 1, 0x80000205, options_);
+  expect_abort(hc::kSdoAbortDeviceState, [&] {
+    hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x1600, 1, 0x60400010, options_);
+  });
   // More entries than the object has.
-  expect_abort(hc::kSdoAbortValueRange,
-               [&] { hc::SdoWriteU8(*master_, kSlaveNode, 0x1600, 0, 9, options_); });
+  expect_abort(hc::kSdoAbortValueRange, [&] {
+    hc::SdoWriteValue<std::uint8_t>(*master_, kSlaveNode, 0x1600, 0, 9, options_);
+  });
 }
 
 }  // namespace

@@ -58,27 +58,28 @@ class SdoTest : public RigFixture {
 };
 
 TEST_F(SdoTest, ExpeditedTypedWritesAndReadsRoundTrip) {
-  hc::SdoWriteU8(*master_, kSlaveNode, 0x2000, 0, 0xAB, options_);
-  hc::SdoWriteU16(*master_, kSlaveNode, 0x2001, 0, 0xBEEF, options_);
-  hc::SdoWriteU32(*master_, kSlaveNode, 0x2002, 0, 0xDEADBEEF, options_);
-  hc::SdoWriteI8(*master_, kSlaveNode, 0x2003, 0, -5, options_);
-  hc::SdoWriteI16(*master_, kSlaveNode, 0x2004, 0, -1234, options_);
-  hc::SdoWriteI32(*master_, kSlaveNode, 0x2005, 0, -123456789, options_);
+  hc::SdoWriteValue<std::uint8_t>(*master_, kSlaveNode, 0x2000, 0, 0xAB, options_);
+  hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x2001, 0, 0xBEEF, options_);
+  hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x2002, 0, 0xDEADBEEF, options_);
+  hc::SdoWriteValue<std::int8_t>(*master_, kSlaveNode, 0x2003, 0, -5, options_);
+  hc::SdoWriteValue<std::int16_t>(*master_, kSlaveNode, 0x2004, 0, -1234, options_);
+  hc::SdoWriteValue<std::int32_t>(*master_, kSlaveNode, 0x2005, 0, -123456789, options_);
   EXPECT_EQ(slave_.od().Get(0x2002, 0), 0xDEADBEEF);
   EXPECT_EQ(slave_.od().Get(0x2005, 0), -123456789);
-  EXPECT_EQ(hc::SdoReadU8(*master_, kSlaveNode, 0x2000, 0, options_), 0xAB);
-  EXPECT_EQ(hc::SdoReadU16(*master_, kSlaveNode, 0x2001, 0, options_), 0xBEEF);
-  EXPECT_EQ(hc::SdoReadU32(*master_, kSlaveNode, 0x2002, 0, options_), 0xDEADBEEFu);
-  EXPECT_EQ(hc::SdoReadI8(*master_, kSlaveNode, 0x2003, 0, options_), -5);
-  EXPECT_EQ(hc::SdoReadI16(*master_, kSlaveNode, 0x2004, 0, options_), -1234);
-  EXPECT_EQ(hc::SdoReadI32(*master_, kSlaveNode, 0x2005, 0, options_), -123456789);
+  EXPECT_EQ(hc::SdoReadValue<std::uint8_t>(*master_, kSlaveNode, 0x2000, 0, options_), 0xAB);
+  EXPECT_EQ(hc::SdoReadValue<std::uint16_t>(*master_, kSlaveNode, 0x2001, 0, options_), 0xBEEF);
+  EXPECT_EQ(hc::SdoReadValue<std::uint32_t>(*master_, kSlaveNode, 0x2002, 0, options_),
+            0xDEADBEEFu);
+  EXPECT_EQ(hc::SdoReadValue<std::int8_t>(*master_, kSlaveNode, 0x2003, 0, options_), -5);
+  EXPECT_EQ(hc::SdoReadValue<std::int16_t>(*master_, kSlaveNode, 0x2004, 0, options_), -1234);
+  EXPECT_EQ(hc::SdoReadValue<std::int32_t>(*master_, kSlaveNode, 0x2005, 0, options_), -123456789);
   // The identity object the slave itself provides.
-  EXPECT_EQ(hc::SdoReadU32(*master_, kSlaveNode, 0x1018, 4, options_), kSlaveNode);
+  EXPECT_EQ(hc::SdoReadValue<std::uint32_t>(*master_, kSlaveNode, 0x1018, 4, options_), kSlaveNode);
 }
 
 TEST_F(SdoTest, ExpeditedFramesOnTheWire) {
   network_.ClearSent();
-  hc::SdoWriteU16(*master_, kSlaveNode, 0x2001, 0, 0x1234, options_);
+  hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x2001, 0, 0x1234, options_);
   ASSERT_EQ(network_.sent().size(), 2u);
   const Frame& req = network_.sent()[0];
   EXPECT_EQ(req.id, 0x605u);
@@ -125,8 +126,8 @@ TEST_F(SdoTest, EightByteStringNeedsTwoSegmentsWithToggle) {
 }
 
 TEST_F(SdoTest, ObjectDoesNotExist) {
-  const hc::SdoError e =
-      ExpectSdoError([&] { hc::SdoWriteU8(*master_, kSlaveNode, 0x3000, 0, 1, options_); });
+  const hc::SdoError e = ExpectSdoError(
+      [&] { hc::SdoWriteValue<std::uint8_t>(*master_, kSlaveNode, 0x3000, 0, 1, options_); });
   ExpectAbort(hc::kSdoAbortNoObject, e);
   EXPECT_EQ(e.node(), kSlaveNode);
   EXPECT_EQ(e.index(), 0x3000);
@@ -134,44 +135,47 @@ TEST_F(SdoTest, ObjectDoesNotExist) {
   EXPECT_NE(what.find("node 5"), std::string::npos) << what;
   EXPECT_NE(what.find("0x3000:00"), std::string::npos) << what;
   EXPECT_NE(what.find("0x06020000"), std::string::npos) << what;
-  ExpectAbort(hc::kSdoAbortNoObject,
-              ExpectSdoError([&] { hc::SdoReadU8(*master_, kSlaveNode, 0x3000, 0, options_); }));
+  ExpectAbort(hc::kSdoAbortNoObject, ExpectSdoError([&] {
+                hc::SdoReadValue<std::uint8_t>(*master_, kSlaveNode, 0x3000, 0, options_);
+              }));
 }
 
 TEST_F(SdoTest, SubIndexDoesNotExist) {
-  const hc::SdoError e =
-      ExpectSdoError([&] { hc::SdoReadU32(*master_, kSlaveNode, 0x1018, 9, options_); });
+  const hc::SdoError e = ExpectSdoError(
+      [&] { hc::SdoReadValue<std::uint32_t>(*master_, kSlaveNode, 0x1018, 9, options_); });
   ExpectAbort(hc::kSdoAbortNoSubIndex, e);
   EXPECT_NE(std::string(e.what()).find("0x1018:09"), std::string::npos) << e.what();
 }
 
 TEST_F(SdoTest, ReadOnlyAndWriteOnly) {
   ExpectAbort(hc::kSdoAbortReadOnly, ExpectSdoError([&] {
-                hc::SdoWriteU32(*master_, kSlaveNode, 0x1000, 0, 1, options_);
+                hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x1000, 0, 1, options_);
               }));
   // A segmented write to a read-only string is refused at the initiate.
   ExpectAbort(hc::kSdoAbortReadOnly, ExpectSdoError([&] {
                 hc::SdoWriteString(*master_, kSlaveNode, 0x1008, 0, "new name!", options_);
               }));
   EXPECT_EQ(slave_.od().GetString(0x1008, 0), "wbcd rig node");
-  ExpectAbort(hc::kSdoAbortWriteOnly,
-              ExpectSdoError([&] { hc::SdoReadU16(*master_, kSlaveNode, 0x2200, 0, options_); }));
-  hc::SdoWriteU16(*master_, kSlaveNode, 0x2200, 0, 7, options_);  // writing it works
+  ExpectAbort(hc::kSdoAbortWriteOnly, ExpectSdoError([&] {
+                hc::SdoReadValue<std::uint16_t>(*master_, kSlaveNode, 0x2200, 0, options_);
+              }));
+  hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x2200, 0, 7,
+                                   options_);  // writing it works
   EXPECT_EQ(slave_.od().Get(0x2200, 0), 7);
 }
 
 TEST_F(SdoTest, LengthMismatch) {
   // Expedited: 4 bytes into a 2-byte object.
   ExpectAbort(hc::kSdoAbortLengthMismatch, ExpectSdoError([&] {
-                hc::SdoWriteU32(*master_, kSlaveNode, 0x2001, 0, 1, options_);
+                hc::SdoWriteValue<std::uint32_t>(*master_, kSlaveNode, 0x2001, 0, 1, options_);
               }));
   // Segmented: 9 bytes into a 4-byte object.
   ExpectAbort(hc::kSdoAbortLengthMismatch, ExpectSdoError([&] {
                 hc::SdoWriteString(*master_, kSlaveNode, 0x2002, 0, "123456789", options_);
               }));
   // A typed read of the wrong width fails on the client side, naming both sizes.
-  const hc::SdoError e =
-      ExpectSdoError([&] { hc::SdoReadU32(*master_, kSlaveNode, 0x2001, 0, options_); });
+  const hc::SdoError e = ExpectSdoError(
+      [&] { hc::SdoReadValue<std::uint32_t>(*master_, kSlaveNode, 0x2001, 0, options_); });
   EXPECT_EQ(e.abort_code(), 0u);
   EXPECT_NE(std::string(e.what()).find("expected 4 bytes, the node sent 2"), std::string::npos)
       << e.what();
@@ -179,18 +183,18 @@ TEST_F(SdoTest, LengthMismatch) {
 
 TEST_F(SdoTest, WriteHookRejectsValue) {
   ExpectAbort(hc::kSdoAbortValueRange, ExpectSdoError([&] {
-                hc::SdoWriteU16(*master_, kSlaveNode, 0x2300, 0, 5000, options_);
+                hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x2300, 0, 5000, options_);
               }));
   EXPECT_EQ(slave_.od().Get(0x2300, 0), 10);
-  hc::SdoWriteU16(*master_, kSlaveNode, 0x2300, 0, 500, options_);
+  hc::SdoWriteValue<std::uint16_t>(*master_, kSlaveNode, 0x2300, 0, 500, options_);
   EXPECT_EQ(slave_.od().Get(0x2300, 0), 500);
 }
 
 TEST_F(SdoTest, ClientTimeoutSendsAbortAndNamesTheWait) {
   slave_.PowerOff();
   network_.ClearSent();
-  const hc::SdoError e =
-      ExpectSdoError([&] { hc::SdoReadU16(*master_, kSlaveNode, 0x2001, 0, options_); });
+  const hc::SdoError e = ExpectSdoError(
+      [&] { hc::SdoReadValue<std::uint16_t>(*master_, kSlaveNode, 0x2001, 0, options_); });
   EXPECT_TRUE(e.timed_out());
   EXPECT_EQ(e.abort_code(), hc::kSdoAbortTimeout);
   EXPECT_NE(std::string(e.what()).find("no response within 50 ms"), std::string::npos) << e.what();
@@ -206,7 +210,7 @@ TEST_F(SdoTest, OtherFramesReachTheCallback) {
   slave_.SendEmcy(0x4310, 0x09);
   ASSERT_EQ(rig_bus_->Send(hc::MakeHeartbeat(kSlaveNode, hc::NmtState::kPreOperational)),
             hal::can::SendStatus::kOk);
-  EXPECT_EQ(hc::SdoReadU8(*master_, kSlaveNode, 0x2000, 0, options_), 0);
+  EXPECT_EQ(hc::SdoReadValue<std::uint8_t>(*master_, kSlaveNode, 0x2000, 0, options_), 0);
   ASSERT_EQ(others_.size(), 2u);
   EXPECT_EQ(others_[0].id, 0x085u);
   EXPECT_EQ(others_[1].id, 0x705u);

@@ -4,11 +4,13 @@
 
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
 #include "daemon/config/can_map_loader.h"
 #include "daemon/config/config.h"
+#include "hal/can_backend/can_profile.h"
 #include "wbc/errors.h"
 
 namespace wbcd {
@@ -125,6 +127,32 @@ TEST(CanMapTest, BrokenMapsNameWhatAndWhere) {
   const std::string line = ErrorOf(Variant("direction: -1", "direction: 0"));
   EXPECT_NE(line.find("can_map_variant.yaml:"), std::string::npos) << line;  // file and line
   EXPECT_NE(line.find("must be 1 or -1"), std::string::npos) << line;
+}
+
+// The loader knows the profiles by the registry (hal/can_backend/can_profiles.cc): the names it
+// accepts, each joint profile's own keys, and a node for every sensor profile.
+TEST(CanMapTest, ProfilesComeFromTheRegistry) {
+  const std::string unknown =
+      ErrorOf(Variant("profile: imu, bus: imu_bus", "profile: lidar, bus: imu_bus"));
+  for (const hal::CanProfile* p : hal::CanProfiles()) {
+    EXPECT_NE(unknown.find(p->name), std::string::npos) << unknown;
+  }
+  // cia402_drive's own key (CanProfileKey) is required of a drive.
+  const std::string key = ErrorOf(Variant(", rated_torque_nm: 3.0}", "}"));
+  EXPECT_NE(key.find("rated_torque_nm"), std::string::npos) << key;
+  const std::string sensor = ErrorOf(WithoutLine("  - {name: base_position,"));
+  EXPECT_NE(sensor.find("no 'base_position' node"), std::string::npos) << sensor;
+}
+
+TEST(CanMapTest, EveryNodeHasARegisteredProfileAndEveryProfileIsUsed) {
+  const hal::CanMap map = LoadCanMap(kMap, Joints());
+  std::set<std::string> used;
+  for (const hal::CanDeviceConfig& d : map.devices) {
+    ASSERT_NE(d.profile, nullptr) << d.name;
+    EXPECT_EQ(hal::FindCanProfile(d.profile->name), d.profile) << d.name;
+    used.insert(d.profile->name);
+  }
+  EXPECT_EQ(used.size(), hal::CanProfiles().size());  // the IMU and base position included
 }
 
 TEST(CanMapTest, MissingJointNodeIsAnError) {

@@ -4,8 +4,10 @@
 // reports them (the daemon maps them onto its safety reasons: rt_loop.cc).
 #include <gtest/gtest.h>
 
+#include "hal/can_backend/can_profile.h"
 #include "hal/canopen/cob_id.h"
 #include "hal/canopen/nmt.h"
+#include "sim_backend/rig/node_device.h"
 #include "test/hal/can_backend/rig_fixture.h"
 #include "test/support/no_alloc_guard.h"
 
@@ -48,6 +50,43 @@ class CanBackendRigTest : public ::testing::Test {
   }
   std::unique_ptr<CanRigFixture> f_;
 };
+
+// Every profile of the registry has its node side in the rig, and the other way round: a map
+// the daemon accepts is one the rig emulates (docs/can-devices.md, "Adding a device").
+TEST(CanProfileTest, EveryProfileHasItsNodeSideInTheRig) {
+  for (const hal::CanProfile* p : hal::CanProfiles()) {
+    EXPECT_NE(rig::FindRigProfile(p->name), nullptr) << p->name;
+  }
+  for (const rig::RigProfile* r : rig::RigProfiles()) {
+    EXPECT_NE(hal::FindCanProfile(r->name), nullptr) << r->name;
+  }
+  EXPECT_EQ(hal::FindCanProfile("lidar"), nullptr);
+}
+
+// A driver finds its objects in the node's process image by name (index, sub): a layout that
+// lacks one is refused at start-up, naming the node, the profile and the object.
+TEST(CanProfileTest, ADriverRefusesALayoutWithoutItsObjects) {
+  const hal::CanProfile* imu = hal::FindCanProfile("imu");
+  ASSERT_NE(imu, nullptr);
+  hal::CanDeviceConfig config;
+  config.name = "imu";
+  config.profile = imu;
+  hal::canopen::ProcessImage image;
+  for (const hal::devices::ObjectRef& o : imu->tpdo_objects) {
+    if (o.index != 0x2202) image.Add(o.index, o.sub);  // all but the status
+  }
+  try {
+    imu->make({config, image, 1e9, "the map: node 100 (imu)"});
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("node 100 (imu): profile imu needs object 0x2202:0 in a TPDO"),
+              std::string::npos)
+        << what;
+  }
+  image.Add(0x2202, 0);
+  EXPECT_NE(imu->make({config, image, 1e9, "the map"}), nullptr);
+}
 
 TEST_F(CanBackendRigTest, StartUpEnablesEveryDriveAndTheStateComesBack) {
   EXPECT_EQ(Run(3, false), hal::IoStatus::kOk);

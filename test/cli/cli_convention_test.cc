@@ -117,6 +117,12 @@ std::vector<Tool> Tools() {
        "solve",
        "solve " + missing + ".qp",
        missing + ".qp"},
+      {"wbcd-status",
+       WBCD_TOOL_wbcd_status,
+       {},
+       "--rate 0",
+       "--config " + missing + ".yaml",
+       missing + ".yaml"},
   };
 }
 

@@ -11,7 +11,9 @@ foreach(tool IN LISTS WBCD_CLI_TOOLS)
   add_dependencies(cli_convention_test ${tool})
   target_compile_definitions(cli_convention_test PRIVATE WBCD_TOOL_${id}="$<TARGET_FILE:${tool}>")
   add_test(NAME cli_${tool} COMMAND cli_convention_test --gtest_filter=Tools/CliConvention.*/${id})
-  set_tests_properties(cli_${tool} PROPERTIES TIMEOUT 60 LABELS cli)
+  # A filter that selects nothing (a tool left out of Tools()) must not pass.
+  set_tests_properties(cli_${tool} PROPERTIES TIMEOUT 60 LABELS cli
+    FAIL_REGULAR_EXPRESSION "Running 0 tests")
 endforeach()
 
 # wbcd --check on the shipped files and broken ones (docs/deploy.md, "Checking a configuration").

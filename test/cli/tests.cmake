@@ -39,3 +39,7 @@ add_test(NAME completion_test
           ${PROJECT_SOURCE_DIR}/tools/completion/wbcd.bash
           $<TARGET_FILE_DIR:wbcd> $<TARGET_FILE_DIR:wbcd-model>)
 set_tests_properties(completion_test PROPERTIES TIMEOUT 60 LABELS cli)
+
+# wbcd-status's view fed with messages: a drive fault with its node and bus, a bus off.
+wbcd_add_gtest(status_view_unit_test SOURCES cli/status_view_unit_test.cc LIBS wbcd_status_view
+  LABELS cli TIMEOUT 30)

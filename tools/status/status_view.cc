@@ -95,7 +95,7 @@ double StatusInputs::TickTimePercentile(double p) const {
 
 std::string ModeName(int mode) { return Name(kModes, mode); }
 
-std::vector<std::string> Faults(const StatusInputs& in) {
+std::vector<std::string> Faults(const StatusInputs& in, const RobotInfo& robot) {
   std::vector<std::string> out;
   if (in.statuses > 0 && in.status.transitions > 0 && IsFaultReason(in.status.reason)) {
     out.push_back(in.status.reason_text);
@@ -106,8 +106,10 @@ std::vector<std::string> Faults(const StatusInputs& in) {
       const auto k = static_cast<std::size_t>(d);
       const int state = h.device_state[k];
       if (state != hal_status_t::DEVICE_OFFLINE && state != hal_status_t::DEVICE_FAULT) continue;
-      out.push_back(Printf("device %s: %s, error code 0x%04X, %lld timeouts, %lld EMCY",
-                           h.device_name[k].c_str(), Name(kDeviceStates, state).c_str(),
+      const auto bus = robot.device_bus.find(h.device_name[k]);
+      const std::string on = bus == robot.device_bus.end() ? "" : " on bus " + bus->second;
+      out.push_back(Printf("device %s%s: %s, error code 0x%04X, %lld timeouts, %lld EMCY",
+                           h.device_name[k].c_str(), on.c_str(), Name(kDeviceStates, state).c_str(),
                            static_cast<unsigned>(h.device_error_code[k]),
                            static_cast<long long>(h.device_timeouts[k]),
                            static_cast<long long>(h.device_emcy_count[k])));
@@ -123,7 +125,7 @@ std::vector<std::string> Faults(const StatusInputs& in) {
   return out;
 }
 
-std::string FormatText(const StatusInputs& in, const JointLimits& joints, const std::string& url,
+std::string FormatText(const StatusInputs& in, const RobotInfo& joints, const std::string& url,
                        std::int64_t now_us, int width) {
   std::vector<std::string> lines;
   const wbc_status_t& s = in.status;
@@ -138,7 +140,7 @@ std::string FormatText(const StatusInputs& in, const JointLimits& joints, const 
                            static_cast<double>(s.utime - s.transition_utime) * 1e-6,
                            static_cast<long long>(s.transition_tick), s.transitions,
                            s.transitions > 0 ? s.reason_text.c_str() : "none"));
-    const std::vector<std::string> faults = Faults(in);
+    const std::vector<std::string> faults = Faults(in, joints);
     if (faults.empty()) lines.push_back("faults    none");
     for (std::size_t k = 0; k < faults.size(); ++k) {
       lines.push_back((k == 0 ? "faults    " : "          ") + faults[k]);
@@ -217,7 +219,7 @@ std::string FormatText(const StatusInputs& in, const JointLimits& joints, const 
   return out;
 }
 
-nlohmann::json ToJson(const StatusInputs& in, const JointLimits& joints, std::int64_t now_us) {
+nlohmann::json ToJson(const StatusInputs& in, const RobotInfo& joints, std::int64_t now_us) {
   nlohmann::json j;
   const wbc_status_t& s = in.status;
   j["tick"] = s.tick;
@@ -226,7 +228,7 @@ nlohmann::json ToJson(const StatusInputs& in, const JointLimits& joints, std::in
   j["previous_mode"] = ModeName(s.previous_mode);
   j["transitions"] = s.transitions;
   j["last_transition"] = s.transitions > 0 ? s.reason_text : "";
-  j["faults"] = Faults(in);
+  j["faults"] = Faults(in, joints);
   j["reference"] = {{"age_ms", static_cast<double>(s.reference_age_us) * 1e-3},
                     {"accepted", s.references_accepted},
                     {"rejected_decode", s.references_rejected_decode},

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,12 @@
 
 namespace wbcd::status {
 
-/// The joints as the model has them: names (config robot.joints) and limits [rad, rad/s, Nm].
-struct JointLimits {
+/// What the configuration says about the robot: the joints as the model has them (names from
+/// config robot.joints, limits [rad, rad/s, Nm]) and, with a CAN map, each node's bus.
+struct RobotInfo {
   std::vector<std::string> names;
   std::vector<double> lower, upper, velocity, effort;
+  std::map<std::string, std::string> device_bus;  ///< node name -> bus name (the CAN map)
 };
 
 /// The latest message of each kind, when it came (CLOCK_MONOTONIC [us], -1: never), and the
@@ -51,14 +54,14 @@ std::string ModeName(int mode);
 
 /// The faults now: the last transition when its reason is a fault (sensor, drive, bus, backend,
 /// state, QP, reference, limit, overrun), every device that is offline or in fault with its
-/// bus, and every bus that is not error-active. One line each.
-std::vector<std::string> Faults(const StatusInputs& in);
+/// bus (from `robot`), and every bus that is not error-active. One line each.
+std::vector<std::string> Faults(const StatusInputs& in, const RobotInfo& robot);
 
 /// The terminal page at `now_us` (CLOCK_MONOTONIC [us]), lines of at most `width` characters.
-std::string FormatText(const StatusInputs& in, const JointLimits& joints, const std::string& url,
+std::string FormatText(const StatusInputs& in, const RobotInfo& joints, const std::string& url,
                        std::int64_t now_us, int width);
 
 /// The same facts as one JSON object (wbcd-status --once).
-nlohmann::json ToJson(const StatusInputs& in, const JointLimits& joints, std::int64_t now_us);
+nlohmann::json ToJson(const StatusInputs& in, const RobotInfo& joints, std::int64_t now_us);
 
 }  // namespace wbcd::status

@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "daemon/config/can_map_loader.h"
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
@@ -107,7 +108,7 @@ int Run(int argc, char** argv) {
 
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(config_path);
   const wbcd::Config& config = robot.config;
-  wbcd::status::JointLimits joints;
+  wbcd::status::RobotInfo joints;
   joints.names = config.robot.joints;
   auto to_vector = [](const Eigen::VectorXd& v) {
     return std::vector<double>(v.data(), v.data() + v.size());
@@ -116,6 +117,18 @@ int Run(int argc, char** argv) {
   joints.upper = to_vector(robot.model.JointUpperLimits());
   joints.velocity = to_vector(robot.model.JointVelocityLimits());
   joints.effort = to_vector(robot.model.JointEffortLimits());
+  if (!config.can_map_path.empty()) {
+    // Each node's bus, for the faults line; the daemon checked the map at its start
+    // (a map that does not load here only costs the bus names).
+    try {
+      const hal::CanMap map = wbcd::LoadCanMap(config.can_map_path, config.robot.joints);
+      for (const hal::CanDeviceConfig& d : map.devices) {
+        joints.device_bus[d.name] = map.buses[static_cast<std::size_t>(d.bus)].name;
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "wbcd-status: no bus names: %s\n", e.what());
+    }
+  }
 
   const std::string& url = config.lcm.state_url;
   lcm::LCM lcm(url);

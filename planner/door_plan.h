@@ -30,11 +30,13 @@
 namespace wbcd::planner {
 
 /// Where the door is (the world's door, sim_backend/ and config/scenarios/door.yaml).
+// The defaults are the simulated door's (sim_backend/world_objects.h, DoorParams); a scenario
+// builds this from that one (scenario/scenario.h, DoorGeometryOf).
 struct DoorGeometry {
-  Eigen::Vector2d hinge_xy_m = Eigen::Vector2d::Zero();  ///< hinge axis position in W [m]
-  double closed_yaw_rad = -1.5707963267948966;           ///< panel direction when closed [rad]
-  double panel_length_m = 0.6;                           ///< hinge to free edge [m]
-  double thickness_m = 0.04;                             ///< [m]
+  Eigen::Vector2d hinge_xy_m = Eigen::Vector2d(1.5, 0.8);  ///< hinge axis position in W [m]
+  double closed_yaw_rad = -1.5707963267948966;             ///< panel direction when closed [rad]
+  double panel_length_m = 0.8;                             ///< hinge to free edge [m]
+  double thickness_m = 0.04;                               ///< [m]
 };
 
 struct DoorPlanParams {

@@ -19,11 +19,11 @@ using wbc::ConfigError;
 
 constexpr const char* kConfigPrefix = "config.";
 
-std::vector<BumpSpec> ReadBumps(YamlReader& world) {
-  std::vector<BumpSpec> bumps;
+std::vector<BumpParams> ReadBumps(YamlReader& world) {
+  std::vector<BumpParams> bumps;
   if (!world.Has("bumps")) return bumps;
   for (YamlReader& b : world.RequiredMapList("bumps")) {
-    BumpSpec s;
+    BumpParams s;
     s.x_center_m = b.RequiredDouble("x_center_m", -1e3, 1e3);
     s.height_m = b.RequiredDouble("height_m", 0.001, 0.2);
     s.length_m = b.RequiredDouble("length_m", 0.05, 10.0);
@@ -33,13 +33,13 @@ std::vector<BumpSpec> ReadBumps(YamlReader& world) {
   return bumps;
 }
 
-DoorSpec ReadDoor(YamlReader d) {
-  DoorSpec s;
-  s.geometry.hinge_xy_m = Eigen::Vector2d(d.RequiredDouble("hinge_x_m", -1e3, 1e3),
-                                          d.RequiredDouble("hinge_y_m", -1e3, 1e3));
-  s.geometry.closed_yaw_rad = d.RequiredDouble("closed_yaw_rad", -7.0, 7.0);
-  s.geometry.panel_length_m = d.RequiredDouble("panel_length_m", 0.1, 3.0);
-  s.geometry.thickness_m = d.RequiredDouble("thickness_m", 0.005, 0.3);
+DoorParams ReadDoor(YamlReader d) {
+  DoorParams s;
+  s.hinge_xy = Eigen::Vector2d(d.RequiredDouble("hinge_x_m", -1e3, 1e3),
+                               d.RequiredDouble("hinge_y_m", -1e3, 1e3));
+  s.closed_yaw_rad = d.RequiredDouble("closed_yaw_rad", -7.0, 7.0);
+  s.panel_length_m = d.RequiredDouble("panel_length_m", 0.1, 3.0);
+  s.thickness_m = d.RequiredDouble("thickness_m", 0.005, 0.3);
   s.panel_height_m = d.RequiredDouble("panel_height_m", 0.1, 3.0);
   s.panel_bottom_z_m = d.RequiredDouble("panel_bottom_z_m", 0.0, 2.0);
   s.mass_kg = d.RequiredDouble("mass_kg", 0.1, 200.0);
@@ -50,8 +50,8 @@ DoorSpec ReadDoor(YamlReader d) {
   return s;
 }
 
-WallSpec ReadWall(YamlReader w) {
-  WallSpec s;
+WallParams ReadWall(YamlReader w) {
+  WallParams s;
   s.x_start_m = w.RequiredDouble("x_start_m", -1e3, 1e3);
   s.x_end_m = w.RequiredDouble("x_end_m", -1e3, 1e3);
   if (!(s.x_end_m > s.x_start_m)) w.Fail("x_end_m", "must be greater than x_start_m");
@@ -133,46 +133,24 @@ constexpr int kNumJoints = 22;
 
 }  // namespace
 
+planner::DoorGeometry DoorGeometryOf(const DoorParams& door) {
+  planner::DoorGeometry g;
+  g.hinge_xy_m = door.hinge_xy;
+  g.closed_yaw_rad = door.closed_yaw_rad;
+  g.panel_length_m = door.panel_length_m;
+  g.thickness_m = door.thickness_m;
+  return g;
+}
+
 void ApplyWorld(const Scenario& s, SimWorldParams* w) {
   w->wheel_friction = s.wheel_friction;
   w->wheel_rolling_friction = s.wheel_rolling_friction;
   w->wheel_collider = s.wheel_collider;
   w->ee_radius_m = s.ee_radius_m;
   w->ee_friction = s.ee_friction;
-  w->bumps.clear();
-  for (const BumpSpec& b : s.bumps) {
-    BumpParams p;
-    p.x_center_m = b.x_center_m;
-    p.height_m = b.height_m;
-    p.length_m = b.length_m;
-    w->bumps.push_back(p);
-  }
-  w->door.reset();
-  if (s.door) {
-    DoorParams d;
-    d.hinge_xy = s.door->geometry.hinge_xy_m;
-    d.closed_yaw_rad = s.door->geometry.closed_yaw_rad;
-    d.panel_length_m = s.door->geometry.panel_length_m;
-    d.thickness_m = s.door->geometry.thickness_m;
-    d.panel_height_m = s.door->panel_height_m;
-    d.panel_bottom_z_m = s.door->panel_bottom_z_m;
-    d.mass_kg = s.door->mass_kg;
-    d.stiffness_nm_per_rad = s.door->stiffness_nm_per_rad;
-    d.damping_nms_per_rad = s.door->damping_nms_per_rad;
-    d.friction = s.door->friction;
-    w->door = d;
-  }
-  w->wall.reset();
-  if (s.wall) {
-    WallParams p;
-    p.x_start_m = s.wall->x_start_m;
-    p.x_end_m = s.wall->x_end_m;
-    p.face_y_m = s.wall->face_y_m;
-    p.thickness_m = s.wall->thickness_m;
-    p.height_m = s.wall->height_m;
-    p.friction = s.wall->friction;
-    w->wall = p;
-  }
+  w->bumps = s.bumps;
+  w->door = s.door;
+  w->wall = s.wall;
 }
 
 std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const planner::Path& path,
@@ -180,7 +158,8 @@ std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const p
   switch (s.mission) {
     case MissionKind::kDoor:
       if (!s.door) throw ConfigError(s.file + ": mission door needs world.door");
-      return std::make_unique<planner::DoorPlan>(path, ee0_rel, s.door->geometry, s.door_plan);
+      return std::make_unique<planner::DoorPlan>(path, ee0_rel, DoorGeometryOf(*s.door),
+                                                 s.door_plan);
     case MissionKind::kWall:
       return std::make_unique<planner::WallPlan>(path, ee0_rel, s.wall_plan);
     case MissionKind::kDrive:

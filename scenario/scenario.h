@@ -28,30 +28,9 @@ namespace wbcd::sim {
 enum class MissionKind { kDrive, kDoor, kWall };
 const char* ToString(MissionKind kind);
 
-struct BumpSpec {
-  double x_center_m = 0.0;  ///< along world x [m]
-  double height_m = 0.0;    ///< [m]
-  double length_m = 0.0;    ///< along x [m]
-};
-
-/// The door of world.door: where it is (the planner's DoorGeometry) and how it moves.
-struct DoorSpec {
-  planner::DoorGeometry geometry;
-  double panel_height_m = 1.0;        ///< [m]
-  double panel_bottom_z_m = 0.3;      ///< [m]
-  double mass_kg = 5.0;               ///< [kg]
-  double stiffness_nm_per_rad = 5.0;  ///< virtual torsional spring at the hinge [N m/rad]
-  double damping_nms_per_rad = 2.0;   ///< [N m s/rad]
-  double friction = 0.3;              ///< Coulomb coefficient with the end effector [-]
-};
-
-struct WallSpec {
-  double x_start_m = 0.0, x_end_m = 0.0;  ///< extent along world x [m]
-  double face_y_m = 0.7;                  ///< the face towards the path [m]
-  double height_m = 1.5;                  ///< [m]
-  double thickness_m = 0.1;               ///< [m]
-  double friction = 0.2;                  ///< Coulomb coefficient with the end effector [-]
-};
+/// The planner's view of the simulated door (its plan needs only where the panel is): the one
+/// conversion between the two descriptions.
+planner::DoorGeometry DoorGeometryOf(const DoorParams& door);
 
 struct Scenario {
   std::string file;               ///< the scenario file
@@ -64,9 +43,11 @@ struct Scenario {
   // world
   double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground [-]
   double wheel_rolling_friction = 0.0;  ///< [m]
-  std::vector<BumpSpec> bumps;
-  std::optional<DoorSpec> door;
-  std::optional<WallSpec> wall;
+  // The world objects in the simulator's own terms (sim_backend/world_objects.h): every key of
+  // world.bumps, world.door and world.wall is required, so their struct defaults never apply.
+  std::vector<BumpParams> bumps;
+  std::optional<DoorParams> door;
+  std::optional<WallParams> wall;
   double ee_radius_m = 0.04;  ///< the end effector's sphere collider [m]
   double ee_friction = 0.3;   ///< its Coulomb coefficient [-]
   WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< world.wheel_collider

@@ -93,6 +93,35 @@ bool SlewRotation(const Eigen::Quaterniond& previous, double step, Eigen::Quater
   return true;
 }
 
+// The CoM velocity reference along the measured heading [m/s].
+double ForwardSpeed(const Eigen::Quaterniond& R_WB, const Eigen::Vector3d& v_WG) noexcept {
+  const double yaw = Yaw(R_WB);
+  return std::cos(yaw) * v_WG.x() + std::sin(yaw) * v_WG.y();
+}
+
+// The wheel rates (LF RF LH RH) [rad/s] agree with the rate `c` that rolls at the CoM's forward
+// velocity reference: their mean within `drift` of it, the front and hind wheel of each side within
+// 2 `drift` of each other, the two sides' difference (a turn) within `turn` of it. The wheels
+// roll where the hubs go: a mean that disagrees with the CoM (or a front wheel with its hind
+// wheel) is a CoM that moves over its wheels, the legs sweeping until they reach their limits
+// (the property test's CoM-velocity and wheel-rate streams fell that way with a 0.3 m/s band).
+// Unchanged (bit for bit) when they agree.
+bool AgreeWithCom(double c, double drift, double turn, Eigen::Vector4d* qd) noexcept {
+  const Eigen::Vector4d d = qd->array() - c;
+  const double left = 0.5 * (d(0) + d(2)), right = 0.5 * (d(1) + d(3));
+  double mean = 0.5 * (left + right), half_diff = 0.5 * (right - left);
+  double left_split = 0.5 * (d(0) - d(2)), right_split = 0.5 * (d(1) - d(3));
+  bool cut = ClampScalar(&mean, -drift, drift);
+  cut |= ClampScalar(&half_diff, -turn, turn);
+  cut |= ClampScalar(&left_split, -drift, drift);
+  cut |= ClampScalar(&right_split, -drift, drift);
+  if (!cut) return false;
+  const double l = mean - half_diff, r = mean + half_diff;
+  *qd = Eigen::Vector4d(c + l + left_split, c + r + right_split, c + l - left_split,
+                        c + r - right_split);
+  return true;
+}
+
 // `p` within a ball of `radius` around `centre`.
 bool ClampToBall(const Eigen::Vector3d& centre, double radius, Eigen::Vector3d* p) noexcept {
   Eigen::Vector3d d = *p - centre;
@@ -216,6 +245,11 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
     limited |= ClampScalar(&r.w_G.x(), -l_.max_tilt_rate_rad_s, l_.max_tilt_rate_rad_s);
     limited |= ClampScalar(&r.w_G.y(), -l_.max_tilt_rate_rad_s, l_.max_tilt_rate_rad_s);
   }
+  // The wheels roll with the CoM as asked (a reference whose wheels agree with its CoM passes
+  // bit for bit). Those of a reference that disagrees are kept with the CoM as governed, below.
+  wheels_disagree_ = AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
+                                  l_.max_wheel_disagreement_m_s / r_, &r.qd_wheel);
+  limited |= wheels_disagree_;
   limited |= Slew(v_WG_, l_.max_accel_m_s2 * dt_, &r.v_WG);
   v_WG_ = r.v_WG;
   limited |= ClampNorm(&r.a_WG, l_.max_accel_m_s2);
@@ -310,35 +344,6 @@ bool LimitRate(double band, const V& v, V* v_ref) noexcept {
   return limited;
 }
 
-// The CoM velocity reference along the measured heading [m/s].
-double ForwardSpeed(const Eigen::Quaterniond& R_WB, const Eigen::Vector3d& v_WG) noexcept {
-  const double yaw = Yaw(R_WB);
-  return std::cos(yaw) * v_WG.x() + std::sin(yaw) * v_WG.y();
-}
-
-// The wheel rates (LF RF LH RH) [rad/s] agree with the rate `c` that rolls at the CoM's forward
-// velocity reference: their mean within `drift` of it, the front and hind wheel of each side within
-// 2 `drift` of each other, the two sides' difference (a turn) within `turn` of it. The wheels
-// roll where the hubs go: a mean that disagrees with the CoM (or a front wheel with its hind
-// wheel) is a CoM that moves over its wheels, the legs sweeping until they reach their limits
-// (the property test's CoM-velocity and wheel-rate streams fell that way with a 0.3 m/s band).
-// Unchanged (bit for bit) when they agree.
-bool AgreeWithCom(double c, double drift, double turn, Eigen::Vector4d* qd) noexcept {
-  const Eigen::Vector4d d = qd->array() - c;
-  const double left = 0.5 * (d(0) + d(2)), right = 0.5 * (d(1) + d(3));
-  double mean = 0.5 * (left + right), half_diff = 0.5 * (right - left);
-  double left_split = 0.5 * (d(0) - d(2)), right_split = 0.5 * (d(1) - d(3));
-  bool cut = ClampScalar(&mean, -drift, drift);
-  cut |= ClampScalar(&half_diff, -turn, turn);
-  cut |= ClampScalar(&left_split, -drift, drift);
-  cut |= ClampScalar(&right_split, -drift, drift);
-  if (!cut) return false;
-  const double l = mean - half_diff, r = mean + half_diff;
-  *qd = Eigen::Vector4d(c + l + left_split, c + r + right_split, c + l - left_split,
-                        c + r - right_split);
-  return true;
-}
-
 bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
                                      wbc::ControllerReference* ref) noexcept {
   wbc::ControllerReference& r = *ref;
@@ -352,8 +357,14 @@ bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
   for (int i = 0; i < 4; ++i) {
     limited |= ClampRateBand(m.qd_wheel_rolling(i), l_.wheel_max_rate_error_rad_s, &r.qd_wheel(i));
   }
-  limited |= AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
-                          l_.max_wheel_disagreement_m_s / r_, &r.qd_wheel);
+  // Wheels that disagreed with the CoM as asked roll with the CoM as governed (slewed, banded):
+  // clamped only towards the asked CoM, the two would be governed apart (the CoM's band follows
+  // the base, the wheels' the hubs) and the legs sweep again. A consistent reference keeps its
+  // wheels (the door mission's do not follow a CoM that the panel holds back).
+  if (wheels_disagree_) {
+    limited |= AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
+                            l_.max_wheel_disagreement_m_s / r_, &r.qd_wheel);
+  }
   // CoM (eq. 26): linear rows; angular rows (the base orientation, no feed-forward).
   Eigen::Vector3d no_feed_forward = Eigen::Vector3d::Zero();
   limited |=

@@ -88,6 +88,7 @@ class ReferenceGovernor {
   Eigen::Vector3d v_WG_ = Eigen::Vector3d::Zero();  // governed rates of the previous tick
   Eigen::Vector3d v_WE_ = Eigen::Vector3d::Zero();
   Eigen::Quaterniond R_WE_ = Eigen::Quaterniond::Identity();
+  bool wheels_disagree_ = false;  // this tick's wheel rates disagreed with its CoM velocity
   Eigen::Vector4d qd_wheel_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d suspension0_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d suspension_ = Eigen::Vector4d::Zero();

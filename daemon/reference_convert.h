@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <wbcd/reference_t.hpp>
+#include <wbcd/robot_state_t.hpp>
 
 #include "wbc/controller/controller_io.h"
 
@@ -16,8 +17,9 @@ namespace wbcd {
 /// Wheel modes per wheel, LF RF LH RH: reference_t::WHEEL_HOLD or WHEEL_DRIVE.
 using WheelModes = std::array<std::int8_t, 4>;
 
-/// Index of arm_1 in the joint (posture) vector: robot_state_t.ARM_OFFSET.
-inline constexpr int kArmOffset = 16;
+/// Index of arm_1 in the joint (posture) vector, the messages' (the RT loop checks the model
+/// against it at start-up).
+inline constexpr int kArmOffset = robot_state_t::ARM_OFFSET;
 
 /// Fills `ref` (posture sized na) from `msg`. The posture is `nominal_posture` with the arm's
 /// entries from the message if it says use_arm_posture.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/robot_layout.h"
 #include "daemon/config/controller_setup.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
@@ -38,6 +39,27 @@ Reason ToReason(hal::FaultKind kind) noexcept {
 }
 
 double MonotonicSeconds() noexcept { return static_cast<double>(MonotonicUs()) * 1e-6; }
+
+// The LCM messages carry the joints at fixed indices (lcmtypes/robot_state_t.lcm: NUM_JOINTS,
+// WHEEL_OFFSET, ARM_OFFSET); the model's order comes from the URDF. A URDF whose order differs
+// would publish every joint under another's name: refused at start-up.
+void CheckMessageLayout(const wbc::Model& model, const std::array<int, 4>& wheel_joint,
+                        int arm_root_body) {
+  const int arm_joint =
+      model.bodies()[static_cast<std::size_t>(arm_root_body)].v_index - wbc::kBaseNv;
+  bool ok = model.num_joints() == robot_state_t::NUM_JOINTS && arm_joint == kArmOffset;
+  for (std::size_t i = 0; i < wheel_joint.size(); ++i) {
+    ok = ok && wheel_joint[i] == robot_state_t::WHEEL_OFFSET + static_cast<int>(i);
+  }
+  if (!ok) {
+    throw wbc::ConfigError(
+        "wbcd: the model's joints (" + std::to_string(model.num_joints()) + ", wheels from " +
+        std::to_string(wheel_joint[0]) + ", arm from " + std::to_string(arm_joint) +
+        ") do not match the messages' layout (" + std::to_string(robot_state_t::NUM_JOINTS) + ", " +
+        std::to_string(robot_state_t::WHEEL_OFFSET) + ", " +
+        std::to_string(robot_state_t::ARM_OFFSET) + "; lcmtypes/robot_state_t.lcm)");
+  }
+}
 
 wbc::ControllerSetup MakeControllerSetup(const Config& c, bool host_clock) {
   wbc::ControllerSetup s = ControllerSetupFrom(c);
@@ -113,11 +135,11 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
   if (ee_frame_ < 0) {
     throw wbc::ConfigError("wbcd: no frame " + config.robot.end_effector_frame + " in the model");
   }
-  const std::array<std::string, 4> wheels = wbc::ControllerSetup{}.wheel_joints;
-  for (std::size_t i = 0; i < wheels.size(); ++i) {
-    const int body = model.FindJoint(wheels[i]);
-    if (body < 0) throw wbc::ConfigError("wbcd: no wheel joint " + wheels[i]);
-    wheel_joint_[i] = model.bodies()[static_cast<std::size_t>(body)].v_index - 6;
+  for (std::size_t i = 0; i < common::kWheelJointNames.size(); ++i) {
+    const std::string wheel(common::kWheelJointNames[i]);
+    const int body = model.FindJoint(wheel);
+    if (body < 0) throw wbc::ConfigError("wbcd: no wheel joint " + wheel);
+    wheel_joint_[i] = model.bodies()[static_cast<std::size_t>(body)].v_index - wbc::kBaseNv;
     wheel_body_[i] = body;
   }
   q_lower_ = model.JointLowerLimits();
@@ -126,6 +148,7 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
   if (arm_root_body_ < 0) {
     throw wbc::ConfigError("wbcd: no arm root joint " + config.robot.arm_root_joint);
   }
+  CheckMessageLayout(model, wheel_joint_, arm_root_body_);
   wheel_radius_m_ = config.robot.wheel_radius_m;
   sensors_ = backend->MakeState();
   cmd_ = backend->MakeCommand();
@@ -178,7 +201,7 @@ void RtLoop::MakeHoldReference() noexcept {
       Eigen::AngleAxisd(Yaw(R_WB.normalized().toRotationMatrix()), Eigen::Vector3d::UnitZ()));
   hold_.w_WB_W.setZero();
   for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
-    hold_.q_wheel(static_cast<Eigen::Index>(i)) = q(7 + wheel_joint_[i]);
+    hold_.q_wheel(static_cast<Eigen::Index>(i)) = q(wbc::kBaseNq + wheel_joint_[i]);
   }
   hold_.qd_wheel.setZero();
   hold_.qdd_wheel.setZero();
@@ -193,7 +216,7 @@ void RtLoop::MakeHoldReference() noexcept {
   hold_.suspension_x_B = ref_.ref.suspension_x_B;
   // Legs and wheels to the nominal posture, the arm where it is.
   hold_.posture = nominal_posture_;
-  hold_.posture.segment<6>(kArmOffset) = q.segment<6>(7 + kArmOffset);
+  hold_.posture.segment<6>(kArmOffset) = q.segment<6>(wbc::kBaseNq + kArmOffset);
 }
 
 bool RtLoop::Standing() const noexcept {
@@ -217,7 +240,7 @@ void RtLoop::Measure() noexcept {
   double z = 0.0;
   for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    m.q_wheel(k) = q(7 + wheel_joint_[i]);
+    m.q_wheel(k) = q(wbc::kBaseNq + wheel_joint_[i]);
     m.qd_wheel(k) = state_.v(6 + wheel_joint_[i]);
     const auto b = static_cast<std::size_t>(wheel_body_[i]);
     z += ws_.X_WB[b].translation().z();
@@ -251,7 +274,7 @@ void RtLoop::RunController() noexcept {
     // A driven wheel tracks its rate only: its angle reference is where it is.
     for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
       if (ref_.wheel_modes[i] == reference_t::WHEEL_DRIVE) {
-        in_use_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(7 + wheel_joint_[i]);
+        in_use_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(wbc::kBaseNq + wheel_joint_[i]);
       }
     }
   } else {
@@ -262,7 +285,7 @@ void RtLoop::RunController() noexcept {
     }
     for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
       // Braking: rate 0, and the angle held where the wheel is (kp of the wheels task).
-      hold_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(7 + wheel_joint_[i]);
+      hold_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(wbc::kBaseNq + wheel_joint_[i]);
     }
     in_use_ = hold_;
   }
@@ -297,7 +320,7 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     // the limit is a moment, not a posture, and does not count here.
     beyond_limit_ = false;
     if (state_fault == Reason::kJointLimit && limit_joint_ >= 0) {
-      const double q = state_.q(7 + limit_joint_);
+      const double q = state_.q(wbc::kBaseNq + limit_joint_);
       beyond_limit_ = q < q_lower_(limit_joint_) - kLimitMarginRad ||
                       q > q_upper_(limit_joint_) + kLimitMarginRad;
     }

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "common/robot_layout.h"
 #include "hal/health.h"
 
 namespace hal {
@@ -45,7 +46,7 @@ namespace hal {
 /// Time stamp [us]: CLOCK_MONOTONIC on hardware, simulated time in simulation.
 using TimeUs = std::int64_t;
 
-inline constexpr int kNumWheels = 4;  ///< TowrISIR's wheels, LF RF LH RH
+using wbcd::common::kNumWheels;  // LF RF LH RH (common/robot_layout.h)
 
 enum class LifecycleState : std::uint8_t { kUnconfigured, kInactive, kActive };
 

@@ -17,7 +17,7 @@ ArmIk::ArmIk(const wbc::Model& model, const std::string& ee_frame, const ArmIkPa
       J_(6, model.nv()) {
   frame_ = model.FindFrame(ee_frame);
   if (frame_ < 0) throw wbc::ConfigError("arm IK: the model has no frame " + ee_frame);
-  for (int b : model.arm_bodies()) arm_joints_.push_back(model.body(b).v_index - 6);
+  for (int b : model.arm_bodies()) arm_joints_.push_back(model.body(b).v_index - wbc::kBaseNv);
   if (arm_joints_.empty()) throw wbc::ConfigError("arm IK: the model has no arm joints");
   const int n = num_arm_joints();
   const Eigen::VectorXd lo = model.JointLowerLimits(), hi = model.JointUpperLimits();
@@ -32,7 +32,7 @@ ArmIk::ArmIk(const wbc::Model& model, const std::string& ee_frame, const ArmIkPa
 }
 
 Pose ArmIk::Forward(const Eigen::Ref<const Eigen::VectorXd>& q_arm) noexcept {
-  for (int k = 0; k < num_arm_joints(); ++k) q_(7 + joint_index(k)) = q_arm(k);
+  for (int k = 0; k < num_arm_joints(); ++k) q_(wbc::kBaseNq + joint_index(k)) = q_arm(k);
   wbc::ForwardKinematics(model_, q_, &ws_);
   const wbc::RigidTransform X = wbc::FramePose(model_, ws_, frame_);
   return Pose{X.translation(), Eigen::Quaterniond(X.rotation())};

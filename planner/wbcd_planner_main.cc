@@ -146,10 +146,10 @@ std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
   Eigen::VectorXd q = model.NeutralConfiguration();
   for (int k = 0; k < 3; ++k) q(k) = state.p_WB[k];
   for (int k = 0; k < 4; ++k) q(3 + k) = state.quat_WB_xyzw[k];
-  for (int i = 0; i < model.num_joints(); ++i) q(7 + i) = state.q[i];
+  for (int i = 0; i < model.num_joints(); ++i) q(wbc::kBaseNq + i) = state.q[i];
   std::array<int, 4> wheels{};
   for (int w = 0; w < 4; ++w)
-    wheels[static_cast<std::size_t>(w)] = 7 + wbcd::robot_state_t::WHEEL_OFFSET + w;
+    wheels[static_cast<std::size_t>(w)] = wbc::kBaseNq + wbcd::robot_state_t::WHEEL_OFFSET + w;
   return wbcd::sim::MakeMissionAt(scenario, model, q, wheels, config.robot.nominal_posture,
                                   config.robot.wheel_radius_m, config.robot.end_effector_frame);
 }

@@ -171,11 +171,11 @@ std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const p
 Eigen::VectorXd ActuatorBandwidths(const Scenario& s, const wbc::Model& model,
                                    const std::array<std::string, kNumWheels>& wheel_joints) {
   Eigen::VectorXd f = Eigen::VectorXd::Constant(model.num_joints(), s.leg_bandwidth_hz);
-  for (int b : model.arm_bodies()) f(model.body(b).v_index - 6) = s.arm_bandwidth_hz;
+  for (int b : model.arm_bodies()) f(model.body(b).v_index - wbc::kBaseNv) = s.arm_bandwidth_hz;
   for (const std::string& name : wheel_joints) {
     const int b = model.FindJoint(name);
     if (b < 0) throw wbc::ConfigError("actuators: the model has no wheel joint " + name);
-    f(model.body(b).v_index - 6) = s.wheel_bandwidth_hz;
+    f(model.body(b).v_index - wbc::kBaseNv) = s.wheel_bandwidth_hz;
   }
   return f;
 }

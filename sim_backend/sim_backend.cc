@@ -43,7 +43,7 @@ void SimBackend::OnConfigure() {
   tau_max_.resize(na);
   for (int i = 1; i < model_.num_bodies(); ++i) {
     const wbc::Body& b = model_.bodies()[static_cast<std::size_t>(i)];
-    tau_max_(b.v_index - 6) = b.limits.effort;
+    tau_max_(b.v_index - wbc::kBaseNv) = b.limits.effort;
   }
   tau_applied_ = Eigen::VectorXd::Zero(na);
   q_ = Eigen::VectorXd::Zero(model_.nq());

@@ -234,7 +234,7 @@ void SimWorld::Step() noexcept {
   // Bullet clears the joint torques inside every stepSimulation: apply them each time.
   for (int i = 1; i < model_.num_bodies(); ++i) {
     const int v_index = model_.bodies()[static_cast<std::size_t>(i)].v_index;
-    mb_->addJointTorque(i - 1, tau_(v_index - 6));
+    mb_->addJointTorque(i - 1, tau_(v_index - wbc::kBaseNv));
   }
   if (door_) door_->ApplyTorques();
   world_->stepSimulation(params_.time_step_s, 0, params_.time_step_s);

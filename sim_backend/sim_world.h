@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "common/robot_layout.h"
 #include "sim_backend/multibody_builder.h"
 #include "sim_backend/world_objects.h"
 #include "wbc/model.h"
@@ -41,7 +42,7 @@ namespace wbcd::sim {
 class Door;
 class StaticObjects;
 
-inline constexpr int kNumWheels = 4;
+using common::kNumWheels;  // LF RF LH RH (common/robot_layout.h)
 
 /// Shape of the wheel colliders.
 enum class WheelCollider : std::uint8_t {
@@ -60,8 +61,9 @@ enum class WheelCollider : std::uint8_t {
 struct SimWorldParams {
   double time_step_s = 0.001;  ///< one Step() [s]: the control period
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< [m/s^2]
-  std::array<std::string, kNumWheels> wheel_joints = {"lf_wheel", "rf_wheel", "lh_wheel",
-                                                      "rh_wheel"};
+  std::array<std::string, kNumWheels> wheel_joints = {
+      std::string(common::kWheelJointNames[0]), std::string(common::kWheelJointNames[1]),
+      std::string(common::kWheelJointNames[2]), std::string(common::kWheelJointNames[3])};
   double wheel_radius_m = 0.1;  ///< cylinder (axis = wheel joint axis) or sphere radius [m]
   double wheel_width_m = 0.05;  ///< cylinder length [m] (kCylinder only)
   WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< the URDF's cylinder by default

@@ -26,6 +26,11 @@
 
 namespace wbc {
 
+/// Entries of q before the joints (p_WB, then the quaternion x y z w) and of v before the joint
+/// rates (the base twist w_WB_B, v_WBo_B): the joint i is q(kBaseNq + i), v(kBaseNv + i).
+inline constexpr int kBaseNq = 7;
+inline constexpr int kBaseNv = 6;
+
 enum class JointType : std::uint8_t {
   kFloating,    ///< the root body's 6-DOF joint to the world
   kRevolute,    ///< 1 DOF about `axis`, with position limits
@@ -130,8 +135,8 @@ class Model {
   std::vector<Frame> frames_;
   std::vector<int> quadruped_bodies_;
   std::vector<int> arm_bodies_;
-  int nq_ = 7;
-  int nv_ = 6;
+  int nq_ = kBaseNq;
+  int nv_ = kBaseNv;
   double total_mass_ = 0.0;
   double quadruped_mass_ = 0.0;
 };

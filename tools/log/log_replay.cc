@@ -16,6 +16,7 @@
 #include <wbcd/robot_state_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
+#include "common/robot_layout.h"
 #include "lcmtypes/decode.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
@@ -96,10 +97,10 @@ LogReplay::LogReplay(const wbc::Model& model, const Config& config, const sim::S
   if (ee_frame_ < 0) {
     throw wbc::ConfigError("wbcd-log: no frame " + config.robot.end_effector_frame);
   }
-  const std::array<std::string, sim::kNumWheels> wheels = wbc::ControllerSetup{}.wheel_joints;
-  for (std::size_t w = 0; w < wheels.size(); ++w) {
-    const int body = model.FindJoint(wheels[w]);
-    if (body < 0) throw wbc::ConfigError("wbcd-log: no wheel joint " + wheels[w]);
+  for (std::size_t w = 0; w < common::kWheelJointNames.size(); ++w) {
+    const std::string wheel(common::kWheelJointNames[w]);
+    const int body = model.FindJoint(wheel);
+    if (body < 0) throw wbc::ConfigError("wbcd-log: no wheel joint " + wheel);
     // robot_state_t.q is in the model's joint (velocity) order, after the 7 base coordinates.
     wheel_joint_[w] = model.bodies()[static_cast<std::size_t>(body)].q_index - 7;
   }
@@ -262,7 +263,7 @@ class LogReplay::Pass {
     CountTick();
     for (int k = 0; k < 3; ++k) q_(k) = state_.p_WB[k];
     for (int k = 0; k < 4; ++k) q_(3 + k) = state_.quat_WB_xyzw[k];
-    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) q_(7 + i) = state_.q[i];
+    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) q_(wbc::kBaseNq + i) = state_.q[i];
     if (!InMission()) return;
     const double t = DifferenceUs(state_.utime, stats_.mission_start_utime) * 1e-6;
     replay_.FillRecord(q_, t, reference_, &rec_);

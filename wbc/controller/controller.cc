@@ -200,7 +200,7 @@ void Controller::ComputeFeedback(const ControllerState& state,
   if (!w.enabled) return;
   for (int k = 0; k < kNumWheels; ++k) {
     const Body& wheel = model_.body(wheel_bodies_[static_cast<std::size_t>(k)]);
-    const int j = wheel.v_index - 6;
+    const int j = wheel.v_index - kBaseNv;
     const double t = w.stiffness_nm_per_rad * (reference.q_wheel(k) - state.q(wheel.q_index)) +
                      w.damping_nms_per_rad * (reference.qd_wheel(k) - state.v(wheel.v_index));
     // At most half the wheel's torque: the QP keeps the rest to balance the tasks.

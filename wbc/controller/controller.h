@@ -31,8 +31,11 @@ namespace wbc {
 /// What the controller needs beyond ControllerConfig.
 struct ControllerSetup {
   ControllerConfig config;
-  std::array<std::string, kNumWheels> wheel_joints = {"lf_wheel", "rf_wheel", "lh_wheel",
-                                                      "rh_wheel"};
+  std::array<std::string, kNumWheels> wheel_joints = {
+      std::string(wbcd::common::kWheelJointNames[0]),
+      std::string(wbcd::common::kWheelJointNames[1]),
+      std::string(wbcd::common::kWheelJointNames[2]),
+      std::string(wbcd::common::kWheelJointNames[3])};
   double wheel_radius_m = 0.1;
   std::string end_effector_frame = "arm_ee";
   double control_period_s = 0.001;  ///< horizon of the position and velocity limit rows [s]

@@ -8,11 +8,12 @@
 #include <array>
 #include <cstdint>
 
+#include "common/robot_layout.h"
 #include "wbc/qp/qp_problem.h"
 
 namespace wbc {
 
-inline constexpr int kNumWheels = 4;
+using wbcd::common::kNumWheels;  // LF RF LH RH (common/robot_layout.h)
 
 /// The estimated state of the robot.
 struct ControllerState {

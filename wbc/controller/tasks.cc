@@ -223,7 +223,7 @@ class PostureTask final : public Task {
     for (int r = 0; r < dim_; ++r) {
       const int j = joints_[static_cast<std::size_t>(r)];  // joint index, velocity 6 + j
       J(r, 6 + j) = 1.0;
-      error_(r) = ctx.reference.posture(j) - ctx.state.q(7 + j);
+      error_(r) = ctx.reference.posture(j) - ctx.state.q(kBaseNq + j);
       ed_(r) = -ctx.state.v(6 + j);
     }
     Impedance(zero_, error_, ed_, xdd_ref);

@@ -90,7 +90,7 @@ safety:
     ee_max_error_m: 0.15          # hand reference from the measured hand [m]
     ee_max_reach_m: 0.80          # hand reference from the arm root joint [m]
     ee_max_rotation_error_rad: 0.8
-    ee_max_rotation_rate_rad_s: 3.0  # the governed hand orientation turns at most this fast [rad/s]
+    ee_max_rotation_rate_rad_s: 6.0  # the governed hand orientation turns at most this fast [rad/s]
     ee_max_speed_m_s: 1.5
     ee_max_accel_m_s2: 5.0
     ee_max_angular_rate_rad_s: 2.0

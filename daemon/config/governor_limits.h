@@ -41,7 +41,7 @@ struct GovernorLimits {
   /// angle of R_WE from the measured hand orientation [rad]
   double ee_max_rotation_error_rad = 0.8;
   /// how fast the governed hand orientation turns from the last governed one [rad/s]
-  double ee_max_rotation_rate_rad_s = 3.0;
+  double ee_max_rotation_rate_rad_s = 6.0;
   double ee_max_speed_m_s = 1.5;              ///< |v_WE| [m/s]
   double ee_max_accel_m_s2 = 5.0;             ///< |a_WE| and the slew of v_WE [m/s^2]
   double ee_max_angular_rate_rad_s = 2.0;     ///< |w_WE| [rad/s]

@@ -63,15 +63,6 @@ target_link_libraries(wbcd PRIVATE wbcd::daemon)
 include(GNUInstallDirs)
 install(TARGETS wbcd RUNTIME DESTINATION lib/wbcd)
 
-# wbcd-planner (docs/planner.md, "The planner process"): a separate process running a mission of planner/ over LCM. Built here
-# and not in planner/ because it needs the daemon's LCM conversions; it reads the scenario files
-# with sim_backend's loader.
-add_executable(wbcd-planner ${PROJECT_SOURCE_DIR}/planner/wbcd_planner_main.cc)
-wbcd_target_settings(wbcd-planner)
-target_include_directories(wbcd-planner PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::scenario)
-install(TARGETS wbcd-planner RUNTIME DESTINATION lib/wbcd)
-
 # wbcd-cmd: operator requests (enable, damp, estop, clear-fault) over LCM.
 add_executable(wbcd-cmd ${PROJECT_SOURCE_DIR}/tools/cmd/wbcd_cmd_main.cc)
 wbcd_target_settings(wbcd-cmd)

@@ -15,6 +15,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/log/log.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/status/status.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/planner/planner.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/rig/rig.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/completion/completion.cmake)
 
 # The controller tick.

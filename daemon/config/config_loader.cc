@@ -8,9 +8,9 @@
 #include <optional>
 #include <set>
 
-#include "daemon/config/config.h"
 #include "common/yaml_overrides.h"
 #include "common/yaml_reader.h"
+#include "daemon/config/config.h"
 #include "wbc/errors.h"
 
 namespace wbcd {

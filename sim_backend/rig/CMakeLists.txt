@@ -25,9 +25,3 @@ wbcd_target_settings(rig_engine)
 target_include_directories(rig_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rig_engine PUBLIC wbcd::rig_nodes wbcd::hal_can_map wbcd::sim_backend)
 
-# wbcd-rig: the nodes on SocketCAN (reads the daemon's configuration and CAN map).
-add_executable(wbcd-rig wbcd_rig_main.cc)
-wbcd_target_settings(wbcd-rig)
-target_link_libraries(wbcd-rig PRIVATE wbcd::rig_engine wbcd::scenario wbcd::config)
-include(GNUInstallDirs)
-install(TARGETS wbcd-rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

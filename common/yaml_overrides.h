@@ -1,9 +1,9 @@
 #pragma once
-// `--set key.path=value` overrides of a YAML document (wbcd, wbcd-sim and the tools that read the configuration, the CAN map or a scenario). An
-// override replaces the value of a key that already exists in the file; it is applied to the
-// parsed document before the strict reader sees it, so the value goes through the same
-// validation as the file's (range, type, unknown keys). A key the file lacks, a non-scalar
-// target or a malformed assignment is a wbc::ConfigError naming the assignment.
+// `--set key.path=value` overrides of a YAML document (wbcd, wbcd-sim and the tools that read the
+// configuration, the CAN map or a scenario). An override replaces the value of a key that already
+// exists in the file; it is applied to the parsed document before the strict reader sees it, so the
+// value goes through the same validation as the file's (range, type, unknown keys). A key the file
+// lacks, a non-scalar target or a malformed assignment is a wbc::ConfigError naming the assignment.
 
 #include <yaml-cpp/yaml.h>
 

@@ -105,7 +105,7 @@ safety:
     # The velocity references within these of the measured ones (braking never limited).
     com_max_velocity_error_m_s: 0.1
     com_max_angular_rate_error_rad_s: 0.25
-    wheel_max_rate_error_rad_s: 1.0   # from the rate that rolls at the hub's velocity
+    wheel_max_rate_error_rad_s: 3.0   # from the rate that rolls at the hub's velocity
     posture_limit_margin_rad: 0.1   # arm posture kept inside the joint limits [rad]
     max_suspension_offset_m: 0.05   # suspension_x_B from its value at ENABLE [m]
     max_suspension_rate_m_s: 0.2

@@ -60,7 +60,7 @@ struct GovernorLimits {
   /// [m/s, rad/s, rad/s].
   double com_max_velocity_error_m_s = 0.1;
   double com_max_angular_rate_error_rad_s = 0.25;
-  double wheel_max_rate_error_rad_s = 1.0;
+  double wheel_max_rate_error_rad_s = 3.0;
   // Posture (lowest priority) and suspension (eq. 31).
   double posture_limit_margin_rad = 0.1;  ///< arm posture kept this far inside the joint limits
   double max_suspension_offset_m = 0.05;  ///< suspension_x_B from its value at ENABLE [m]

@@ -11,6 +11,7 @@
 #include <wbcd/robot_state_t.hpp>
 
 #include "wbc/controller/controller_io.h"
+#include "wbc/model.h"
 
 namespace wbcd {
 
@@ -30,5 +31,15 @@ void FromLcm(const reference_t& msg, const Eigen::VectorXd& nominal_posture,
 /// true and the arm's posture entries are copied.
 void ToLcm(const wbc::ControllerReference& ref, const WheelModes& wheel_modes,
            reference_t* msg) noexcept;
+
+/// The configuration q (nq, wbc/model.h: p_WB, quaternion x y z w, the joints in the messages'
+/// order, which the daemon checks is the model's) of a robot_state_t: the one conversion the
+/// planner (its mission's start) and wbcd-log (the ticks it rebuilds) share. `q` sized nq.
+/// Inline: wbcd-log uses it without linking the daemon.
+inline void ConfigurationFromLcm(const robot_state_t& state, Eigen::VectorXd* q) noexcept {
+  for (int k = 0; k < 3; ++k) (*q)(k) = state.p_WB[k];
+  for (int k = 0; k < 4; ++k) (*q)(3 + k) = state.quat_WB_xyzw[k];
+  for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) (*q)(wbc::kBaseNq + i) = state.q[i];
+}
 
 }  // namespace wbcd

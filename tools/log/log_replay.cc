@@ -17,6 +17,7 @@
 #include <wbcd/wbc_status_t.hpp>
 
 #include "common/robot_layout.h"
+#include "daemon/reference_convert.h"
 #include "lcmtypes/decode.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
@@ -261,9 +262,7 @@ class LogReplay::Pass {
     ++stats_.states;
     Flush();
     CountTick();
-    for (int k = 0; k < 3; ++k) q_(k) = state_.p_WB[k];
-    for (int k = 0; k < 4; ++k) q_(3 + k) = state_.quat_WB_xyzw[k];
-    for (int i = 0; i < robot_state_t::NUM_JOINTS; ++i) q_(wbc::kBaseNq + i) = state_.q[i];
+    ConfigurationFromLcm(state_, &q_);
     if (!InMission()) return;
     const double t = DifferenceUs(state_.utime, stats_.mission_start_utime) * 1e-6;
     replay_.FillRecord(q_, t, reference_, &rec_);

@@ -144,9 +144,7 @@ std::unique_ptr<wbcd::planner::Mission> MakeMission(const wbcd::Config& config,
                                                     const wbcd::sim::Scenario& scenario,
                                                     const wbcd::robot_state_t& state) {
   Eigen::VectorXd q = model.NeutralConfiguration();
-  for (int k = 0; k < 3; ++k) q(k) = state.p_WB[k];
-  for (int k = 0; k < 4; ++k) q(3 + k) = state.quat_WB_xyzw[k];
-  for (int i = 0; i < model.num_joints(); ++i) q(wbc::kBaseNq + i) = state.q[i];
+  wbcd::ConfigurationFromLcm(state, &q);
   std::array<int, 4> wheels{};
   for (int w = 0; w < 4; ++w)
     wheels[static_cast<std::size_t>(w)] = wbc::kBaseNq + wbcd::robot_state_t::WHEEL_OFFSET + w;

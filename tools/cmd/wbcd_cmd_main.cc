@@ -27,14 +27,11 @@
 
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
+#include "hal/clock.h"
 
 namespace {
 
-std::int64_t MonotonicUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t.tv_sec * 1000000LL + t.tv_nsec / 1000;
-}
+using hal::MonotonicUs;  // hal/clock.h
 
 int Run(int argc, char** argv) {
   const std::map<std::string, std::int8_t> kRequests = {

@@ -43,6 +43,7 @@
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
 #include "daemon/reference_convert.h"
+#include "hal/clock.h"
 #include "lcmtypes/decode.h"
 #include "planner/door_plan.h"
 #include "planner/mission.h"
@@ -56,11 +57,7 @@ std::atomic<bool> g_stop{false};
 
 void OnSignal(int) { g_stop.store(true); }
 
-std::int64_t MonotonicUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
-}
+using hal::MonotonicUs;  // hal/clock.h
 
 struct Args {
   std::string config;

@@ -24,6 +24,7 @@
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
+#include "hal/clock.h"
 #include "lcmtypes/decode.h"
 #include "tools/status/status_view.h"
 
@@ -32,11 +33,7 @@ namespace {
 std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop.store(true); }
 
-std::int64_t MonotonicUs() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000 + t.tv_nsec / 1000;
-}
+using hal::MonotonicUs;  // hal/clock.h
 
 // Decodes into `in`; a message that does not decode is counted, never shown.
 struct Listener {

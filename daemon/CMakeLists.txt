@@ -9,7 +9,7 @@ add_library(wbcd_config
 add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(wbcd_config PUBLIC wbcd::wbc wbcd::hal_can_map PRIVATE wbcd::common yaml-cpp)
+target_link_libraries(wbcd_config PUBLIC wbcd::wbc_controller wbcd::hal_can_map PRIVATE wbcd::common yaml-cpp)
 # --version (config/command_line.cc): the version and git commit, read at configure time.
 include(WbcdVersion)
 target_include_directories(wbcd_config PRIVATE ${WBCD_VERSION_DIR})
@@ -52,7 +52,7 @@ target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 # sim_backend PRIVATE: only backend_factory.cc builds a SimBackend; the daemon's headers and its
 # users never see Bullet (docs/architecture.md, "Layers").
 target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
-  wbcd::hal_can_backend wbcd::wbc PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation
+  wbcd::hal_can_backend wbcd::wbc_controller PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation
   wbcd::sim_backend wbcd::scenario)
 
 add_executable(wbcd wbcd_main.cc config_check.cc)

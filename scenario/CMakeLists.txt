@@ -5,5 +5,5 @@ add_library(wbcd_scenario STATIC scenario.cc closed_loop.cc standing_robot.cc)
 add_library(wbcd::scenario ALIAS wbcd_scenario)
 wbcd_target_settings(wbcd_scenario)
 target_include_directories(wbcd_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(wbcd_scenario PUBLIC wbcd::sim_backend wbcd::planner wbcd::wbc
+target_link_libraries(wbcd_scenario PUBLIC wbcd::sim_backend wbcd::planner wbcd::wbc_controller
   PRIVATE wbcd::estimation wbcd::common yaml-cpp)

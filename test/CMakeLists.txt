@@ -5,14 +5,15 @@ add_library(wbcd_test_support
 )
 wbcd_target_settings(wbcd_test_support)
 target_include_directories(wbcd_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-# Through wbc it gets Eigen and, when WBCD_CHECK_RUNTIME_MALLOC is on, EIGEN_RUNTIME_NO_MALLOC:
-# the same definition as every test that includes no_alloc_guard.h.
-target_link_libraries(wbcd_test_support PUBLIC wbcd::wbc)
+# Through wbc_spatial (the lowest wbc target; the guard itself uses no wbc code) it gets Eigen
+# and, when WBCD_CHECK_RUNTIME_MALLOC is on, EIGEN_RUNTIME_NO_MALLOC: the same definition as
+# every test that includes no_alloc_guard.h.
+target_link_libraries(wbcd_test_support PUBLIC wbcd::wbc_spatial)
 
-wbcd_add_gtest(model_loader_test SOURCES model_loader_test.cc LIBS wbcd::wbc)
+wbcd_add_gtest(model_loader_test SOURCES model_loader_test.cc LIBS wbcd::wbc_model)
 wbcd_add_gtest(config_loader_test SOURCES config_loader_test.cc LIBS wbcd::config)
 wbcd_add_gtest(command_line_test SOURCES command_line_test.cc LIBS wbcd::config)
-wbcd_add_gtest(model_tool_test SOURCES model_tool_test.cc LIBS wbcd::wbc)
+wbcd_add_gtest(model_tool_test SOURCES model_tool_test.cc LIBS wbcd::wbc_model)
 add_dependencies(model_tool_test wbcd-model)
 target_compile_definitions(model_tool_test PRIVATE WBCD_MODEL_TOOL="$<TARGET_FILE:wbcd-model>")
 

@@ -9,7 +9,7 @@ add_executable(wbcd-model
 )
 wbcd_target_settings(wbcd-model)
 target_include_directories(wbcd-model PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-model PRIVATE wbcd::wbc wbcd::config nlohmann_json::nlohmann_json)
+target_link_libraries(wbcd-model PRIVATE wbcd::wbc_dynamics wbcd::config nlohmann_json::nlohmann_json)
 include(${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)
@@ -21,7 +21,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/completion/completion.cmake)
 
 # The controller tick.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)
-list(APPEND WBCD_BENCH_LIBS wbcd::wbc wbcd::config)
+list(APPEND WBCD_BENCH_LIBS wbcd::wbc_controller wbcd::config)
 
 # The simulated closed loop: its real-time factor.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/closed_loop_bench.cc)

@@ -1,13 +1,13 @@
 wbcd_add_gtest(contact_elimination_test SOURCES controller/contact_elimination_test.cc
-               LIBS wbcd::wbc wbcd_test_support)
+               LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(nullspace_task_maps_test SOURCES controller/nullspace_task_maps_test.cc
-               LIBS wbcd::wbc wbcd_test_support)
+               LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(qp_formulation_test SOURCES controller/qp_formulation_test.cc
-               LIBS wbcd::wbc wbcd_test_support)
+               LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(controller_test SOURCES controller/controller_test.cc
-               LIBS wbcd::wbc wbcd::ipopt wbcd::config wbcd_test_support)
+               LIBS wbcd::wbc_controller wbcd::ipopt wbcd::config wbcd_test_support)
 wbcd_add_gtest(conflicting_tasks_test SOURCES controller/conflicting_tasks_test.cc
-               LIBS wbcd::wbc wbcd::config)
-wbcd_add_gtest(tasks_test SOURCES controller/tasks_test.cc LIBS wbcd::wbc wbcd::config)
+               LIBS wbcd::wbc_controller wbcd::config)
+wbcd_add_gtest(tasks_test SOURCES controller/tasks_test.cc LIBS wbcd::wbc_controller wbcd::config)
 wbcd_add_gtest(motion_generator_test SOURCES controller/motion_generator_test.cc
-               LIBS wbcd::wbc wbcd::config wbcd_test_support)
+               LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)

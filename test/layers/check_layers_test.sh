@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Tests of scripts/check-layers on the fake trees of test/data/layers/ (each with its own
 # docs/architecture.md "Layers" tables): a clean tree with one listed violation passes; an
-# upward include, a listed violation that is gone, an upward link and a PUBLIC link where only
-# PRIVATE is allowed each fail with the file and line. Usage: check_layers_test.sh SOURCE_DIR
+# upward include, a listed violation that is gone, an upward link, a PUBLIC link where only
+# PRIVATE is allowed and a target that compiles another layer's source (through a fragment's
+# list) each fail with the file and line. Usage: check_layers_test.sh SOURCE_DIR
 set -uo pipefail
 src="${1:?usage: check_layers_test.sh SOURCE_DIR}"
 check="$src/scripts/check-layers"
@@ -51,6 +52,8 @@ expect stale stale 1 'docs/architecture.md:12: listed violation `low/sideways.cc
 expect link link 1 \
   'CMakeLists.txt:5: target high (`high`) links PUBLIC low of `low`, which it may link only PRIVATE' \
   'CMakeLists.txt:7: target low (`low`) links PRIVATE high of `high`, which it may not use'
+expect sources sources 1 \
+  'CMakeLists.txt:4: target low (`low`) compiles high/high.cc of `high`: a target holds the sources of its layer only'
 
 # The real tree's document must at least parse (its violations are scripts/test's business).
 out="$("$check" --root "$src" 2>&1)"

@@ -1,0 +1,5 @@
+include(${CMAKE_CURRENT_SOURCE_DIR}/high/sources.cmake)
+add_library(high ${CMAKE_CURRENT_SOURCE_DIR}/high/high.cc)
+add_library(low low/low.cc)
+target_sources(low PRIVATE ${HIGH_SOURCES})
+target_link_libraries(high PRIVATE low)

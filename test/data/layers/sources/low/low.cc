@@ -1,0 +1,3 @@
+#include "low/low.h"
+
+int LowTwice() { return 2 * Low(); }

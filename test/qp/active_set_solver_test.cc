@@ -8,8 +8,8 @@
 #include <limits>
 #include <random>
 
-#include "test/qp/random_qp.h"
 #include "test/support/no_alloc_guard.h"
+#include "tools/qp/random_qp.h"
 #include "wbc/qp/kkt.h"
 
 namespace wbc::qp {

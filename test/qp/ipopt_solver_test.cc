@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "test/qp/random_qp.h"
+#include "tools/qp/random_qp.h"
 #include "wbc/qp/active_set_solver.h"
 #include "wbc/qp/kkt.h"
 

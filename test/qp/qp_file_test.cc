@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "test/qp/random_qp.h"
+#include "tools/qp/random_qp.h"
 #include "wbc/errors.h"
 #include "wbc/qp/active_set_solver.h"
 

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <vector>
 
-#include "test/qp/random_qp.h"
+#include "tools/qp/random_qp.h"
 #include "wbc/qp/active_set_solver.h"
 #include "wbc/qp/ipopt_solver.h"
 

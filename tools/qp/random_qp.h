@@ -1,7 +1,8 @@
 #pragma once
 // Seeded random QPs of the controller's shape (22 variables, 12 equalities, 100 two-sided rows,
-// bounds), shared by the QP tests and tools/bench/qp_bench.cc. Construction allocates: call it
-// outside allocation guards and timed regions.
+// bounds), drawn by the QP benchmarks (tools/bench/qp_bench.cc) and the QP tests: a tool-level
+// helper beside wbcd-qp, so that a benchmark needs no test header (docs/architecture.md,
+// "Layers"). Construction allocates: call it outside allocation guards and timed regions.
 
 #include <cstdint>
 #include <limits>

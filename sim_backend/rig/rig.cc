@@ -60,12 +60,13 @@ Rig::Rig(const wbc::Model& model, RigOptions options)
     hold_kp_.resize(static_cast<std::size_t>(na));
     hold_kd_.resize(static_cast<std::size_t>(na));
     for (int j = 0; j < na; ++j) {
-      const double inertia = M(6 + j, 6 + j);  // [kg m^2]
+      const double inertia = M(wbc::kBaseNv + j, wbc::kBaseNv + j);  // [kg m^2]
       bool wheel = false;
       for (const std::string& w : options_.sim.world.wheel_joints) {
         const int body = model_.FindJoint(w);
-        wheel = wheel ||
-                (body >= 0 && model_.bodies()[static_cast<std::size_t>(body)].v_index - 6 == j);
+        wheel =
+            wheel || (body >= 0 &&
+                      model_.bodies()[static_cast<std::size_t>(body)].v_index - wbc::kBaseNv == j);
       }
       const auto ju = static_cast<std::size_t>(j);
       if (wheel) {

@@ -1,6 +1,7 @@
 #include "scenario/standing_robot.h"
 
 #include "scenario/scenario.h"
+#include "wbc/dynamics/standing_posture.h"
 
 namespace wbcd::sim {
 
@@ -8,9 +9,7 @@ SimBackendParams StandingRobotParams(const wbc::Model& model,
                                      const Eigen::VectorXd& nominal_posture, double period_s,
                                      double wheel_radius_m, const std::string& sim_world) {
   SimBackendParams p;
-  p.initial_q = model.NeutralConfiguration();
-  p.initial_q(2) = kStandingBaseHeightM;
-  p.initial_q.tail(model.num_joints()) = nominal_posture;
+  p.initial_q = wbc::StandingConfiguration(model, nominal_posture, wheel_radius_m);
   p.world.time_step_s = period_s;
   p.world.wheel_radius_m = wheel_radius_m;
   if (!sim_world.empty()) {

@@ -11,9 +11,7 @@
 
 namespace wbcd::sim {
 
-/// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
-inline constexpr double kStandingBaseHeightM = 0.5785;
-
+/// The base starts at wbc::StandingStartHeightM of the nominal posture: the wheels on the ground.
 /// \param nominal_posture  config robot.nominal_posture (na) [rad]
 /// \param sim_world        a scenario file (config/scenarios/*.yaml) whose world, sensors and
 ///                         actuators to use; "" for flat ground, ideal sensors and actuators

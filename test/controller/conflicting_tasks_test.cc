@@ -18,6 +18,7 @@
 #include "wbc/controller/controller.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/standing_posture.h"
 
 namespace {
 
@@ -65,8 +66,8 @@ Errors MeanErrors(wbc::Formulation formulation, int cases, bool contact_consiste
   Errors sum;
   for (int k = 0; k < cases; ++k) {
     wbc::ControllerState state = controller.MakeState();
-    state.q(2) = 0.5785;
-    state.q.tail(model.num_joints()) = robot.config.robot.nominal_posture;
+    state.q = wbc::StandingConfiguration(model, robot.config.robot.nominal_posture,
+                                         robot.config.robot.wheel_radius_m);
     const int arm = 7 + 16;                  // q index of arm_1
     state.q(arm + 0) = 1.0 * u(rng);         // yaw
     state.q(arm + 1) = -0.3 + 0.3 * u(rng);  // shoulder pitch, pointing forward and up

@@ -17,6 +17,7 @@
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
 #include "wbc/dynamics/rnea.h"
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/dynamics/wheel_contact.h"
 #include "wbc/qp/ipopt_solver.h"
 #include "wbc/qp/qp_file.h"
@@ -24,7 +25,6 @@
 namespace {
 
 const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-constexpr double kBaseHeight = 0.5785;  // docs/robot-model.md: wheels on the ground
 
 struct Robot {
   wbcd::LoadedRobot loaded = wbcd::LoadConfigAndModel(kConfig);
@@ -53,9 +53,8 @@ struct Robot {
   }
 
   Eigen::VectorXd NominalQ() const {
-    Eigen::VectorXd q = model.NeutralConfiguration();
-    q(2) = kBaseHeight;
-    q.tail(model.num_joints()) = loaded.config.robot.nominal_posture;
+    Eigen::VectorXd q = wbc::StandingConfiguration(model, loaded.config.robot.nominal_posture,
+                                                   loaded.config.robot.wheel_radius_m);
     return q;
   }
 };

@@ -20,13 +20,13 @@
 #include "wbc/dynamics/crba.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/dynamics/wheel_contact.h"
 #include "wbc/errors.h"
 
 namespace {
 
 const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-constexpr double kBaseHeight = 0.5785;  // docs/robot-model.md: wheels on the ground
 // Every quantity compared below is O(1..10) in SI units and comes out of a few dense products of
 // size <= 28 and a 6 x 6 / 12 x 4 solve with condition numbers O(10): the rounding error is
 // ~1e-13. 1e-9 leaves four orders of margin and still fails any modelling error (a wrong sign,
@@ -44,9 +44,8 @@ struct Robot {
   }
 
   Eigen::VectorXd NominalQ() const {
-    Eigen::VectorXd q = model.NeutralConfiguration();
-    q(2) = kBaseHeight;
-    q.tail(model.num_joints()) = loaded.config.robot.nominal_posture;
+    Eigen::VectorXd q = wbc::StandingConfiguration(model, loaded.config.robot.nominal_posture,
+                                                   loaded.config.robot.wheel_radius_m);
     return q;
   }
 };

@@ -16,6 +16,7 @@
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/dynamics/workspace.h"
 
 namespace wbcd {
@@ -80,9 +81,8 @@ class CanRtLoopTest : public ::testing::TestWithParam<double> {
   void SendDrive(double t, double speed) {
     const wbc::Model& model = f_->robot_->model;
     if (!have_start_) {
-      Eigen::VectorXd q0 = model.NeutralConfiguration();
-      q0(2) = sim::kStandingBaseHeightM;
-      q0.tail(model.num_joints()) = f_->robot_->config.robot.nominal_posture;
+      Eigen::VectorXd q0 = wbc::StandingConfiguration(
+          model, f_->robot_->config.robot.nominal_posture, f_->robot_->config.robot.wheel_radius_m);
       wbc::Workspace ws(model);
       wbc::ForwardKinematics(model, q0, &ws);
       const wbc::RigidTransform X_WE =
@@ -112,6 +112,12 @@ class CanRtLoopTest : public ::testing::TestWithParam<double> {
     r.valid_us = 100'000;
     channels_->references.Write(r);
   }
+  /// Where the standing start puts the base [m].
+  double StandingZ() const {
+    const Config& c = f_->robot_->config;
+    return wbc::StandingStartHeightM(f_->robot_->model, c.robot.nominal_posture,
+                                     c.robot.wheel_radius_m);
+  }
   bool have_start_ = false;
   Eigen::Vector3d p_E0_, p_G0_;
   Eigen::Quaterniond R_E0_;
@@ -132,7 +138,7 @@ TEST_P(CanRtLoopTest, EnablesAndStandsOverCan) {
   Ticks(2.0);
   EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
   const hal::State& truth = f_->rig_->state();
-  EXPECT_NEAR(truth.base_position_W.z(), sim::kStandingBaseHeightM, 0.03);
+  EXPECT_NEAR(truth.base_position_W.z(), StandingZ(), 0.03);
   EXPECT_LT(truth.base_velocity_W.norm(), 0.05);
   EXPECT_EQ(loop_->last_snapshot().read_failures, 0);
 }
@@ -142,7 +148,7 @@ TEST_P(CanRtLoopTest, EnabledFromTheFirstTick) {
   Command(Request::kEnable);
   Ticks(2.0);
   EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
-  EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.03);
+  EXPECT_NEAR(f_->rig_->state().base_position_W.z(), StandingZ(), 0.03);
 }
 
 TEST_P(CanRtLoopTest, DrivesAShortDistance) {
@@ -157,7 +163,7 @@ TEST_P(CanRtLoopTest, DrivesAShortDistance) {
   EXPECT_EQ(mode(), Mode::kActive) << LastTransition();
   // 0.09 m of ramp and 3.4 s at 0.3 m/s: about 1.1 m.
   EXPECT_NEAR(f_->rig_->state().base_position_W.x() - x0, 1.11, 0.15);
-  EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.03);
+  EXPECT_NEAR(f_->rig_->state().base_position_W.z(), StandingZ(), 0.03);
 }
 
 TEST_P(CanRtLoopTest, DriveFaultDampsThenClearFaultAndEnableRecover) {
@@ -182,7 +188,7 @@ TEST_P(CanRtLoopTest, DriveFaultDampsThenClearFaultAndEnableRecover) {
   Command(Request::kEnable);
   Ticks(1.0);
   EXPECT_EQ(mode(), Mode::kActive);
-  EXPECT_NEAR(f_->rig_->state().base_position_W.z(), sim::kStandingBaseHeightM, 0.05);
+  EXPECT_NEAR(f_->rig_->state().base_position_W.z(), StandingZ(), 0.05);
 }
 
 // A node that resets while ACTIVE (here by another master's NMT reset communication) lost its

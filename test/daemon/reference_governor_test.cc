@@ -407,7 +407,7 @@ RunResult RunStream(unsigned seed, unsigned families, double seconds, double gap
   return result;
 }
 
-// Bounds of "did not fall": the base origin stands at 0.5785 m (scenario/standing_robot.h);
+// Bounds of "did not fall": the base origin stands at about 0.58 m (wbc::StandingStartHeightM);
 // a base below 0.35 m or tilted by more than 0.3 rad (17 deg) is a robot that no longer stands.
 constexpr double kMinBaseZM = 0.35;
 constexpr double kMaxTiltRad = 0.3;

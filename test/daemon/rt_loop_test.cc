@@ -20,6 +20,7 @@
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/standing_posture.h"
 
 namespace wbcd {
 namespace {
@@ -78,9 +79,8 @@ class RtLoopTest : public ::testing::Test {
     accepted_.ref.posture = robot_->config.robot.nominal_posture;
     // The end effector where the initial (standing, nominal) configuration puts it, relative to
     // the base: the references below keep it there while the base moves.
-    Eigen::VectorXd q0 = robot_->model.NeutralConfiguration();
-    q0(2) = sim::kStandingBaseHeightM;
-    q0.tail(robot_->model.num_joints()) = robot_->config.robot.nominal_posture;
+    Eigen::VectorXd q0 = wbc::StandingConfiguration(
+        robot_->model, robot_->config.robot.nominal_posture, robot_->config.robot.wheel_radius_m);
     wbc::Workspace ws(robot_->model);
     wbc::ForwardKinematics(robot_->model, q0, &ws);
     const wbc::RigidTransform X_WE = wbc::FramePose(
@@ -110,7 +110,7 @@ class RtLoopTest : public ::testing::Test {
   // `wheel_rate` [rad/s], accepted now with a 50 ms horizon.
   void SendReference(double wheel_rate = 0.0) {
     const TickSnapshot& s = loop_->last_snapshot();
-    const Eigen::Vector3d p_WB0(s.state.p_WB[0], s.state.p_WB[1], sim::kStandingBaseHeightM);
+    const Eigen::Vector3d p_WB0(s.state.p_WB[0], s.state.p_WB[1], StandingZ());
     accepted_.ref.p_WG = p_WB0 + p_BG0_;
     accepted_.ref.R_WB.setIdentity();
     accepted_.ref.qd_wheel.setConstant(wheel_rate);
@@ -125,6 +125,11 @@ class RtLoopTest : public ::testing::Test {
     channels_->references.Write(accepted_);
   }
   double BaseZ() const { return loop_->last_snapshot().state.p_WB[2]; }
+  /// Where the standing start puts the base [m].
+  double StandingZ() const {
+    return wbc::StandingStartHeightM(robot_->model, robot_->config.robot.nominal_posture,
+                                     robot_->config.robot.wheel_radius_m);
+  }
   Mode mode() const { return loop_->safety().mode(); }
 
   std::unique_ptr<LoadedRobot> robot_;
@@ -162,7 +167,7 @@ TEST_F(RtLoopTest, EnableWithoutReferenceHoldsTheRobotStanding) {
   EXPECT_EQ(s.transitions, 3);  // startup, enable, stale report
   Ticks(2000);
   EXPECT_EQ(mode(), Mode::kActive);
-  EXPECT_NEAR(BaseZ(), sim::kStandingBaseHeightM, 0.03);
+  EXPECT_NEAR(BaseZ(), StandingZ(), 0.03);
   EXPECT_NEAR(loop_->last_snapshot().state.p_WB[0], 0.0, 0.02);
   for (int w = 0; w < 4; ++w) EXPECT_LT(std::abs(loop_->last_snapshot().state.qd[12 + w]), 0.05);
 }
@@ -205,7 +210,7 @@ TEST_F(RtLoopTest, FollowsAFreshReferenceAndHoldsAndBrakesWhenItGoesStale) {
   Ticks(1500);
   for (int w = 0; w < 4; ++w) EXPECT_LT(std::abs(loop_->last_snapshot().state.qd[12 + w]), 0.3);
   EXPECT_EQ(mode(), Mode::kActive);
-  EXPECT_NEAR(BaseZ(), sim::kStandingBaseHeightM, 0.05);
+  EXPECT_NEAR(BaseZ(), StandingZ(), 0.05);
 }
 
 TEST_F(RtLoopTest, ReadFailureDampsThenFaultsAndClearsOnlyWhenReadsWork) {

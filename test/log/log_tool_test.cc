@@ -43,6 +43,7 @@
 #include "scenario/closed_loop.h"
 #include "test/support/run_tool.h"
 #include "tools/sim/sim_report.h"
+#include "wbc/dynamics/standing_posture.h"
 
 namespace {
 
@@ -151,9 +152,8 @@ const DriveRun& Drive() {
     wbcd::sim::ClosedLoopSetup setup;
     setup.controller = wbcd::ControllerSetupFrom(robot.config);
     setup.nominal_posture = robot.config.robot.nominal_posture;
-    setup.backend.initial_q = model.NeutralConfiguration();
-    setup.backend.initial_q(2) = 0.5785;  // standing base height, docs/robot-model.md [m]
-    setup.backend.initial_q.tail(model.num_joints()) = robot.config.robot.nominal_posture;
+    setup.backend.initial_q = wbc::StandingConfiguration(model, robot.config.robot.nominal_posture,
+                                                         robot.config.robot.wheel_radius_m);
     setup.backend.world.time_step_s = robot.config.control_period_s;
     setup.backend.world.wheel_radius_m = robot.config.robot.wheel_radius_m;
     setup.drive.speed_m_s = 1.0;  // config/scenarios/drive.yaml's profile

@@ -17,6 +17,7 @@
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/errors.h"
 
 namespace {
@@ -30,13 +31,22 @@ using wbcd::planner::WallPlan;
 using wbcd::planner::WallPlanParams;
 
 const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-constexpr double kBaseHeight = 0.5785;
+
+// Where the standing start puts the base [m].
+double BaseHeight() {
+  static const double h = [] {
+    const wbcd::LoadedRobot r = wbcd::LoadConfigAndModel(kConfig);
+    return wbc::StandingStartHeightM(r.model, r.config.robot.nominal_posture,
+                                     r.config.robot.wheel_radius_m);
+  }();
+  return h;
+}
 
 Path DrivePath() {
   Path path;
   path.drive.speed_m_s = 1.0;
   path.drive.accel_m_s2 = 0.5;
-  path.p_WB0 = Eigen::Vector3d(0.0, 0.0, kBaseHeight);
+  path.p_WB0 = Eigen::Vector3d(0.0, 0.0, BaseHeight());
   return path;
 }
 
@@ -134,9 +144,8 @@ TEST(WallPlan, SmoothAndPressingOnTheFaceDuringTheWash) {
 class MissionTest : public ::testing::Test {
  protected:
   MissionTest() : robot_(wbcd::LoadConfigAndModel(kConfig)), ws_(robot_.model) {
-    q0_ = robot_.model.NeutralConfiguration();
-    q0_(2) = kBaseHeight;
-    q0_.tail(robot_.model.num_joints()) = robot_.config.robot.nominal_posture;
+    q0_ = wbc::StandingConfiguration(robot_.model, robot_.config.robot.nominal_posture,
+                                     robot_.config.robot.wheel_radius_m);
     start_.p_WG0 = wbc::ComputeCenterOfMass(robot_.model, q0_, wbc::BodySubset::kQuadruped, &ws_);
     wbc::ForwardKinematics(robot_.model, q0_, &ws_);
     const wbc::RigidTransform X =

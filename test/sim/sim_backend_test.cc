@@ -150,7 +150,7 @@ TEST(SimBackendTest, JointPdStandsOnTheWheels) {
     total_normal += backend.world().wheel_contacts()[static_cast<std::size_t>(k)].normal_force_n;
   }
   // Stays up: PD with 2000 N m/rad sags the legs by a few mm under about 90 kg.
-  EXPECT_NEAR(s.base_position_W.z(), wbcd::test::kStandingBaseHeight, 0.02);
+  EXPECT_NEAR(s.base_position_W.z(), wbcd::test::NominalStandingQ(f.robot)(2), 0.02);
   EXPECT_LT(wbcd::test::BaseTilt(s.imu_orientation_WB), 0.02);
   EXPECT_LT(s.base_velocity_W.norm(), 0.01);
   // The ground carries the weight (statics: sum of normal forces = m g, 5 % for the solver).

@@ -7,18 +7,18 @@
 
 #include "daemon/config/config.h"
 #include "hal/backend.h"
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/model.h"
 
 namespace wbcd::test {
 
 inline const std::string kSimConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-/// docs/robot-model.md: base height with the nominal posture and the wheels on the ground [m].
-inline constexpr double kStandingBaseHeight = 0.5785;
 
+/// The standing start (wbc::StandingConfiguration), the base `lift_m` higher.
 inline Eigen::VectorXd NominalStandingQ(const LoadedRobot& robot, double lift_m = 0.0) {
-  Eigen::VectorXd q = robot.model.NeutralConfiguration();
-  q(2) = kStandingBaseHeight + lift_m;
-  q.tail(robot.model.num_joints()) = robot.config.robot.nominal_posture;
+  Eigen::VectorXd q = wbc::StandingConfiguration(robot.model, robot.config.robot.nominal_posture,
+                                                 robot.config.robot.wheel_radius_m);
+  q(2) += lift_m;
   return q;
 }
 

@@ -9,6 +9,7 @@
 #include "daemon/config/config.h"
 #include "daemon/config/controller_setup.h"
 #include "scenario/closed_loop.h"
+#include "wbc/dynamics/standing_posture.h"
 
 namespace {
 
@@ -18,9 +19,8 @@ void BM_ClosedLoopTick(benchmark::State& bench) {
   wbcd::sim::ClosedLoopSetup setup;
   setup.controller = wbcd::ControllerSetupFrom(robot.config);
   setup.nominal_posture = robot.config.robot.nominal_posture;
-  setup.backend.initial_q = robot.model.NeutralConfiguration();
-  setup.backend.initial_q(2) = 0.5785;
-  setup.backend.initial_q.tail(robot.model.num_joints()) = robot.config.robot.nominal_posture;
+  setup.backend.initial_q = wbc::StandingConfiguration(
+      robot.model, robot.config.robot.nominal_posture, robot.config.robot.wheel_radius_m);
   setup.backend.world.wheel_radius_m = robot.config.robot.wheel_radius_m;
   setup.drive.speed_m_s = 1.0;
   setup.drive.accel_m_s2 = 2.0;

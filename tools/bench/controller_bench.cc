@@ -13,6 +13,7 @@
 
 #include "daemon/config/config.h"
 #include "wbc/controller/controller.h"
+#include "wbc/dynamics/standing_posture.h"
 
 namespace {
 
@@ -35,8 +36,8 @@ void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
   setup.config.wheel_impedance.damping_nms_per_rad = 2.0;
   wbc::Controller controller(robot.model, setup);
   wbc::ControllerState state = controller.MakeState();
-  state.q(2) = 0.5785;
-  state.q.tail(robot.model.num_joints()) = robot.config.robot.nominal_posture;
+  state.q = wbc::StandingConfiguration(robot.model, robot.config.robot.nominal_posture,
+                                       robot.config.robot.wheel_radius_m);
   wbc::ControllerReference ref = controller.MakeReference();
   ref.posture = robot.config.robot.nominal_posture;
   ref.p_WG = Eigen::Vector3d(0.0, 0.0, 0.4735);

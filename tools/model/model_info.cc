@@ -1,12 +1,7 @@
 #include "tools/model/model_info.h"
 
-#include <algorithm>
 #include <cmath>
 #include <iomanip>
-
-#include "wbc/dynamics/centroidal.h"
-#include "wbc/dynamics/kinematics.h"
-#include "wbc/dynamics/workspace.h"
 
 namespace wbcd::tools {
 namespace {
@@ -22,26 +17,7 @@ const char* GroupName(wbc::BodyGroup group) {
 
 }  // namespace
 
-StandingPosture ComputeStandingPosture(const wbc::Model& model, const Eigen::VectorXd& posture,
-                                       double wheel_radius_m) {
-  Eigen::VectorXd q = model.NeutralConfiguration();
-  q.tail(model.num_joints()) = posture;
-  wbc::Workspace ws(model);
-  StandingPosture out;
-  out.com_B = wbc::ComputeCenterOfMass(model, q, wbc::BodySubset::kQuadruped, &ws);
-  // Base at the origin with identity orientation: the lowest wheel centre is radius above the
-  // ground.
-  double lowest = std::numeric_limits<double>::infinity();
-  for (int i = 1; i < model.num_bodies(); ++i) {
-    if (model.body(i).joint_type != wbc::JointType::kContinuous) continue;
-    lowest = std::min(lowest, ws.X_WB[static_cast<std::size_t>(i)].translation().z());
-  }
-  out.base_height_m = std::isfinite(lowest) ? wheel_radius_m - lowest : 0.0;
-  out.com_height_m = out.base_height_m + out.com_B.z();
-  return out;
-}
-
-nlohmann::json ModelInfoJson(const wbc::Model& model, const StandingPosture* standing) {
+nlohmann::json ModelInfoJson(const wbc::Model& model, const wbc::StandingPosture* standing) {
   nlohmann::json doc;
   doc["name"] = model.name();
   doc["source"] = model.source();
@@ -89,7 +65,8 @@ nlohmann::json ModelInfoJson(const wbc::Model& model, const StandingPosture* sta
   return doc;
 }
 
-void PrintModelInfo(const wbc::Model& model, const StandingPosture* standing, std::ostream& out) {
+void PrintModelInfo(const wbc::Model& model, const wbc::StandingPosture* standing,
+                    std::ostream& out) {
   out << "model " << model.name() << " (" << model.source() << ")\n"
       << "  bodies " << model.num_bodies() << ", DOF " << model.nv() << " (nq " << model.nq()
       << "), actuated joints " << model.num_joints() << "\n"

@@ -53,13 +53,13 @@ int RunInfo(InfoArgs a) {
     std::cerr << config_path << ": " << defaults.size() << " default(s) applied\n";
     for (const std::string& d : defaults) std::cerr << "  " << d << "\n";
   }
-  std::optional<wbcd::tools::StandingPosture> standing;
+  std::optional<wbc::StandingPosture> standing;
   if (config) {
     wbcd::CheckAgainstModel(*config, model);
-    standing = wbcd::tools::ComputeStandingPosture(model, config->robot.nominal_posture,
-                                                   config->robot.wheel_radius_m);
+    standing = wbc::ComputeStandingPosture(model, config->robot.nominal_posture,
+                                           config->robot.wheel_radius_m);
   }
-  const wbcd::tools::StandingPosture* posture = standing ? &*standing : nullptr;
+  const wbc::StandingPosture* posture = standing ? &*standing : nullptr;
   if (a.json) {
     std::cout << wbcd::tools::ModelInfoJson(model, posture).dump(2) << "\n";
   } else {

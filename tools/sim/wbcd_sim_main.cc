@@ -30,6 +30,7 @@
 #include "scenario/scenario.h"
 #include "scenario/standing_robot.h"
 #include "tools/sim/sim_report.h"
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/errors.h"
 
 namespace {
@@ -136,9 +137,8 @@ int Run(int argc, char** argv) {
   wbcd::sim::ClosedLoopSetup setup;
   setup.controller = wbcd::ControllerSetupFrom(robot.config);
   setup.nominal_posture = robot.config.robot.nominal_posture;
-  setup.backend.initial_q = model.NeutralConfiguration();
-  setup.backend.initial_q(2) = wbcd::sim::kStandingBaseHeightM;
-  setup.backend.initial_q.tail(model.num_joints()) = robot.config.robot.nominal_posture;
+  setup.backend.initial_q = wbc::StandingConfiguration(model, robot.config.robot.nominal_posture,
+                                                       robot.config.robot.wheel_radius_m);
   wbcd::sim::SimWorldParams& world = setup.backend.world;
   world.time_step_s = robot.config.control_period_s;
   world.wheel_radius_m = robot.config.robot.wheel_radius_m;

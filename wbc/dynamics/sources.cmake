@@ -10,4 +10,5 @@ list(APPEND WBC_DYNAMICS_SOURCES
   dynamics/centroidal.cc
   dynamics/energy.cc
   dynamics/tick_dynamics.cc
+  dynamics/standing_posture.cc
 )

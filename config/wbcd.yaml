@@ -69,6 +69,12 @@ safety:
     max_ee_rate_m_s: 3.0
     jump_tolerance_m: 0.01
     resume_tolerance_m: 0.05      # a stream (re)starts only within this of the measured CoM and hand [m]
+  # When the estimated state is unusable (invalid_state) or a joint beyond its limits
+  # (joint_limit; docs/daemon.md, faults).
+  estimator:
+    max_speed: 100.0              # largest |v| entry [rad/s, m/s]
+    joint_limit_margin: 0.1       # allowed beyond a position limit [rad]
+    velocity_limit_factor: 1.5    # allowed |qd| as a multiple of the URDF limit
   # The RT thread's limits on the reference in use, relative to the measured robot
   # (docs/daemon.md, reference governor). A reference inside them passes unchanged.
   governor:

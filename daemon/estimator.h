@@ -11,18 +11,13 @@
 
 #include <Eigen/Core>
 
+#include "daemon/config/estimator_limits.h"
 #include "daemon/safety_state_machine.h"
 #include "hal/backend.h"
 #include "wbc/controller/controller_io.h"
 #include "wbc/model.h"
 
 namespace wbcd {
-
-struct EstimatorLimits {
-  double max_speed = 100.0;            ///< largest |v| entry [rad/s, m/s]
-  double joint_limit_margin = 0.1;     ///< allowed excursion beyond a position limit [rad]
-  double velocity_limit_factor = 1.5;  ///< allowed |qd| as a multiple of the URDF limit [-]
-};
 
 class Estimator {
  public:

@@ -116,7 +116,7 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
       period_ns_(std::llround(config.control_period_s * 1e9)),
       nominal_posture_(config.robot.nominal_posture),
       controller_(model, MakeControllerSetup(config, options.host_clock)),
-      estimator_(model, EstimatorLimits{}),
+      estimator_(model, config.safety.estimator),
       safety_(std::llround(config.safety.damping_duration_s * 1e6),
               std::llround(config.safety.command_dwell_s * 1e6)),
       governor_(config.safety.governor, GainsOf(config.controller), model.JointLowerLimits(),
@@ -321,8 +321,8 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     beyond_limit_ = false;
     if (state_fault == Reason::kJointLimit && limit_joint_ >= 0) {
       const double q = state_.q(wbc::kBaseNq + limit_joint_);
-      beyond_limit_ = q < q_lower_(limit_joint_) - kLimitMarginRad ||
-                      q > q_upper_(limit_joint_) + kLimitMarginRad;
+      const double margin = safety_config_.estimator.joint_limit_margin;
+      beyond_limit_ = q < q_lower_(limit_joint_) - margin || q > q_upper_(limit_joint_) + margin;
     }
     // A joint beyond its limit is a fault of the control (ACTIVE) only. While damping the robot
     // sinks under gravity towards its limits by design, and with torque off nothing the daemon

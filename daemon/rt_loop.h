@@ -139,8 +139,6 @@ class RtLoop {
   int limit_joint_ = -1;               // the joint of the last kJointLimit
   bool beyond_limit_ = false;          // a joint beyond its position limit now (whatever the mode)
   Eigen::VectorXd q_lower_, q_upper_;  // joint position limits [rad]
-  // The estimator's excursion allowed beyond a position limit (EstimatorLimits) [rad].
-  static constexpr double kLimitMarginRad = EstimatorLimits{}.joint_limit_margin;
   hal::FaultReport hal_fault_{};
   // A CLEAR_FAULT that waits for the drives' fault reset (0: none) [us, CLOCK_MONOTONIC].
   static constexpr std::int64_t kClearFaultWindowUs = 1500000;  // > the CAN backend's 1 s

@@ -76,6 +76,17 @@ TEST(SafetyKeys, TheShippedGovernorLimitsAreTheStructsDefaults) {
   EXPECT_DOUBLE_EQ(c.safety.command_max_age_s, wbcd::SafetyConfig{}.command_max_age_s);
   EXPECT_DOUBLE_EQ(c.safety.reference_limits.resume_tolerance_m,
                    wbcd::ReferenceLimits{}.resume_tolerance_m);
+  const wbcd::EstimatorLimits estimator;
+  EXPECT_EQ(c.safety.estimator.max_speed, estimator.max_speed);
+  EXPECT_EQ(c.safety.estimator.joint_limit_margin, estimator.joint_limit_margin);
+  EXPECT_EQ(c.safety.estimator.velocity_limit_factor, estimator.velocity_limit_factor);
+}
+
+TEST(SafetyKeys, EstimatorLimitsAreRead) {
+  const wbcd::Config c =
+      wbcd::LoadConfig(kConfig, nullptr, {"safety.estimator.joint_limit_margin=0.05"});
+  EXPECT_DOUBLE_EQ(c.safety.estimator.joint_limit_margin, 0.05);
+  EXPECT_DOUBLE_EQ(c.safety.estimator.max_speed, wbcd::EstimatorLimits{}.max_speed);
 }
 
 TEST(SafetyKeys, BadValuesNameTheKey) {
@@ -87,6 +98,9 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
       {"safety.command_max_age_s=0", "safety.command_max_age_s"},
       {"safety.damping_duration_s=6", "safety.damping_duration_s"},
       {"safety.reference_limits.resume_tolerance_m=-0.1", "resume_tolerance_m"},
+      {"safety.estimator.max_speed=0", "safety.estimator.max_speed"},
+      {"safety.estimator.joint_limit_margin=-0.1", "safety.estimator.joint_limit_margin"},
+      {"safety.estimator.velocity_limit_factor=0.5", "safety.estimator.velocity_limit_factor"},
   };
   for (const auto& [override_kv, key] : cases) {
     try {

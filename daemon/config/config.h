@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/config/estimator_limits.h"
 #include "daemon/config/governor_limits.h"
 #include "daemon/config/reference_limits.h"
 #include "wbc/controller/controller_params.h"
@@ -50,6 +51,7 @@ struct SafetyConfig {
   double command_max_age_s = 1.0;
   ReferenceLimits reference_limits;
   GovernorLimits governor;
+  EstimatorLimits estimator;
 };
 
 // Two URLs (docs/daemon.md, "LCM URLs"): what the daemon reads (commands, references) and what it

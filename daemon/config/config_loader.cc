@@ -193,6 +193,17 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   return g;
 }
 
+EstimatorLimits ReadEstimatorLimits(YamlReader r) {
+  EstimatorLimits e;
+  e.max_speed = r.OptionalDouble("max_speed", e.max_speed, 1.0, 1e4);
+  e.joint_limit_margin = r.OptionalDouble("joint_limit_margin", e.joint_limit_margin, 0.0, 1.0);
+  // Below 1 a joint at its own URDF velocity limit would be a fault.
+  e.velocity_limit_factor =
+      r.OptionalDouble("velocity_limit_factor", e.velocity_limit_factor, 1.0, 10.0);
+  r.Finish();
+  return e;
+}
+
 SafetyConfig ReadSafety(YamlReader r) {
   SafetyConfig s;
   s.qp_failure_ticks = r.OptionalInt("qp_failure_ticks", 10, 1, 10000);
@@ -205,6 +216,7 @@ SafetyConfig ReadSafety(YamlReader r) {
   s.command_dwell_s = r.OptionalDouble("command_dwell_s", s.command_dwell_s, 0.0, 10.0);
   s.command_max_age_s = r.OptionalDouble("command_max_age_s", s.command_max_age_s, 0.01, 60.0);
   if (r.Has("governor")) s.governor = ReadGovernorLimits(r.RequiredMap("governor"));
+  if (r.Has("estimator")) s.estimator = ReadEstimatorLimits(r.RequiredMap("estimator"));
   // Optional as a whole: without the section every limit has its default.
   if (r.Has("reference_limits"))
     s.reference_limits = ReadReferenceLimits(r.RequiredMap("reference_limits"));

@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/tsan_lcm_suppressions.h"
 #include "daemon/backend_factory.h"
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
@@ -179,12 +180,6 @@ int Run(int argc, char** argv) {
 }
 
 }  // namespace
-
-#if defined(__SANITIZE_THREAD__)
-// glib (LCM's udpm provider) is not instrumented: its lazily allocated static mutexes look like
-// races to ThreadSanitizer. Our own code is not suppressed.
-extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.so\n"; }
-#endif
 
 int main(int argc, char** argv) {
   return wbcd::cli::Main("wbcd", [&] { return Run(argc, argv); });

@@ -20,13 +20,11 @@
 // mission (scenario) file, with the same validation (e.g. --set drive.speed_m_s=0.5).
 
 #include <poll.h>
-#include <signal.h>
 #include <time.h>
 
 #include <lcm/lcm-cpp.hpp>
 
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -39,6 +37,8 @@
 #include <wbcd/robot_state_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
+#include "common/stop_signal.h"
+#include "common/tsan_lcm_suppressions.h"
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
@@ -52,10 +52,6 @@
 #include "wbc/errors.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-void OnSignal(int) { g_stop.store(true); }
 
 using hal::MonotonicUs;  // hal/clock.h
 
@@ -170,10 +166,7 @@ int Run(int argc, char** argv) {
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(args.config);
   const wbcd::Config& config = robot.config;
 
-  struct sigaction sa {};
-  sa.sa_handler = &OnSignal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
+  wbcd::InstallStopSignals();
 
   lcm::LCM lcm(config.lcm.url);
   if (!lcm.good()) {
@@ -210,7 +203,7 @@ int Run(int argc, char** argv) {
 
   const std::int64_t start_us = MonotonicUs();
   auto over = [&] {
-    return g_stop.load() ||
+    return wbcd::StopRequested() ||
            (args.duration_s > 0.0 && MonotonicUs() - start_us >= args.duration_s * 1e6);
   };
   std::fprintf(stderr, "wbcd-planner: %s mission, waiting for %s\n",
@@ -301,12 +294,6 @@ int Run(int argc, char** argv) {
 }
 
 }  // namespace
-
-#if defined(__SANITIZE_THREAD__)
-// glib (LCM's udpm provider) is not instrumented: its lazily allocated static mutexes look like
-// races to ThreadSanitizer. Our own code is not suppressed.
-extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.so\n"; }
-#endif
 
 int main(int argc, char** argv) {
   return wbcd::cli::Main("wbcd-planner", [&] { return Run(argc, argv); });

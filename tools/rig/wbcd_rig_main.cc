@@ -15,11 +15,9 @@
 // interface that cannot be opened; 2 for a bad command line.
 
 #include <poll.h>
-#include <signal.h>
 #include <time.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -28,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "common/stop_signal.h"
 #include "daemon/config/can_map_loader.h"
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
@@ -40,9 +39,6 @@
 #include "wbc/errors.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop.store(true); }
 
 struct Args : wbcd::cli::SharedOptions {
   std::string faults;  // --faults SCRIPT
@@ -104,8 +100,7 @@ int Run(int argc, char** argv) {
   o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   rig::Rig rig(robot.model, std::move(o));
 
-  signal(SIGTERM, OnSignal);
-  signal(SIGINT, OnSignal);
+  wbcd::InstallStopSignals();
   std::vector<pollfd> fds;
   for (hal::can::SocketCanBus* s : sockets) fds.push_back({s->fd_handle(), POLLIN, 0});
   fds.push_back({STDIN_FILENO, POLLIN, 0});
@@ -116,7 +111,7 @@ int Run(int argc, char** argv) {
   std::size_t next = 0;
   bool quit = false;
   std::string pending_line;
-  while (!g_stop.load() && !quit) {
+  while (!wbcd::StopRequested() && !quit) {
     fds.back().fd = stdin_open ? STDIN_FILENO : -1;
     poll(fds.data(), fds.size(), 1);  // 1 ms: the heartbeats' resolution
     const std::int64_t now = hal::MonotonicUs();

@@ -7,19 +7,19 @@
 // network namespace in tests (scripts/lcm-netns).
 
 #include <poll.h>
-#include <signal.h>
 #include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <lcm/lcm-cpp.hpp>
 
-#include <atomic>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "common/stop_signal.h"
+#include "common/tsan_lcm_suppressions.h"
 #include "daemon/config/can_map_loader.h"
 #include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
@@ -29,9 +29,6 @@
 #include "tools/status/status_view.h"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop.store(true); }
 
 using hal::MonotonicUs;  // hal/clock.h
 
@@ -153,7 +150,8 @@ int Run(int argc, char** argv) {
   pollfd fd{udp != nullptr ? udp->fd() : lcm.getFileno(), POLLIN, 0};
   // Reads what came until `until_us` (CLOCK_MONOTONIC), waiting in poll.
   auto read_until = [&](std::int64_t until_us) {
-    for (std::int64_t now = MonotonicUs(); now < until_us && !g_stop.load(); now = MonotonicUs()) {
+    for (std::int64_t now = MonotonicUs(); now < until_us && !wbcd::StopRequested();
+         now = MonotonicUs()) {
       const int wait_ms = static_cast<int>(std::max<std::int64_t>(1, (until_us - now) / 1000));
       fd.revents = 0;
       if (poll(&fd, 1, wait_ms) <= 0 || (fd.revents & POLLIN) == 0) continue;
@@ -165,15 +163,13 @@ int Run(int argc, char** argv) {
     }
   };
 
-  struct sigaction sa {};
-  sa.sa_handler = &OnSignal;
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
+  wbcd::InstallStopSignals();
   const std::int64_t start = MonotonicUs();
   const wbcd::status::StatusInputs& in = listener.in;
   if (once) {
     const std::int64_t deadline = start + static_cast<std::int64_t>(timeout_s * 1e6);
-    while ((in.statuses == 0 || in.states == 0) && MonotonicUs() < deadline && !g_stop.load()) {
+    while ((in.statuses == 0 || in.states == 0) && MonotonicUs() < deadline &&
+           !wbcd::StopRequested()) {
       read_until(std::min(deadline, MonotonicUs() + 50'000));
     }
     if (in.statuses == 0 || in.states == 0) {
@@ -189,7 +185,7 @@ int Run(int argc, char** argv) {
   }
   const bool tty = isatty(STDOUT_FILENO) != 0;
   const auto period_us = static_cast<std::int64_t>(1e6 / rate_hz);
-  for (std::int64_t next = start; !g_stop.load(); next += period_us) {
+  for (std::int64_t next = start; !wbcd::StopRequested(); next += period_us) {
     if (duration_s > 0.0 && MonotonicUs() - start >= static_cast<std::int64_t>(duration_s * 1e6)) {
       break;
     }
@@ -206,11 +202,6 @@ int Run(int argc, char** argv) {
 }
 
 }  // namespace
-
-#if defined(__SANITIZE_THREAD__)
-// glib (LCM's udpm provider) is not instrumented (as in wbcd's main).
-extern "C" const char* __tsan_default_suppressions() { return "race:libglib-2.0.so\n"; }
-#endif
 
 int main(int argc, char** argv) {
   return wbcd::cli::Main("wbcd-status", [&] { return Run(argc, argv); });

@@ -7,45 +7,19 @@
 // Nothing here opens LCM: the runtime errors are files that do not exist, which every tool
 // reads before it touches the network.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "test/support/run_tool.h"
+
 namespace {
 
-struct ToolRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// `command` through /bin/sh, stdout and stderr apart.
-ToolRun RunShell(const std::string& command) {
-  const std::string dir = testing::TempDir();
-  const std::string out = dir + "/cli_out." + std::to_string(getpid());
-  const std::string err = dir + "/cli_err." + std::to_string(getpid());
-  const int status = std::system((command + " >" + out + " 2>" + err + " </dev/null").c_str());
-  ToolRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
-  return r;
-}
+using wbcd::test::RunCommandSplit;
+using wbcd::test::SplitRun;
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -132,9 +106,9 @@ class CliConvention : public testing::TestWithParam<Tool> {};
 // --version among them.
 void ExpectHelp(const std::string& tool, const std::string& program) {
   SCOPED_TRACE(program + " --help");
-  const ToolRun r = RunShell(tool + (program.find(' ') != std::string::npos
-                                         ? program.substr(program.find(' ')) + " --help"
-                                         : " --help"));
+  const SplitRun r = RunCommandSplit(tool + (program.find(' ') != std::string::npos
+                                                 ? program.substr(program.find(' ')) + " --help"
+                                                 : " --help"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const std::vector<std::string> lines = Lines(r.out);
@@ -162,7 +136,7 @@ TEST_P(CliConvention, HelpExitsZeroWithEveryOptionDescribed) {
 
 TEST_P(CliConvention, VersionPrintsTheVersionAndTheCommit) {
   const Tool& t = GetParam();
-  const ToolRun r = RunShell(std::string(t.path) + " --version");
+  const SplitRun r = RunCommandSplit(std::string(t.path) + " --version");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_TRUE(std::regex_match(
@@ -177,7 +151,7 @@ TEST_P(CliConvention, UsageErrorIsOneLineAndExitTwo) {
     SCOPED_TRACE(args);
     const std::string line =
         t.commands.empty() || args.rfind("--", 0) != 0 ? args : t.commands[0] + " " + args;
-    const ToolRun r = RunShell(std::string(t.path) + " " + line);
+    const SplitRun r = RunCommandSplit(std::string(t.path) + " " + line);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_EQ(r.out, "");
     ASSERT_EQ(Lines(r.err).size(), 1u) << r.err;
@@ -188,7 +162,7 @@ TEST_P(CliConvention, UsageErrorIsOneLineAndExitTwo) {
 
 TEST_P(CliConvention, RuntimeErrorIsOneLineAndExitOne) {
   const Tool& t = GetParam();
-  const ToolRun r = RunShell(std::string(t.path) + " " + t.runtime_error);
+  const SplitRun r = RunCommandSplit(std::string(t.path) + " " + t.runtime_error);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   ASSERT_EQ(Lines(r.err).size(), 1u) << r.err;
   EXPECT_EQ(r.err.rfind(std::string(t.name) + ": ", 0), 0u) << r.err;
@@ -200,7 +174,7 @@ TEST_P(CliConvention, MissingOrUnknownCommandIsAUsageError) {
   const Tool& t = GetParam();
   if (t.commands.empty()) GTEST_SKIP() << t.name << " has no commands";
   for (const char* args : {"", "frobnicate"}) {
-    const ToolRun r = RunShell(std::string(t.path) + " " + args);
+    const SplitRun r = RunCommandSplit(std::string(t.path) + " " + args);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     ASSERT_EQ(Lines(r.err).size(), 1u) << r.err;
     EXPECT_NE(r.err.find(t.commands[0]), std::string::npos) << r.err;

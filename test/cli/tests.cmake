@@ -5,6 +5,8 @@ set(WBCD_CLI_TOOLS wbcd wbcd-planner wbcd-cmd wbcd-rig wbcd-sim wbcd-log wbcd-mo
 add_executable(cli_convention_test cli/cli_convention_test.cc)
 wbcd_target_settings(cli_convention_test)
 target_link_libraries(cli_convention_test PRIVATE GTest::gtest GTest::gtest_main)
+# test/support/run_tool.h (header-only) runs the tools.
+target_include_directories(cli_convention_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(cli_convention_test PRIVATE WBCD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(tool IN LISTS WBCD_CLI_TOOLS)
   string(REPLACE "-" "_" id ${tool})
@@ -19,6 +21,7 @@ endforeach()
 # wbcd --check on the shipped files and broken ones (docs/deploy.md, "Checking a configuration").
 wbcd_add_gtest(wbcd_check_test SOURCES cli/wbcd_check_test.cc LABELS cli TIMEOUT 60)
 add_dependencies(wbcd_check_test wbcd)
+target_include_directories(wbcd_check_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(wbcd_check_test PRIVATE WBCD_TOOL_wbcd="$<TARGET_FILE:wbcd>")
 
 # wbcd-status in tmux against the running daemon, in a private network namespace (about 6 s).

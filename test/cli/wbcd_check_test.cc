@@ -1,46 +1,23 @@
 // wbcd --check (daemon/config_check.h; docs/deploy.md, "Checking a configuration"): the built
 // daemon on the shipped files and on broken ones. It opens no socket: nothing starts.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <regex>
-#include <sstream>
 #include <string>
+
+#include "test/support/run_tool.h"
 
 namespace {
 
 const std::string kSource = WBCD_SOURCE_DIR;
 const std::string kConfig = kSource + "/config/wbcd.yaml";
 
-struct CheckRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using CheckRun = wbcd::test::SplitRun;
+using wbcd::test::ReadFile;
 
 CheckRun Check(const std::string& args) {
-  const std::string base = testing::TempDir() + "/wbcd_check." + std::to_string(getpid());
-  const std::string command = std::string(WBCD_TOOL_wbcd) + " --check " + args + " >" + base +
-                              ".out 2>" + base + ".err </dev/null";
-  const int status = std::system(command.c_str());
-  CheckRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(base + ".out"),
-             Slurp(base + ".err")};
-  std::filesystem::remove(base + ".out");
-  std::filesystem::remove(base + ".err");
-  return r;
+  return wbcd::test::RunCommandSplit(std::string(WBCD_TOOL_wbcd) + " --check " + args);
 }
 
 bool Has(const std::string& text, const std::string& part) {
@@ -104,7 +81,7 @@ TEST(WbcdCheck, ABrokenScenarioIsItsFileAndLine) {
 
 // wbcd.service checks the files before it starts the daemon, with ExecStart='s configuration.
 TEST(WbcdCheck, TheUnitRunsItBeforeTheDaemon) {
-  const std::string unit = Slurp(kSource + "/systemd/wbcd.service");
+  const std::string unit = ReadFile(kSource + "/systemd/wbcd.service");
   const std::size_t pre =
       unit.find("\nExecStartPre=/usr/lib/wbcd/wbcd --check --config /etc/wbcd/wbcd.yaml\n");
   const std::size_t start =

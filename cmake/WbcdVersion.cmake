@@ -1,4 +1,4 @@
-# The version every tool prints with --version (daemon/config/command_line.h): the project's
+# The version every tool prints with --version (common/command_line.h): the project's
 # version and the git commit the build tree was configured from, "-dirty" when tracked files
 # differed from it, "unknown" outside a clone. Read at configure time, without network access:
 # a commit made after configuring shows once CMake re-runs (cmake --build does when a CMake file

@@ -4,15 +4,11 @@ add_library(wbcd_config
   config/config_loader.cc
   config/can_map_loader.cc
   config/controller_setup.cc
-  config/command_line.cc
 )
 add_library(wbcd::config ALIAS wbcd_config)
 wbcd_target_settings(wbcd_config)
 target_include_directories(wbcd_config PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(wbcd_config PUBLIC wbcd::wbc_controller wbcd::hal_can_map PRIVATE wbcd::common yaml-cpp)
-# --version (config/command_line.cc): the version and git commit, read at configure time.
-include(WbcdVersion)
-target_include_directories(wbcd_config PRIVATE ${WBCD_VERSION_DIR})
 
 # Lock-free primitives between the RT thread and the others (header-only; docs/daemon.md,
 # "Lock-free primitives").
@@ -57,7 +53,7 @@ target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt 
 
 add_executable(wbcd wbcd_main.cc config_check.cc)
 wbcd_target_settings(wbcd)
-target_link_libraries(wbcd PRIVATE wbcd::daemon)
+target_link_libraries(wbcd PRIVATE wbcd::daemon wbcd::common)
 
 # Where the units expect them (systemd/wbcd.service, wbcd-planner.service: /usr/lib/wbcd/NAME).
 include(GNUInstallDirs)
@@ -67,5 +63,5 @@ install(TARGETS wbcd RUNTIME DESTINATION lib/wbcd)
 add_executable(wbcd-cmd ${PROJECT_SOURCE_DIR}/tools/cmd/wbcd_cmd_main.cc)
 wbcd_target_settings(wbcd-cmd)
 target_include_directories(wbcd-cmd PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-cmd PRIVATE wbcd::config wbcd::lcmtypes)
+target_link_libraries(wbcd-cmd PRIVATE wbcd::config wbcd::common wbcd::lcmtypes)
 install(TARGETS wbcd-cmd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

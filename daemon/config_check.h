@@ -8,7 +8,7 @@
 
 #include <cstdio>
 
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 
 namespace wbcd {
 

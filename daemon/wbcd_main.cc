@@ -24,9 +24,9 @@
 #include <thread>
 #include <vector>
 
+#include "common/command_line.h"
 #include "common/tsan_lcm_suppressions.h"
 #include "daemon/backend_factory.h"
-#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/config_check.h"
 #include "daemon/lcm_bridge.h"

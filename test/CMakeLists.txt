@@ -12,7 +12,7 @@ target_link_libraries(wbcd_test_support PUBLIC wbcd::wbc_spatial)
 
 wbcd_add_gtest(model_loader_test SOURCES model_loader_test.cc LIBS wbcd::wbc_model)
 wbcd_add_gtest(config_loader_test SOURCES config_loader_test.cc LIBS wbcd::config)
-wbcd_add_gtest(command_line_test SOURCES command_line_test.cc LIBS wbcd::config)
+wbcd_add_gtest(command_line_test SOURCES command_line_test.cc LIBS wbcd::common)
 wbcd_add_gtest(model_tool_test SOURCES model_tool_test.cc LIBS wbcd::wbc_model)
 add_dependencies(model_tool_test wbcd-model)
 target_compile_definitions(model_tool_test PRIVATE WBCD_MODEL_TOOL="$<TARGET_FILE:wbcd-model>")

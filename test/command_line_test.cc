@@ -1,5 +1,5 @@
-// The shared command-line parser and help format (daemon/config/command_line.h).
-#include "daemon/config/command_line.h"
+// The shared command-line parser and help format (common/command_line.h).
+#include "common/command_line.h"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,8 @@ add_executable(wbcd-model
 )
 wbcd_target_settings(wbcd-model)
 target_include_directories(wbcd-model PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-model PRIVATE wbcd::wbc_dynamics wbcd::config nlohmann_json::nlohmann_json)
+target_link_libraries(wbcd-model PRIVATE wbcd::wbc_dynamics wbcd::config wbcd::common
+  nlohmann_json::nlohmann_json)
 include(${CMAKE_CURRENT_SOURCE_DIR}/model/dynamics.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/qp/qp.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sim.cmake)

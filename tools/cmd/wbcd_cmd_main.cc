@@ -25,7 +25,7 @@
 
 #include <wbcd/command_t.hpp>
 
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 #include "daemon/config/config.h"
 #include "hal/clock.h"
 

@@ -1,6 +1,6 @@
 # Bash completion for the wbcd tools (docs/tools.md, "Bash completion"). Installed once per tool
 # name into bash-completion's folder (tools/completion/completion.cmake); the words come from the
-# tool's own --help, whose format every tool shares (daemon/config/command_line.h):
+# tool's own --help, whose format every tool shares (common/command_line.h):
 #   "commands:" entries    "  NAME  description"          (wbcd-model, wbcd-qp, wbcd-sim)
 #   options                "  --name [METAVAR]  description"
 #   arguments              "  METAVAR  description"; "a | b | c" descriptions are the choices

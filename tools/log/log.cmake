@@ -12,7 +12,7 @@ target_link_libraries(wbcd_log_replay
 
 add_executable(wbcd-log log/wbcd_log_main.cc)
 wbcd_target_settings(wbcd-log)
-target_link_libraries(wbcd-log PRIVATE wbcd_log_replay)
+target_link_libraries(wbcd-log PRIVATE wbcd_log_replay wbcd::common)
 
 # wbcd-spy: lcm-spy with the wbcd types jar (Debian's /usr/bin/lcm-spy does not start on Java
 # 17). The build tree's copy points at the build tree's jar; the installed one at

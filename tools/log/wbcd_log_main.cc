@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 #include "daemon/config/config.h"
 #include "scenario/scenario.h"
 #include "tools/log/log_replay.h"

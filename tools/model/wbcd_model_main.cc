@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 #include "daemon/config/config.h"
 #include "tools/model/dynamics_command.h"
 #include "tools/model/model_info.h"

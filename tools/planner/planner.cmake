@@ -7,6 +7,6 @@
 add_executable(wbcd-planner planner/wbcd_planner_main.cc)
 wbcd_target_settings(wbcd-planner)
 target_include_directories(wbcd-planner PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::scenario)
+target_link_libraries(wbcd-planner PRIVATE wbcd::daemon wbcd::planner wbcd::scenario wbcd::common)
 set_target_properties(wbcd-planner PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/daemon)
 install(TARGETS wbcd-planner RUNTIME DESTINATION lib/wbcd)

@@ -37,9 +37,9 @@
 #include <wbcd/robot_state_t.hpp>
 #include <wbcd/wbc_status_t.hpp>
 
+#include "common/command_line.h"
 #include "common/stop_signal.h"
 #include "common/tsan_lcm_suppressions.h"
-#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
 #include "daemon/reference_convert.h"

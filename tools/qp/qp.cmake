@@ -5,7 +5,7 @@ add_executable(wbcd-qp
   qp/qp_report.cc
 )
 wbcd_target_settings(wbcd-qp)
-target_link_libraries(wbcd-qp PRIVATE wbcd::wbc_qp wbcd::ipopt wbcd::config)
+target_link_libraries(wbcd-qp PRIVATE wbcd::wbc_qp wbcd::ipopt wbcd::common)
 
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/qp_bench.cc)
 list(APPEND WBCD_BENCH_LIBS wbcd::wbc_qp wbcd::ipopt)

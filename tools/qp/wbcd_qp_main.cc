@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 #include "tools/qp/qp_report.h"
 #include "wbc/errors.h"
 #include "wbc/qp/active_set_solver.h"

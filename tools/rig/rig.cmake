@@ -4,6 +4,6 @@
 # tools/CMakeLists.txt.
 add_executable(wbcd-rig rig/wbcd_rig_main.cc)
 wbcd_target_settings(wbcd-rig)
-target_link_libraries(wbcd-rig PRIVATE wbcd::rig_engine wbcd::scenario wbcd::config)
+target_link_libraries(wbcd-rig PRIVATE wbcd::rig_engine wbcd::scenario wbcd::config wbcd::common)
 include(GNUInstallDirs)
 install(TARGETS wbcd-rig RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

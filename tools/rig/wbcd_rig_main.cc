@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "common/command_line.h"
 #include "common/stop_signal.h"
 #include "daemon/config/can_map_loader.h"
-#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "hal/can/error_frame.h"
 #include "hal/can/socketcan_bus.h"

@@ -11,5 +11,5 @@ add_executable(wbcd-sim
 )
 wbcd_target_settings(wbcd-sim)
 target_include_directories(wbcd-sim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-sim PRIVATE wbcd_sim_report wbcd::scenario wbcd::config yaml-cpp
-  nlohmann_json::nlohmann_json)
+target_link_libraries(wbcd-sim PRIVATE wbcd_sim_report wbcd::scenario wbcd::config wbcd::common
+  yaml-cpp nlohmann_json::nlohmann_json)

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/config/controller_setup.h"
 #include "planner/door_plan.h"

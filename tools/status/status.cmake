@@ -10,5 +10,5 @@ target_link_libraries(wbcd_status_view PUBLIC wbcd::lcmtypes nlohmann_json::nloh
 add_executable(wbcd-status status/wbcd_status_main.cc)
 wbcd_target_settings(wbcd-status)
 target_include_directories(wbcd-status PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(wbcd-status PRIVATE wbcd_status_view wbcd::daemon wbcd::config)
+target_link_libraries(wbcd-status PRIVATE wbcd_status_view wbcd::daemon wbcd::config wbcd::common)
 install(TARGETS wbcd-status RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

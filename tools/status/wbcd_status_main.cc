@@ -18,10 +18,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/command_line.h"
 #include "common/stop_signal.h"
 #include "common/tsan_lcm_suppressions.h"
 #include "daemon/config/can_map_loader.h"
-#include "daemon/config/command_line.h"
 #include "daemon/config/config.h"
 #include "daemon/lcm_udp_receiver.h"
 #include "hal/clock.h"

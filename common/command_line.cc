@@ -1,4 +1,4 @@
-#include "daemon/config/command_line.h"
+#include "common/command_line.h"
 
 #include <cmath>
 #include <cstdio>

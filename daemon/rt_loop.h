@@ -2,8 +2,12 @@
 // RtLoop: the daemon's real-time thread (docs/daemon.md, "Threads", "The tick and its timing"). On
 // CLOCK_MONOTONIC with an absolute deadline:
 //
-//   commands (mailbox) -> hal read -> estimate -> reference (mailbox) -> controller -> safety
-//   -> hal write -> snapshot (SPSC ring) -> heartbeat
+//   hal read -> estimate (start-up, state and device faults) -> commands (mailbox), shutdown,
+//   overrun streak -> reference (mailbox) -> controller (ACTIVE) -> safety (advance, damping
+//   torque) -> hal write (Idle with torque off) -> snapshot (SPSC ring) -> heartbeat
+//
+// The commands come after the read and the estimate: they are judged against this tick's health
+// (ApplyCommands takes it), and a CLEAR_FAULT succeeds only on a healthy tick.
 //
 // Tick() is the unit under test: noexcept, allocation-free (test/daemon/rt_loop_test.cc counts),
 // no lock, and no system call but the backend's own I/O (clock_gettime is the vDSO's). Run()

@@ -14,7 +14,7 @@
 namespace {
 
 void BM_CanBackendCycle(benchmark::State& bench) {
-  wbcd::rig::InMemoryCanRig f(std::string(WBCD_SOURCE_DIR) + "/config/", {}, {});
+  rig::InMemoryCanRig f(std::string(WBCD_SOURCE_DIR) + "/config/", {}, {});
   f.backend_->Configure();
   f.backend_->Activate();
   for (int k = 0; k < 50; ++k) f.Cycle(true);  // every drive enabled

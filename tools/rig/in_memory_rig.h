@@ -25,7 +25,7 @@
 #include "scenario/standing_robot.h"
 #include "sim_backend/rig/rig.h"
 
-namespace wbcd::rig {
+namespace rig {
 
 /// A Bus that forwards to an endpoint owned by its network.
 class BorrowedBus final : public hal::can::Bus {
@@ -47,11 +47,11 @@ class InMemoryCanRig {
   InMemoryCanRig(const std::string& config_dir, const std::vector<std::string>& overrides,
                  const std::vector<std::string>& can_overrides) {
     const std::string& dir = config_dir;
-    robot_ =
-        std::make_unique<LoadedRobot>(LoadConfigAndModel(dir + "wbcd.yaml", nullptr, overrides));
-    const Config& c = robot_->config;
+    robot_ = std::make_unique<wbcd::LoadedRobot>(
+        wbcd::LoadConfigAndModel(dir + "wbcd.yaml", nullptr, overrides));
+    const wbcd::Config& c = robot_->config;
     period_us_ = static_cast<std::int64_t>(std::llround(c.control_period_s * 1e6));
-    map_ = LoadCanMap(c.can_map_path, c.robot.joints, can_overrides);
+    map_ = wbcd::LoadCanMap(c.can_map_path, c.robot.joints, can_overrides);
     for (std::size_t b = 0; b < map_.buses.size(); ++b) {
       networks_.push_back(std::make_unique<hal::can::MemoryBusNetwork>());
       networks_.back()->set_record_sent(false);
@@ -59,8 +59,8 @@ class InMemoryCanRig {
     RigOptions ro;
     ro.map = map_;
     ro.period_s = c.control_period_s;
-    ro.sim = sim::StandingRobotParams(robot_->model, c.robot.nominal_posture, c.control_period_s,
-                                      c.robot.wheel_radius_m, "");
+    ro.sim = wbcd::sim::StandingRobotParams(robot_->model, c.robot.nominal_posture,
+                                            c.control_period_s, c.robot.wheel_radius_m, "");
     for (std::size_t b = 0; b < map_.buses.size(); ++b) {
       hal::can::MemoryEndpointOptions eo;
       eo.fd = map_.buses[b].fd;
@@ -76,7 +76,7 @@ class InMemoryCanRig {
     hal::CanBackendOptions bo;
     bo.map = map_;
     bo.num_joints = robot_->model.num_joints();
-    bo.bus_loads = BusLoads(map_, c.control_period_s);
+    bo.bus_loads = wbcd::BusLoads(map_, c.control_period_s);
     const Eigen::VectorXd effort = robot_->model.JointEffortLimits();
     bo.max_torque_nm.assign(effort.data(), effort.data() + effort.size());
     bo.open_bus = [this](const hal::CanBusConfig& config, const std::vector<std::uint32_t>& ids) {
@@ -144,7 +144,7 @@ class InMemoryCanRig {
 
   hal::ManualClock clock_;
   std::int64_t period_us_ = 1000;
-  std::unique_ptr<LoadedRobot> robot_;
+  std::unique_ptr<wbcd::LoadedRobot> robot_;
   hal::CanMap map_;
   std::vector<std::unique_ptr<hal::can::MemoryBusNetwork>> networks_;
   std::unique_ptr<Rig> rig_;
@@ -155,4 +155,4 @@ class InMemoryCanRig {
   std::vector<hal::can::MemoryEndpoint*> injectors_;  // by bus; owned by the networks
 };
 
-}  // namespace wbcd::rig
+}  // namespace rig

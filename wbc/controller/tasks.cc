@@ -46,7 +46,7 @@ class ComTask final : public Task {
     // Eq. (26) damps the angular momentum only (kp = 0 for these rows is the paper's task). With
     // four wheels down, the paper's three tasks take every free direction, so nothing else holds
     // the trunk's attitude, and it drifts while the momentum is damped (a 0.09 rad pitch after 3 s
-    // of driving in test/sim/closed_loop_test.cc). A stiffness on the base orientation error,
+    // of driving in test/scenario/closed_loop_test.cc). A stiffness on the base orientation error,
     // in G (= base) axes, closes that loop in the same channel.
     const Eigen::Matrix3d& R_WB = ctx.ws.X_WB[0].rotation();
     error_.head<3>() = R_WB.transpose() * RotationError(r.R_WB.toRotationMatrix(), R_WB);

@@ -12,7 +12,7 @@
 #include <stdexcept>
 
 #include "estimation/state_from_sensors.h"
-#include "test/sim/sim_test_util.h"
+#include "test/sim_backend/sim_test_util.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/crba.h"

@@ -12,7 +12,7 @@
 #include "daemon/config/config.h"
 #include "daemon/config/controller_setup.h"
 #include "scenario/closed_loop.h"
-#include "test/sim/sim_test_util.h"
+#include "test/sim_backend/sim_test_util.h"
 
 namespace {
 

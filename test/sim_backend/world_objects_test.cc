@@ -15,7 +15,7 @@
 #include "estimation/state_from_sensors.h"
 #include "scenario/closed_loop.h"
 #include "sim_backend/sim_backend.h"
-#include "test/sim/sim_test_util.h"
+#include "test/sim_backend/sim_test_util.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"

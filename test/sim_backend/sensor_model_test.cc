@@ -14,7 +14,7 @@
 #include <string>
 
 #include "sim_backend/sim_backend.h"
-#include "test/sim/sim_test_util.h"
+#include "test/sim_backend/sim_test_util.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/errors.h"
 

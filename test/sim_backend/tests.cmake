@@ -1,0 +1,11 @@
+# The simulation backend's tests (sim_backend/; docs/simulation.md, "Tests"). Paths relative
+# to test/.
+wbcd_add_gtest(sim_backend_test
+  SOURCES sim_backend/sim_backend_test.cc
+  LIBS wbcd::scenario wbcd::estimation wbcd::config wbcd_test_support)
+wbcd_add_gtest(sim_world_objects_test
+  SOURCES sim_backend/world_objects_test.cc
+  LIBS wbcd::scenario wbcd::estimation wbcd::config wbcd_test_support)
+wbcd_add_gtest(sim_sensor_model_test
+  SOURCES sim_backend/sensor_model_test.cc
+  LIBS wbcd::scenario wbcd::config wbcd_test_support)

@@ -6,14 +6,10 @@
 #include <numbers>
 #include <string>
 
+#include "wbc/dynamics/standing_posture.h"
 #include "wbc/errors.h"
 
 namespace wbcd::sim {
-
-namespace {
-// docs/robot-model.md: with the nominal posture the wheels touch the ground at this base height.
-constexpr double kDefaultBaseHeight = 0.5785;
-}  // namespace
 
 SimBackend::SimBackend(const wbc::Model& model, const SimBackendParams& params)
     : model_(model), params_(params) {}
@@ -32,8 +28,11 @@ void SimBackend::OnConfigure() {
         std::to_string(model_.num_joints()) + ")");
   }
   if (params_.initial_q.size() == 0) {
-    params_.initial_q = model_.NeutralConfiguration();
-    params_.initial_q(2) = kDefaultBaseHeight;
+    // The neutral posture standing on its wheels: the base height from the model, as every
+    // standing start takes it.
+    params_.initial_q =
+        wbc::StandingConfiguration(model_, model_.NeutralConfiguration().tail(model_.num_joints()),
+                                   params_.world.wheel_radius_m);
   }
   if (params_.initial_v.size() == 0) params_.initial_v = Eigen::VectorXd::Zero(model_.nv());
   sensors_ = std::make_unique<SensorModel>(params_.sensors, model_.num_joints());

@@ -30,7 +30,9 @@ namespace wbcd::sim {
 
 struct SimBackendParams {
   SimWorldParams world;
-  Eigen::VectorXd initial_q;  ///< initial configuration (nq); empty: neutral, base z = 0.5785 m
+  /// initial configuration (nq); empty: the neutral posture standing on its wheels
+  /// (wbc::StandingConfiguration)
+  Eigen::VectorXd initial_q;
   Eigen::VectorXd initial_v;  ///< initial velocity (nv); empty: zero
   /// Bandwidth of the first-order actuator torque response [Hz]; 0 = ideal (tau = command).
   /// One value for all joints (the paper's ideal actuators are the default) ...

@@ -63,6 +63,19 @@ TEST(SimBackendTest, LifecycleIsEnforced) {
   EXPECT_TRUE(backend.applied_torque().isZero());
 }
 
+// Without an initial configuration the robot starts in the neutral posture on its wheels.
+TEST(SimBackendTest, TheDefaultStartStandsOnItsWheels) {
+  const Fixture f;
+  const SimBackendParams defaults;
+  SimBackend backend(f.model, defaults);
+  backend.Configure();
+  hal::State state = backend.MakeState();
+  ASSERT_EQ(backend.Read(0, &state), hal::IoStatus::kOk);
+  const Eigen::VectorXd neutral = f.model.NeutralConfiguration().tail(f.model.num_joints());
+  EXPECT_NEAR(state.base_position_W.z(),
+              wbc::StandingStartHeightM(f.model, neutral, defaults.world.wheel_radius_m), 1e-12);
+}
+
 TEST(SimBackendTest, SensorsReturnTheStateThatWasSet) {
   const Fixture f;
   SimBackendParams p = f.Params(0.3);  // in the air: no contact at the first read

@@ -434,7 +434,11 @@ QpStatus ActiveSetSolver::Run(const ActiveSet* guess, double start) noexcept {
       // Full step: the t that makes constraint p active (infinite when z = 0).
       double t2 = kInf;
       if (!Dependent()) {
-        const double zn = z_.dot(np_);
+        // z' n = d2' J2' n = ||d2||^2, the same in exact arithmetic as z_.dot(np_); formed from
+        // d2 it cannot lose its sign to round-off when H is ill-conditioned (J = L^-T Q large),
+        // which turned a full step into a spurious kInfeasible (docs/qp.md, "Guarantees").
+        const int free = dims_.num_vars - q_;
+        const double zn = d_.tail(free).squaredNorm();
         if (zn > 0.0) t2 = -s / zn;
       }
       const double t = std::min(t1, t2);

@@ -59,16 +59,41 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   } else {
     Pqr_.setIdentity(n, n);
   }
-  // Pqr S' = the actuated columns of Pqr; P = pinv(Pqr S') Pqr with the right pseudo-inverse
-  // (Pqr S')' inv((Pqr S') (Pqr S')'), valid while Pqr S' has full row rank.
+  // Pqr S' = the actuated columns of Pqr ((n - k) x na); P = pinv(Pqr S') Pqr. Pqr S' has full
+  // rank for any contact set the elimination accepts, but not always full row rank: with fewer
+  // than two wheels in contact it has n - k > na rows (28 - 3 nc > 22) and its row Gram matrix
+  // is singular. So the pseudo-inverse is taken through the smaller Gram matrix:
+  //   n - k <= na:  pinv(A) = A' inv(A A')   (full row rank, nc >= 2)
+  //   n - k >  na:  pinv(A) = inv(A' A) A'   (full column rank, nc <= 1)
+  // and if that Gram matrix is still not positive definite (a degenerate contact geometry), it
+  // is damped by kGramDamping of its mean diagonal entry (Tikhonov; the damped inverse then
+  // differs from the pseudo-inverse only in directions with singular values below
+  // sqrt(kGramDamping) of the typical one).
+  constexpr double kGramDamping = 1e-10;
   Pqr_S_T_ = Pqr_.rightCols(na);
-  BoundedMatrix<kMaxDof, kMaxDof> gram(n - k, n - k);
-  gram.noalias() = Pqr_S_T_ * Pqr_S_T_.transpose();
+  const bool right_inverse = n - k <= na;
+  const int gram_dim = right_inverse ? n - k : na;
+  BoundedMatrix<kMaxDof, kMaxDof> gram(gram_dim, gram_dim);
+  if (right_inverse) {
+    gram.noalias() = Pqr_S_T_ * Pqr_S_T_.transpose();
+  } else {
+    gram.noalias() = Pqr_S_T_.transpose() * Pqr_S_T_;
+  }
   llt_.compute(gram);
-  if (llt_.info() != Eigen::Success) return false;
-  BoundedMatrix<kMaxDof, kMaxDof> gram_inv_Pqr = Pqr_;
-  llt_.solveInPlace(gram_inv_Pqr);
-  P_.noalias() = Pqr_S_T_.transpose() * gram_inv_Pqr;
+  if (llt_.info() != Eigen::Success) {
+    const double damping = kGramDamping * (gram.trace() / gram_dim + 1e-300);
+    gram.diagonal().array() += damping;
+    llt_.compute(gram);
+    if (llt_.info() != Eigen::Success) return false;
+  }
+  if (right_inverse) {
+    BoundedMatrix<kMaxDof, kMaxDof> gram_inv_Pqr = Pqr_;
+    llt_.solveInPlace(gram_inv_Pqr);
+    P_.noalias() = Pqr_S_T_.transpose() * gram_inv_Pqr;
+  } else {
+    P_.noalias() = Pqr_S_T_.transpose() * Pqr_;
+    llt_.solveInPlace(P_);
+  }
 
   H->setZero(na, na);
   g->setZero(na);

@@ -22,9 +22,11 @@ robot:
                     0.0, -0.5, 1.2, 0.0, -0.7, 0.0]
 
 controller:
-  formulation: nullspace_opspace  # nullspace_opspace | nullspace_jointspace | weighted
+  formulation: nullspace_opspace  # nullspace_opspace | nullspace_jointspace | weighted | hierarchical
   nullspace_metric: contact_consistent  # contact_consistent (Nc inv(M)) | inverse_inertia (paper)
-  eigen_threshold: 1.0e-6         # eq. (20) truncation of small eigenvalues
+  eigen_truncation: trace         # eq. (20)'s rule: trace (eigen_threshold x trace(J G J')) | task_inertia
+  eigen_threshold: 1.0e-6         # eq. (20) truncation of small eigenvalues (rule trace)
+  task_inertia_threshold: 0.05    # eq. (20), rule task_inertia: share of a direction's own freedom kept
   regularization: 1.0e-6          # eps in H = A W A' + eps I
   friction_mu: 0.6
   normal_force_min_n: 20.0

@@ -70,14 +70,20 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   ControllerConfig c;
   const std::string formulation =
       r.OptionalChoice("formulation", "nullspace_opspace",
-                       {"nullspace_opspace", "nullspace_jointspace", "weighted"});
+                       {"nullspace_opspace", "nullspace_jointspace", "weighted", "hierarchical"});
   c.formulation = formulation == "nullspace_opspace"      ? Formulation::kNullspaceOpspace
                   : formulation == "nullspace_jointspace" ? Formulation::kNullspaceJointspace
-                                                          : Formulation::kWeighted;
+                  : formulation == "weighted"             ? Formulation::kWeighted
+                                                          : Formulation::kHierarchical;
   c.contact_consistent_nullspace =
       r.OptionalChoice("nullspace_metric", "contact_consistent",
                        {"contact_consistent", "inverse_inertia"}) == "contact_consistent";
+  c.truncation =
+      r.OptionalChoice("eigen_truncation", "trace", {"trace", "task_inertia"}) == "task_inertia"
+          ? wbc::TruncationRule::kTaskInertia
+          : wbc::TruncationRule::kTrace;
   c.eigen_threshold = r.OptionalDouble("eigen_threshold", 1e-6, 1e-12, 1e-1);
+  c.task_inertia_threshold = r.OptionalDouble("task_inertia_threshold", 0.05, 0.0, 0.9);
   c.regularization = r.OptionalDouble("regularization", 1e-6, 0.0, 1.0);
   c.friction_mu = r.RequiredDouble("friction_mu", 0.0, 1.5);
   c.normal_force_min_n = r.OptionalDouble("normal_force_min_n", 10.0, 0.0, 1e4);

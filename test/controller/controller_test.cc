@@ -177,7 +177,8 @@ TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
 INSTANTIATE_TEST_SUITE_P(AllFormulations, FormulationTest,
                          ::testing::Values(wbc::Formulation::kNullspaceOpspace,
                                            wbc::Formulation::kNullspaceJointspace,
-                                           wbc::Formulation::kWeighted),
+                                           wbc::Formulation::kWeighted,
+                                           wbc::Formulation::kHierarchical),
                          [](const auto& info) { return std::string(wbc::ToString(info.param)); });
 
 TEST(Controller, WheelImpedanceTorqueIsCompensatedByTheQp) {
@@ -368,7 +369,7 @@ TEST(Controller, UpdateAllocatesNothing) {
   const Robot robot;
   for (const wbc::Formulation f :
        {wbc::Formulation::kNullspaceOpspace, wbc::Formulation::kNullspaceJointspace,
-        wbc::Formulation::kWeighted}) {
+        wbc::Formulation::kWeighted, wbc::Formulation::kHierarchical}) {
     wbc::Controller controller(robot.model, robot.Setup(f, false));
     wbc::ControllerState state = controller.MakeState();
     state.q = robot.NominalQ();

@@ -153,4 +153,80 @@ TEST(NullspaceTaskMaps, AllocatesNothing) {
   EXPECT_EQ(guard.count(), 0);
 }
 
+// The unit-consistent rule of eq. (20): full-rank maps stay exact, conflicting directions are
+// truncated, and what is truncated does not depend on the units of a task's rows.
+TEST(TaskInertiaTruncation, FullRankMapsStayExact) {
+  std::mt19937 rng(2);
+  for (int contacts = 0; contacts <= 4; ++contacts) {
+    const auto d = wbcd::test::MakeRandomDynamics(kNv, 3 * contacts, &rng);
+    const Stack s = RandomStack(&rng);
+    wbc::ContactElimination elim(kNv);
+    ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+    wbc::NullspaceTaskMaps maps(kNv);
+    maps.set_truncation(wbc::TruncationRule::kTaskInertia);
+    ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, 1e-9));
+    const Eigen::MatrixXd J = s.J;
+    const Eigen::MatrixXd exact_A = J * elim.Aq_T();
+    const Eigen::VectorXd exact_B = J * elim.Bq() + Eigen::VectorXd(s.Jd_qd);
+    EXPECT_LT((Eigen::MatrixXd(maps.A_T()) - exact_A).norm(), 1e-8 * (1.0 + exact_A.norm()))
+        << contacts << " contacts";
+    EXPECT_LT((Eigen::VectorXd(maps.B()) - exact_B).norm(), 1e-8 * (1.0 + exact_B.norm()))
+        << contacts << " contacts";
+  }
+}
+
+TEST(TaskInertiaTruncation, TruncatesTheSameDirectionsWhateverTheRowUnits) {
+  std::mt19937 rng(4);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  Stack s = RandomStack(&rng);
+  // Two wheel rows nearly repeat the CoM task's (1 % of a random row added), so the CoM leaves
+  // them almost no freedom of their own.
+  s.J.row(6) = s.J.row(0) + 0.01 * wbcd::test::RandomMatrix(1, kNv, &rng);
+  s.J.row(7) = s.J.row(3) - 2.0 * s.J.row(1) + 0.01 * wbcd::test::RandomMatrix(1, kNv, &rng);
+  Stack scaled = s;
+  // The same tasks in other units: a row in mm/s^2 instead of m/s^2, another in mrad.
+  scaled.J.row(8) *= 1000.0;
+  scaled.Jd_qd(8) *= 1000.0;
+  scaled.J.row(12) *= 1e-3;
+  scaled.Jd_qd(12) *= 1e-3;
+  wbc::ContactElimination elim(kNv);
+  ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+  wbc::NullspaceTaskMaps a(kNv);
+  wbc::NullspaceTaskMaps b(kNv);
+  a.set_truncation(wbc::TruncationRule::kTaskInertia);
+  b.set_truncation(wbc::TruncationRule::kTaskInertia);
+  ASSERT_TRUE(a.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, 0.05));
+  ASSERT_TRUE(b.Compute(d.M_inv, d.h, elim, scaled.J, scaled.Jd_qd, scaled.rows, 3, 0.05));
+  EXPECT_EQ(a.rank(1), 2);
+  EXPECT_EQ(b.rank(1), 2);
+  // The maps are the same up to the rows' units.
+  Eigen::MatrixXd A_b = b.A_T();
+  A_b.row(8) /= 1000.0;
+  A_b.row(12) *= 1000.0;
+  EXPECT_LT((A_b - Eigen::MatrixXd(a.A_T())).norm(), 1e-7 * a.A_T().norm());
+  // The trace rule at the same conflict keeps everything at its threshold 1e-6 (the conflict is
+  // a 1e-4 share of the rows' inverse inertia, far above 1e-6 of the trace).
+  wbc::NullspaceTaskMaps trace(kNv);
+  ASSERT_TRUE(trace.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, 1e-6));
+  EXPECT_EQ(trace.rank(1), 4);
+}
+
+TEST(TaskInertiaTruncation, AllocatesNothing) {
+  if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "sanitizer build";
+  std::mt19937 rng(9);
+  const auto d = wbcd::test::MakeRandomDynamics(kNv, 12, &rng);
+  const Stack s = RandomStack(&rng);
+  wbc::ContactElimination elim(kNv);
+  wbc::NullspaceTaskMaps maps(kNv);
+  maps.set_truncation(wbc::TruncationRule::kTaskInertia);
+  wbcd::test::NoAllocGuard guard;
+  wbcd::test::SetEigenMallocAllowed(false);
+  for (int i = 0; i < 10; ++i) {
+    elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd);
+    maps.Compute(d.M_inv, d.h, elim, s.J, s.Jd_qd, s.rows, 3, 0.05);
+  }
+  wbcd::test::SetEigenMallocAllowed(true);
+  EXPECT_EQ(guard.count(), 0);
+}
+
 }  // namespace

@@ -11,3 +11,4 @@ wbcd_add_gtest(conflicting_tasks_test SOURCES controller/conflicting_tasks_test.
 wbcd_add_gtest(tasks_test SOURCES controller/tasks_test.cc LIBS wbcd::wbc wbcd::config)
 wbcd_add_gtest(motion_generator_test SOURCES controller/motion_generator_test.cc
                LIBS wbcd::wbc wbcd::config wbcd_test_support)
+wbcd_add_gtest(hierarchy_test SOURCES controller/hierarchy_test.cc LIBS wbcd::wbc wbcd::config)

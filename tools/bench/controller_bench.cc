@@ -81,5 +81,7 @@ BENCHMARK_CAPTURE(BM_ControllerTick, nullspace_jointspace, wbc::Formulation::kNu
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControllerTick, weighted, wbc::Formulation::kWeighted)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControllerTick, hierarchical, wbc::Formulation::kHierarchical)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -109,16 +109,22 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
                                                   : std::numeric_limits<double>::infinity();
   qp_settings.clock = setup.clock;
   solver_ = std::make_unique<qp::ActiveSetSolver>(qp_dims_, qp_settings);
+  if (setup.config.formulation == Formulation::kHierarchical) {
+    hierarchy_ =
+        std::make_unique<HierarchicalQp>(qp_dims_, static_cast<int>(tasks_.size()), qp_settings);
+  }
   result_ = qp::QpResult(qp_dims_);
   warm_ = qp::ActiveSet(qp_dims_);
   last_good_tau_ = Eigen::VectorXd::Zero(na_);
   damping_tau_ = Eigen::VectorXd::Zero(na_);
   scale_ = Eigen::VectorXd::Ones(na_);
   tau_feedback_ = Eigen::VectorXd::Zero(na_);
-  contacts_.set_compute_phi(setup.config.formulation != Formulation::kWeighted &&
-                            setup.config.contact_consistent_nullspace);
+  const bool nullspace = setup.config.formulation == Formulation::kNullspaceOpspace ||
+                         setup.config.formulation == Formulation::kNullspaceJointspace;
+  contacts_.set_compute_phi(nullspace && setup.config.contact_consistent_nullspace);
   maps_.set_metric(setup.config.contact_consistent_nullspace ? NullspaceMetric::kContactConsistent
                                                              : NullspaceMetric::kInverseInertia);
+  maps_.set_truncation(setup.config.truncation);
   maps_.set_compute_projected_forces(setup.config.formulation == Formulation::kNullspaceJointspace);
 }
 
@@ -126,6 +132,7 @@ Controller::~Controller() = default;
 
 void Controller::Reset() noexcept {
   have_warm_ = false;
+  if (hierarchy_) hierarchy_->Reset();
   last_good_tau_.setZero();
   consecutive_failures_ = 0;
 }
@@ -265,14 +272,16 @@ void Controller::ComputeTasks(const ControllerState& state,
 bool Controller::ComputeMapsAndCost() noexcept {
   const ControllerConfig& c = setup_.config;
   const int K = static_cast<int>(tasks_.size());
-  if (c.formulation == Formulation::kWeighted) {
-    // The baseline: every task's exact acceleration map, no projections.
+  if (c.formulation == Formulation::kWeighted || c.formulation == Formulation::kHierarchical) {
+    // The baseline and the strict hierarchy: every task's exact acceleration map, no
+    // projections. The hierarchy takes its Jacobi scale from the weighted cost below.
     A_T_.noalias() = J_ * contacts_.Aq_T();
     B_.noalias() = J_ * contacts_.Bq();
     B_ += Jd_qd_;
   } else {
-    if (!maps_.Compute(M_inv_, h_, contacts_, J_, Jd_qd_, task_rows_.data(), K,
-                       c.eigen_threshold)) {
+    const double threshold =
+        c.truncation == TruncationRule::kTaskInertia ? c.task_inertia_threshold : c.eigen_threshold;
+    if (!maps_.Compute(M_inv_, h_, contacts_, J_, Jd_qd_, task_rows_.data(), K, threshold)) {
       return false;
     }
     A_T_ = maps_.A_T();
@@ -343,6 +352,7 @@ void Controller::Fallback(const ControllerState& state, ControllerStatus status,
   out->status = status;
   out->consecutive_failures = ++consecutive_failures_;
   have_warm_ = false;
+  if (hierarchy_) hierarchy_->Reset();
 }
 
 ControllerStatus Controller::Update(const ControllerState& state,
@@ -382,23 +392,35 @@ ControllerStatus Controller::Update(const ControllerState& state,
   ScaleProblem();
   const double t3 = Now();
   out->times.cost = t3 - t2;
-  const qp::QpStatus qp_status = have_warm_ ? solver_->SolveWarm(problem_, warm_, &result_)
-                                            : solver_->Solve(problem_, &result_);
+  qp::QpStatus qp_status = qp::QpStatus::kOptimal;
+  if (hierarchy_) {
+    qp_status = hierarchy_->Solve(problem_, A_T_, B_, xdd_ref_, w_diag_, scale_, task_rows_.data(),
+                                  static_cast<int>(tasks_.size()), setup_.config.regularization);
+    result_.x = hierarchy_->x();
+    result_.input_error = qp::QpInputError::kNone;
+    out->qp_iterations = hierarchy_->iterations();
+    out->qp_active_constraints = hierarchy_->active_constraints();
+  } else {
+    qp_status = have_warm_ ? solver_->SolveWarm(problem_, warm_, &result_)
+                           : solver_->Solve(problem_, &result_);
+    out->qp_iterations = result_.iterations;
+    out->qp_active_constraints = result_.active.size();
+  }
   const double t4 = Now();
   out->times.qp = t4 - t3;
   out->qp_status = qp_status;
   out->qp_input_error = result_.input_error;
-  out->qp_iterations = result_.iterations;
-  out->qp_active_constraints = result_.active.size();
   if (qp_status != qp::QpStatus::kOptimal || !result_.x.allFinite()) {
     Fallback(state, ControllerStatus::kQpFailed, out);
     out->qp_status = qp_status;
     out->times.total = Now() - t0;
     return out->status;
   }
-  warm_.rows = result_.active.rows;
-  warm_.bounds = result_.active.bounds;
-  have_warm_ = true;
+  if (!hierarchy_) {
+    warm_.rows = result_.active.rows;
+    warm_.bounds = result_.active.bounds;
+    have_warm_ = true;
+  }
   out->tau_qp = result_.x.cwiseProduct(scale_);
   out->tau_feedback = tau_feedback_;
   out->tau = (out->tau_qp + out->tau_feedback).cwiseMax(-tau_max_).cwiseMin(tau_max_);

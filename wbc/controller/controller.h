@@ -17,6 +17,7 @@
 #include "wbc/controller/contact_elimination.h"
 #include "wbc/controller/controller_io.h"
 #include "wbc/controller/controller_params.h"
+#include "wbc/controller/hierarchical_qp.h"
 #include "wbc/controller/nullspace_task_maps.h"
 #include "wbc/controller/qp_constraints.h"
 #include "wbc/controller/qp_cost.h"
@@ -80,7 +81,8 @@ class Controller {
   /// Row offset of task i in the stacked task vectors (K + 1 entries).
   int task_row(int i) const { return task_rows_[static_cast<std::size_t>(i)]; }
   /// The QP of the last Update as the solver saw it, in the Jacobi-scaled torques
-  /// tau_qp = diag(scale) tau_s.
+  /// tau_qp = diag(scale) tau_s. For `hierarchical`: its constraints, with the weighted cost of
+  /// the same stack (the levels' QPs are hierarchy()'s).
   const qp::QpProblem& last_problem() const { return problem_; }
   const Eigen::VectorXd& last_scale() const { return scale_; }
   /// The same QP in the torques tau_qp [N m] themselves (allocates: not for the tick). Its
@@ -94,6 +96,8 @@ class Controller {
   /// Workspace of the last Update (kinematics, M, C + G), read-only.
   const Workspace& workspace() const { return ws_; }
   const ContactElimination& contacts() const { return contacts_; }
+  /// The lexicographic QP of the `hierarchical` formulation; nullptr for the others.
+  const HierarchicalQp* hierarchy() const { return hierarchy_.get(); }
 
  private:
   bool ValidInput(const ControllerState& state,
@@ -143,6 +147,7 @@ class Controller {
   qp::QpDimensions qp_dims_;
   qp::QpProblem problem_;
   std::unique_ptr<qp::ActiveSetSolver> solver_;
+  std::unique_ptr<HierarchicalQp> hierarchy_;  // formulation hierarchical only
   qp::QpResult result_;
   qp::ActiveSet warm_;
   bool have_warm_ = false;

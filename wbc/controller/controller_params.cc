@@ -10,6 +10,8 @@ const char* ToString(Formulation formulation) {
       return "nullspace_jointspace";
     case Formulation::kWeighted:
       return "weighted";
+    case Formulation::kHierarchical:
+      return "hierarchical";
   }
   return "unknown";
 }

@@ -6,12 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "wbc/controller/nullspace_task_maps.h"
+
 namespace wbc {
 
 enum class Formulation {
   kNullspaceOpspace,     ///< Algorithm 1 maps, operational-space cost (eq. 12-20)
   kNullspaceJointspace,  ///< Algorithm 1 maps, joint-space cost with the QR projector (21-23)
   kWeighted,             ///< plain maps J_i Aq', no projections: the paper's baseline
+  /// plain maps, one least-squares QP per task in priority order, each keeping the optimum of
+  /// the ones above it (hierarchical_qp.h): the strict hierarchy the others are measured against
+  kHierarchical,
 };
 
 const char* ToString(Formulation formulation);
@@ -41,7 +46,12 @@ struct ControllerConfig {
   /// Metric of Algorithm 1's projections: true = contact-consistent Phi = Nc inv(M) (default),
   /// false = inv(M) as printed in the paper (docs/controller.md, "The paper's claim, measured").
   bool contact_consistent_nullspace = true;
-  double eigen_threshold = 1e-6;     ///< eq. (20): relative eigenvalue truncation
+  /// Eq. (20)'s rule (nullspace_task_maps.h: TruncationRule) and its thresholds: eigen_threshold
+  /// for kTrace (relative to trace(J G J')), task_inertia_threshold for kTaskInertia (the
+  /// fraction of a direction's own freedom below which it is truncated).
+  TruncationRule truncation = TruncationRule::kTrace;
+  double eigen_threshold = 1e-6;
+  double task_inertia_threshold = 0.05;
   double regularization = 1e-6;      ///< eps of H = A W A' + eps I
   double friction_mu = 0.6;          ///< friction pyramid coefficient (-)
   double normal_force_min_n = 10.0;  ///< per wheel [N]

@@ -72,10 +72,17 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     Jp_M_inv_.noalias() = Jp_ * G;
     TruncatedInverse::Matrix lambda_inv(m, m);
     lambda_inv.noalias() = Jp_M_inv_ * Jp_.transpose();
-    // Eq. (20)'s threshold is relative to the task's own unprojected inverse inertia,
-    // trace(J_i G J_i'): a task the higher ones leave no freedom gets rank 0, not round-off.
+    // Eq. (20)'s threshold is relative to the task's own unprojected inverse inertia
+    // J_i G J_i': its trace (kTrace), or, unit-consistent, each direction's share of it
+    // (kTaskInertia). Either way a task the higher ones leave no freedom gets rank 0.
     double scale = 0.0;
-    for (int r = 0; r < m; ++r) scale += Ji_M_inv_.row(r).dot(Ji.row(r));
+    const bool relative = truncation_ == TruncationRule::kTaskInertia;
+    TruncatedInverse::Matrix lambda0_inv(m, m);
+    if (relative) {
+      lambda0_inv.noalias() = Ji_M_inv_ * Ji.transpose();
+    } else {
+      for (int r = 0; r < m; ++r) scale += Ji_M_inv_.row(r).dot(Ji.row(r));
+    }
     BoundedVector<kMaxTaskDim> drift = Jd_qd.segment(row, m);
     if (consistent) drift.noalias() += Ji * contacts.ContactAcceleration();
     const bool last = i + 1 == num_tasks;
@@ -83,7 +90,8 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
       // The last task needs only its map: with P = L_pinv L (TruncatedInverse), (15) becomes
       //   A_i' = P (J_i|pre G force_A + J_i G As'),  B_i = P (J_i|pre G (force_B - h) + drift
       //   + J_i G Bs), which skips the products with L of a large (posture) task.
-      ranks_[i] = truncated_.ComputeProjector(lambda_inv, threshold, scale);
+      ranks_[i] = relative ? truncated_.ComputeProjectorRelative(lambda_inv, lambda0_inv, threshold)
+                           : truncated_.ComputeProjector(lambda_inv, threshold, scale);
       const auto& P = truncated_.projector();
       MatrixTA X(m, na);
       X.noalias() = Jp_M_inv_ * force_A;
@@ -97,7 +105,8 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
       B_.segment(row, m).noalias() = P * y;
       break;
     }
-    ranks_[i] = truncated_.Compute(lambda_inv, threshold, scale);
+    ranks_[i] = relative ? truncated_.ComputeRelative(lambda_inv, lambda0_inv, threshold)
+                         : truncated_.Compute(lambda_inv, threshold, scale);
     const auto& L = truncated_.L();
     const auto& L_pinv = truncated_.L_pinv();
     if (compute_L_Jpre_) L_Jpre_.middleRows(row, m).noalias() = L * Jp_;

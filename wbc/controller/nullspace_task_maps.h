@@ -48,6 +48,17 @@ enum class NullspaceMetric : std::uint8_t {
   kContactConsistent,
 };
 
+/// Which eigenvalues eq. (20) truncates (docs/controller.md, "Eq. (20)'s truncation").
+enum class TruncationRule : std::uint8_t {
+  /// Those of J_i|pre G J_i|pre' below threshold x trace(J_i G J_i'): one number in the task's
+  /// mixed units (rad and m), dominated by its lightest direction.
+  kTrace,
+  /// Those whose fraction of the task's own inertia-weighted freedom left by the higher tasks
+  /// (the eigenvalues of the whitened J_i|pre G J_i|pre', in [0, 1]) is below threshold:
+  /// dimensionless, per task (TruncatedInverse::ComputeRelative). The default.
+  kTaskInertia,
+};
+
 class NullspaceTaskMaps {
  public:
   using MatrixN = BoundedMatrix<kMaxDof, kMaxDof>;
@@ -68,7 +79,7 @@ class NullspaceTaskMaps {
   /// \param Jd_qd     their Jd qd (sum m_i)
   /// \param task_rows the row offset of each task in J, and the end: K + 1 entries, ascending
   /// \param num_tasks K
-  /// \param threshold relative eigenvalue threshold of eq. (20)
+  /// \param threshold eq. (20)'s threshold, relative as set_truncation says
   /// \return false if a result is not finite. A task left with no freedom by the tasks above it
   /// has rank 0 and a zero map: it asks for nothing (rank() reports it).
   bool Compute(const MatrixN& M_inv, const VectorN& h, const ContactElimination& contacts,
@@ -79,6 +90,8 @@ class NullspaceTaskMaps {
   const MatrixSA& A_T() const { return A_T_; }
   const VectorS& B() const { return B_; }
   void set_metric(NullspaceMetric metric) { metric_ = metric; }
+  void set_truncation(TruncationRule rule) { truncation_ = rule; }
+  TruncationRule truncation() const { return truncation_; }
   NullspaceMetric metric() const { return metric_; }
 
   /// Whether Compute also forms L_i|pre J_i|pre (only the joint-space cost needs it; off by
@@ -111,6 +124,7 @@ class NullspaceTaskMaps {
   int ranks_[kMaxTasks] = {};
   bool compute_L_Jpre_ = false;
   NullspaceMetric metric_ = NullspaceMetric::kContactConsistent;
+  TruncationRule truncation_ = TruncationRule::kTrace;
 };
 
 }  // namespace wbc

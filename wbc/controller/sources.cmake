@@ -5,6 +5,7 @@ list(APPEND WBC_CONTROLLER_SOURCES
   controller/nullspace_task_maps.cc
   controller/qp_cost.cc
   controller/qp_constraints.cc
+  controller/hierarchical_qp.cc
   controller/controller_params.cc
   controller/tasks.cc
   controller/controller.cc

@@ -45,4 +45,61 @@ int TruncatedInverse::ComputeProjector(const Matrix& lambda_inv, double threshol
   return rank_;
 }
 
+bool TruncatedInverse::DecomposeRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
+                                         double threshold) noexcept {
+  const Eigen::Index m = lambda_inv.rows();
+  rank_ = 0;
+  if (m == 0 || lambda0_inv.rows() != m || !lambda_inv.allFinite() || !lambda0_inv.allFinite()) {
+    return false;
+  }
+  eig0_.compute(lambda0_inv);
+  if (eig0_.info() != Eigen::Success) return false;
+  const auto& s = eig0_.eigenvalues();  // ascending
+  if (!(s(m - 1) > 0.0)) return false;
+  Eigen::Index first = m;
+  while (first > 0 && s(first - 1) > kOwnRankTolerance * s(m - 1)) --first;
+  const Eigen::Index r0 = m - first;
+  const auto V = eig0_.eigenvectors().rightCols(r0);
+  W_.noalias() = V * s.tail(r0).cwiseSqrt().cwiseInverse().asDiagonal();
+  Winv_.noalias() = V * s.tail(r0).cwiseSqrt().asDiagonal();
+  Matrix lw(m, r0);
+  lw.noalias() = lambda_inv * W_;
+  C_.noalias() = W_.transpose() * lw;
+  eig_.compute(C_);
+  if (eig_.info() != Eigen::Success) return false;
+  const auto& rho = eig_.eigenvalues();  // ascending, in [0, 1] up to round-off
+  Eigen::Index kept = r0;
+  while (kept > 0 && rho(kept - 1) > threshold) --kept;
+  rank_ = static_cast<int>(r0 - kept);
+  if (rank_ == 0) return false;
+  const auto U_r = eig_.eigenvectors().rightCols(rank_);
+  WU_.noalias() = W_ * U_r;
+  WinvU_.noalias() = Winv_ * U_r;
+  return true;
+}
+
+int TruncatedInverse::ComputeRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
+                                      double threshold) noexcept {
+  const Eigen::Index m = lambda_inv.rows();
+  L_.setZero(m, m);
+  L_pinv_.setZero(m, m);
+  if (!DecomposeRelative(lambda_inv, lambda0_inv, threshold)) return 0;
+  const auto rho = eig_.eigenvalues().tail(rank_);
+  Matrix scaled(m, rank_);
+  scaled.noalias() = WU_ * rho.cwiseInverse().asDiagonal();
+  L_.noalias() = scaled * WU_.transpose();
+  scaled.noalias() = WinvU_ * rho.asDiagonal();
+  L_pinv_.noalias() = scaled * WinvU_.transpose();
+  return rank_;
+}
+
+int TruncatedInverse::ComputeProjectorRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
+                                               double threshold) noexcept {
+  const Eigen::Index m = lambda_inv.rows();
+  P_.setZero(m, m);
+  if (!DecomposeRelative(lambda_inv, lambda0_inv, threshold)) return 0;
+  P_.noalias() = WinvU_ * WU_.transpose();
+  return rank_;
+}
+
 }  // namespace wbc

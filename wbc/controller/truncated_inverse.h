@@ -35,6 +35,26 @@ class TruncatedInverse {
   /// P instead of the two. Same rank rule as Compute.
   int ComputeProjector(const Matrix& lambda_inv, double threshold, double scale = 0.0) noexcept;
 
+  /// The unit-consistent rule (docs/controller.md, "Eq. (20)'s truncation"): the projected
+  /// inverse inertia `lambda_inv` = J|pre G J|pre' is measured against the task's own unprojected
+  /// one `lambda0_inv` = J G J' = V S V'. In the task's inertia-whitened coordinates
+  /// (W = V S^-1/2, for the eigenvalues of S above kOwnRankTolerance of its largest: the task's
+  /// own singular directions are dropped) C = W' lambda_inv W has eigenvalues rho in [0, 1]: the
+  /// fraction of the task's inertia-weighted freedom that the higher tasks leave in each
+  /// direction, dimensionless and the same whatever units the task's rows have. Directions with
+  /// rho <= threshold are truncated; with C = U rho U' and U_r the kept columns,
+  ///   L = W U_r rho_r^-1 U_r' W',  L_pinv = W^+' U_r rho_r U_r' W^+,  P = L_pinv L
+  /// (W^+ = S^1/2 V'), which is eq. (20) applied to the whitened task and mapped back; with
+  /// nothing truncated L = inv(lambda_inv) exactly.
+  int ComputeRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
+                      double threshold) noexcept;
+  /// The same rule, only P (L and L_pinv are not formed).
+  int ComputeProjectorRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
+                               double threshold) noexcept;
+  /// Below this fraction of the largest eigenvalue of J G J', a direction is a singularity of the
+  /// task itself (round-off of an exactly singular Jacobian is about 1e-16).
+  static constexpr double kOwnRankTolerance = 1e-10;
+
   const Matrix& L() const { return L_; }
   const Matrix& projector() const { return P_; }
   const Matrix& L_pinv() const { return L_pinv_; }
@@ -43,8 +63,17 @@ class TruncatedInverse {
  private:
   /// The eigen-decomposition and the rank; false if nothing is kept.
   bool Decompose(const Matrix& lambda_inv, double threshold, double scale) noexcept;
+  /// The whitening and the eigen-decomposition of C; false if nothing is kept.
+  bool DecomposeRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
+                         double threshold) noexcept;
 
   Eigen::SelfAdjointEigenSolver<Matrix> eig_;
+  Eigen::SelfAdjointEigenSolver<Matrix> eig0_;
+  Matrix W_;      // m x r0, V S^-1/2
+  Matrix Winv_;   // m x r0, V S^1/2
+  Matrix C_;      // r0 x r0
+  Matrix WU_;     // m x r, W U_r
+  Matrix WinvU_;  // m x r, W^+' U_r
   Matrix L_;
   Matrix L_pinv_;
   Matrix P_;

@@ -64,9 +64,12 @@ class RtLoopTest : public ::testing::Test {
   void SetUp() override {
     // No dwell: these tests step through the modes faster than an operator would (the dwell
     // has its own tests: safety_state_machine_test, and the storm below).
+    // kOverrides: the slow builds' QP budget (above); the fixture did not apply them before, so
+    // at -O0 the controller ran with the 0.4 ms budget.
+    std::vector<std::string> overrides = kOverrides;
+    overrides.push_back("safety.command_dwell_s=0");
     robot_ = std::make_unique<LoadedRobot>(
-        LoadConfigAndModel(WBCD_SOURCE_DIR "/config/wbcd.yaml", nullptr,
-                           {"realtime.enabled=false", "safety.command_dwell_s=0"}));
+        LoadConfigAndModel(WBCD_SOURCE_DIR "/config/wbcd.yaml", nullptr, overrides));
     backend_ = std::make_unique<FlakyBackend>(MakeBackend(robot_->config, robot_->model));
     backend_->Configure();
     backend_->Activate();
@@ -168,13 +171,6 @@ TEST_F(RtLoopTest, EnableWithoutReferenceHoldsTheRobotStanding) {
 }
 
 TEST_F(RtLoopTest, FollowsAFreshReferenceAndHoldsAndBrakesWhenItGoesStale) {
-#ifndef __OPTIMIZE__
-  // Known and open: at -O0 the controller's QP fails (safety.qp_failure_ticks in a row, tick 210)
-  // on this test's reference, which drives the wheels at 3 rad/s while the CoM reference stays
-  // where it is; the optimised builds (release, ci, the sanitizers) solve it. The test stays in
-  // those builds; the closing note of session 2 hands the robustness question on.
-  GTEST_SKIP() << "QP failure on an inconsistent reference at -O0: open (see the comment)";
-#endif
   Tick();
   Command(Request::kEnable);
   Ticks(200);

@@ -36,7 +36,7 @@ controller:
   tasks:                          # priority 0 is the highest
     # com rows: [average angular velocity (kd damps the momentum, eq. 26; kp pulls the base
     # orientation, our addition: 0 is the paper's task); CoM position]
-    - {name: com, type: com, priority: 0, weight: 1.0,
+    - {name: com, type: com, priority: 0, weight: 100.0,
        kp: [100, 100, 100, 400, 400, 400], kd: [20, 20, 20, 40, 40, 40]}
     - {name: wheels, type: wheels, priority: 1, weight: 1.0, kp: 0.0, kd: 50.0}
     - {name: end_effector, type: end_effector, priority: 2, weight: 1.0,

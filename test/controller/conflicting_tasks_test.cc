@@ -47,6 +47,10 @@ Errors MeanErrors(wbc::Formulation formulation, int cases, bool contact_consiste
   setup.config = robot.config.controller;
   setup.config.formulation = formulation;
   setup.config.contact_consistent_nullspace = contact_consistent;
+  // Equal weights: this test measures what the maps' projections protect, not what the weights
+  // do (config/wbcd.yaml weights the CoM 100 times the others: docs/controller.md, "Priority in
+  // the weights").
+  for (wbc::TaskConfig& t : setup.config.tasks) t.weight.setOnes();
   setup.wheel_radius_m = robot.config.robot.wheel_radius_m;
   setup.end_effector_frame = robot.config.robot.end_effector_frame;
   wbc::Controller controller(model, setup);

@@ -45,6 +45,9 @@ struct Robot {
         wbc::TaskConfig c = t;
         c.kp.setZero();
         c.kd.setZero();
+        // Equal weights: compatible references are reached whatever the weights, and equal ones
+        // keep the 1e-6 checks below free of the conditioning a 100:1 ratio adds.
+        c.weight.setOnes();
         tasks.push_back(c);
       }
       setup.config.tasks = tasks;

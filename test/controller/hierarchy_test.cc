@@ -1,7 +1,8 @@
 // Priority, measured on the TowrISIR model of config/wbcd.yaml:
 //  - strict hierarchy: in the `hierarchical` formulation a lower task cannot change a higher
-//    task's optimum. Each case is solved with the whole stack (CoM, wheels, end effector,
-//    posture) and with the stack cut after task p; task p's acceleration error must not change.
+//    task's optimum. Each case is solved twice with the whole stack (CoM, wheels, end effector,
+//    posture), the second time with every task below p asking for something else; the
+//    acceleration errors of tasks 0..p must not change.
 //    The cases conflict on purpose: the end-effector target lies beyond the stretched arm's
 //    reach and the CoM is asked for more horizontal acceleration than friction allows, at the
 //    exact singularity (elbow and wrist straight) and near it (elbow 0.02 and 0.1 rad bent).

@@ -45,6 +45,9 @@ struct Robot {
         wbc::TaskConfig c = t;
         c.kp.setZero();
         c.kd.setZero();
+        // Equal weights: compatible references are reached whatever the weights, and equal ones
+        // keep the 1e-6 checks below free of the conditioning a 100:1 ratio adds.
+        c.weight.setOnes();
         tasks.push_back(c);
       }
       setup.config.tasks = tasks;
@@ -176,7 +179,8 @@ TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
 INSTANTIATE_TEST_SUITE_P(AllFormulations, FormulationTest,
                          ::testing::Values(wbc::Formulation::kNullspaceOpspace,
                                            wbc::Formulation::kNullspaceJointspace,
-                                           wbc::Formulation::kWeighted),
+                                           wbc::Formulation::kWeighted,
+                                           wbc::Formulation::kHierarchical),
                          [](const auto& info) { return std::string(wbc::ToString(info.param)); });
 
 TEST(Controller, WheelImpedanceTorqueIsCompensatedByTheQp) {
@@ -367,7 +371,7 @@ TEST(Controller, UpdateAllocatesNothing) {
   const Robot robot;
   for (const wbc::Formulation f :
        {wbc::Formulation::kNullspaceOpspace, wbc::Formulation::kNullspaceJointspace,
-        wbc::Formulation::kWeighted}) {
+        wbc::Formulation::kWeighted, wbc::Formulation::kHierarchical}) {
     wbc::Controller controller(robot.model, robot.Setup(f, false));
     wbc::ControllerState state = controller.MakeState();
     state.q = robot.NominalQ();

@@ -82,6 +82,8 @@ safety:
   governor:
     com_max_error_xy_m: 0.05      # CoM reference from the measured CoM, horizontal [m]
     com_max_error_z_m: 0.03       # and vertical [m]
+    com_max_support_offset_x_m: 0.05  # CoM from the wheels' centre, along the heading, from ENABLE's [m]
+    com_max_support_offset_y_m: 0.03  # and across it [m]
     com_height_min_m: 0.40        # CoM height above the wheels' mean contact height [m]
     com_height_max_m: 0.52
     max_speed_m_s: 2.0            # CoM speed; wheel rates / r [m/s]
@@ -89,6 +91,7 @@ safety:
     max_lateral_speed_m_s: 0.1    # CoM velocity across the heading (the wheels roll along it) [m/s]
     max_vertical_speed_m_s: 0.1   # [m/s]
     max_tilt_rate_rad_s: 0.2      # roll and pitch rates of the quadruped [rad/s]
+    max_yaw_rate_rad_s: 0.1       # yaw rate of the quadruped: the wheels do not steer [rad/s]
     max_wheel_disagreement_m_s: 0.3  # wheel rate x r from the CoM's forward velocity reference [m/s]
     max_wheel_drift_m_s: 0.02     # the wheels' mean from it, a side's front from its hind wheel [m/s]
     max_tilt_rad: 0.1             # base roll/pitch reference from level [rad]

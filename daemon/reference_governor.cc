@@ -93,6 +93,11 @@ bool SlewRotation(const Eigen::Quaterniond& previous, double step, Eigen::Quater
   return true;
 }
 
+// R_WH of the heading frame H (x along the base's heading, z up), horizontal part.
+Eigen::Matrix2d HeadingFrame(const Eigen::Quaterniond& R_WB) noexcept {
+  return Eigen::Rotation2Dd(Yaw(R_WB)).toRotationMatrix();
+}
+
 // The CoM velocity reference along the measured heading [m/s].
 double ForwardSpeed(const Eigen::Quaterniond& R_WB, const Eigen::Vector3d& v_WG) noexcept {
   const double yaw = Yaw(R_WB);
@@ -209,6 +214,7 @@ void ReferenceGovernor::Reset(const GovernorMeasurement& m,
   R_WE_ = m.R_WE;
   qd_wheel_ = m.qd_wheel;
   suspension0_ = ref.suspension_x_B;
+  support0_H_ = HeadingFrame(m.R_WB).transpose() * (m.p_WG.head<2>() - m.p_W_hubs);
   suspension_ = ref.suspension_x_B;
   started_ = true;
 }
@@ -241,14 +247,20 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
       r.v_WG = R_WH * v_H;
       limited = true;
     }
-    // Roll and pitch rates (w_G is in G = base axes) near zero; the yaw rate by the norm below.
+    // Roll and pitch rates (w_G is in G = base axes) near zero. And the yaw rate: the wheels do
+    // not steer and the rolling contacts (eq. 6-8) do not slip, so a yaw only sweeps the legs
+    // sideways. A yaw reference of 1 rad/s in place (the planner's is 0) turned the quadruped
+    // under a held hand until the arm wound up and the QP failed; tried, a yaw band around the
+    // rate the wheels' side difference turns the robot (skid steering) made the CoM-and-wheels
+    // streams sweep the legs to their limits (property test, com_angular_rate, com_and_wheels).
     limited |= ClampScalar(&r.w_G.x(), -l_.max_tilt_rate_rad_s, l_.max_tilt_rate_rad_s);
     limited |= ClampScalar(&r.w_G.y(), -l_.max_tilt_rate_rad_s, l_.max_tilt_rate_rad_s);
+    limited |= ClampScalar(&r.w_G.z(), -l_.max_yaw_rate_rad_s, l_.max_yaw_rate_rad_s);
   }
   // The wheels roll with the CoM as asked (a reference whose wheels agree with its CoM passes
   // bit for bit). Those of a reference that disagrees are kept with the CoM as governed, below.
   wheels_disagree_ = AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
-                                  l_.max_wheel_disagreement_m_s / r_, &r.qd_wheel);
+                                  l_.max_wheel_drift_m_s / r_, &r.qd_wheel);
   limited |= wheels_disagree_;
   limited |= Slew(v_WG_, l_.max_accel_m_s2 * dt_, &r.v_WG);
   v_WG_ = r.v_WG;
@@ -257,6 +269,23 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   if (ClampNorm(&e_xy, l_.com_max_error_xy_m)) {
     r.p_WG.head<2>() = m.p_WG.head<2>() + e_xy;
     limited = true;
+  }
+  // Over its wheels (the support polygon moves with them): the horizontal offset from the hubs'
+  // centre near the one at ENABLE. The clamp around the measured CoM alone is a carrot: a target
+  // far to the side, re-clamped 5 cm beside the measured CoM every tick, pulled the base sideways
+  // over wheels that do not slip until the abduction joints reached their limits (property test,
+  // com_and_wheels).
+  {
+    const Eigen::Matrix2d R_WH = HeadingFrame(m.R_WB);
+    Eigen::Vector2d o_H = R_WH.transpose() * (r.p_WG.head<2>() - m.p_W_hubs);
+    bool cut = ClampScalar(&o_H.x(), support0_H_.x() - l_.com_max_support_offset_x_m,
+                           support0_H_.x() + l_.com_max_support_offset_x_m);
+    cut |= ClampScalar(&o_H.y(), support0_H_.y() - l_.com_max_support_offset_y_m,
+                       support0_H_.y() + l_.com_max_support_offset_y_m);
+    if (cut) {
+      r.p_WG.head<2>() = m.p_W_hubs + R_WH * o_H;
+      limited = true;
+    }
   }
   limited |= ClampScalar(&r.p_WG.z(), m.p_WG.z() - l_.com_max_error_z_m,
                          m.p_WG.z() + l_.com_max_error_z_m);
@@ -363,7 +392,7 @@ bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
   // wheels (the door mission's do not follow a CoM that the panel holds back).
   if (wheels_disagree_) {
     limited |= AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
-                            l_.max_wheel_disagreement_m_s / r_, &r.qd_wheel);
+                            l_.max_wheel_drift_m_s / r_, &r.qd_wheel);
   }
   // CoM (eq. 26): linear rows; angular rows (the base orientation, no feed-forward).
   Eigen::Vector3d no_feed_forward = Eigen::Vector3d::Zero();

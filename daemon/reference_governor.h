@@ -32,7 +32,8 @@ struct GovernorMeasurement {
   Eigen::Vector4d qd_wheel_rolling = Eigen::Vector4d::Zero();
   Eigen::Vector3d v_WG = Eigen::Vector3d::Zero();  ///< CoM velocity [m/s] (slew start)
   double ground_z = 0.0;                           ///< mean height of the wheels' lowest points [m]
-  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();  ///< base angular velocity, W [rad/s]
+  Eigen::Vector2d p_W_hubs = Eigen::Vector2d::Zero();  ///< the wheel hubs' mean position, x y [m]
+  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();      ///< base angular velocity, W [rad/s]
   /// Base angular velocity in G (= base) axes, the frame of the reference's w_G [rad/s].
   Eigen::Vector3d w_G = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_WE = Eigen::Vector3d::Zero();  ///< hand velocity, W [m/s]
@@ -91,6 +92,8 @@ class ReferenceGovernor {
   bool wheels_disagree_ = false;  // this tick's wheel rates disagreed with its CoM velocity
   Eigen::Vector4d qd_wheel_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d suspension0_ = Eigen::Vector4d::Zero();
+  // The CoM's offset from the wheel hubs' centre at Reset, heading frame [m].
+  Eigen::Vector2d support0_H_ = Eigen::Vector2d::Zero();
   Eigen::Vector4d suspension_ = Eigen::Vector4d::Zero();
 };
 

@@ -238,12 +238,14 @@ void RtLoop::Measure() noexcept {
   m.R_WE = Eigen::Quaterniond(X_WE.rotation());
   m.p_WA = ws_.X_WB[static_cast<std::size_t>(arm_root_body_)].translation();
   double z = 0.0;
+  m.p_W_hubs.setZero();
   for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
     m.q_wheel(k) = q(wbc::kBaseNq + wheel_joint_[i]);
     m.qd_wheel(k) = state_.v(6 + wheel_joint_[i]);
     const auto b = static_cast<std::size_t>(wheel_body_[i]);
     z += ws_.X_WB[b].translation().z();
+    m.p_W_hubs += 0.25 * ws_.X_WB[b].translation().head<2>();
     // Rolling without slip on level ground: hub velocity = qd r (axis x z).
     const Eigen::Matrix3d& R = ws_.X_WB[b].rotation();
     const Eigen::Vector3d roll = (R * model_.bodies()[b].axis_B).cross(Eigen::Vector3d::UnitZ());

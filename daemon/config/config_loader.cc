@@ -167,6 +167,9 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   read("max_lateral_speed_m_s", &g.max_lateral_speed_m_s, 0.0, 10.0);
   read("max_vertical_speed_m_s", &g.max_vertical_speed_m_s, 0.0, 10.0);
   read("max_tilt_rate_rad_s", &g.max_tilt_rate_rad_s, 0.0, 20.0);
+  read("com_max_support_offset_x_m", &g.com_max_support_offset_x_m, 0.0, 1.0);
+  read("com_max_support_offset_y_m", &g.com_max_support_offset_y_m, 0.0, 1.0);
+  read("max_yaw_rate_rad_s", &g.max_yaw_rate_rad_s, 0.0, 20.0);
   read("max_wheel_disagreement_m_s", &g.max_wheel_disagreement_m_s, 0.0, 10.0);
   read("max_wheel_drift_m_s", &g.max_wheel_drift_m_s, 0.0, 10.0);
   read("max_tilt_rad", &g.max_tilt_rad, 0.0, 1.5);

@@ -11,6 +11,11 @@ struct GovernorLimits {
   // CoM (eq. 26), world frame W.
   double com_max_error_xy_m = 0.05;  ///< |p_WG - measured CoM| horizontally [m]
   double com_max_error_z_m = 0.03;   ///< |p_WG.z - measured CoM z| [m]
+  /// The CoM reference over its wheels: its horizontal offset from the wheel hubs' centre, in
+  /// the heading frame (along, across), within these of the offset at ENABLE [m]. A CoM pulled
+  /// away from its wheels moves the base over them: the legs sweep to their limits.
+  double com_max_support_offset_x_m = 0.05;
+  double com_max_support_offset_y_m = 0.03;
   /// CoM height reference above the wheels' mean contact height: lowest, highest [m]
   /// (nominal standing 0.4735; relative to the ground under the wheels, so bumps and slopes
   /// keep the band).
@@ -22,6 +27,10 @@ struct GovernorLimits {
   double max_lateral_speed_m_s = 0.1;
   double max_vertical_speed_m_s = 0.1;
   double max_tilt_rate_rad_s = 0.2;
+  /// The quadruped's yaw rate reference (w_G z) [rad/s]: the wheels do not steer and the
+  /// controller's rolling contacts do not slip, so the robot turns only as far as its legs
+  /// sweep sideways (docs/daemon.md, "Reference governor").
+  double max_yaw_rate_rad_s = 0.1;
   /// Each driven wheel's rate times r within this of the CoM's forward velocity reference [m/s].
   double max_wheel_disagreement_m_s = 0.3;
   /// The wheels' mean rate times r from the CoM's forward velocity reference as asked, and half

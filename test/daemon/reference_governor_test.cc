@@ -155,6 +155,47 @@ TEST(ReferenceGovernor, TheWheelsRollWithTheCom) {
   EXPECT_NEAR(r.qd_wheel(0), r.qd_wheel(2), 1e-9);
 }
 
+TEST(ReferenceGovernor, TheComStaysOverItsWheels) {
+  ReferenceGovernor g = MakeGovernor();
+  const GovernorLimits l;
+  GovernorMeasurement m = Standing();
+  m.p_W_hubs = Eigen::Vector2d(0.02, 0.0);  // the CoM 2 cm behind the hubs' centre at ENABLE
+  wbc::ControllerReference r = Matching(m);
+  g.Reset(m, r);
+  // Beside the measured CoM by 4 cm (inside com_max_error_xy_m), beyond the support band.
+  r.p_WG = m.p_WG + Eigen::Vector3d(0.0, 0.04, 0.0);
+  EXPECT_TRUE(g.Apply(m, &r));
+  EXPECT_NEAR(r.p_WG.y(), l.com_max_support_offset_y_m, 1e-12);
+  // The wheels rolled 1 m on with the CoM: the band moves with them, in the heading frame (a
+  // robot turned by 90 degrees: "along" is world y).
+  m.R_WB = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()));
+  m.p_W_hubs = Eigen::Vector2d(0.0, 1.0);
+  m.p_WG = Eigen::Vector3d(0.0, 0.98, m.p_WG.z());
+  r = Matching(m);
+  g.Reset(m, r);                                       // the CoM 2 cm behind the hubs
+  m.p_W_hubs.y() -= 0.01;                              // the hubs fell 1 cm further behind
+  r.p_WG = m.p_WG + Eigen::Vector3d(0.0, 0.049, 0.0);  // ahead, inside the error limit
+  EXPECT_TRUE(g.Apply(m, &r));
+  EXPECT_NEAR(r.p_WG.y(), m.p_W_hubs.y() - 0.02 + l.com_max_support_offset_x_m, 1e-12);
+  // A reference inside the band passes.
+  r = Matching(m);
+  r.p_WG += Eigen::Vector3d(0.02, 0.01, 0.0);
+  const Eigen::Vector3d inside = r.p_WG;
+  g.Apply(m, &r);
+  EXPECT_EQ(r.p_WG, inside);
+}
+
+TEST(ReferenceGovernor, TheQuadrupedDoesNotTurnFasterThanItsWheelsCan) {
+  ReferenceGovernor g = MakeGovernor();
+  const GovernorLimits l;
+  const GovernorMeasurement m = Standing();
+  wbc::ControllerReference r = Matching(m);
+  g.Reset(m, r);
+  r.w_G = Eigen::Vector3d(0.0, 0.0, -0.9);
+  EXPECT_TRUE(g.Apply(m, &r));
+  EXPECT_NEAR(r.w_G.z(), -l.max_yaw_rate_rad_s, 1e-12);
+}
+
 TEST(ReferenceGovernor, TheHandStaysInsideTheReach) {
   ReferenceGovernor g = MakeGovernor();
   GovernorMeasurement m = Standing();
@@ -449,6 +490,10 @@ const FamilyCase kFamilies[] = {
     {"com_velocity", kComVelocity},
     {"wheel_rates", kWheelRates},
     {"poses", kComPosition | kBaseOrientation | kHandPosition | kArmPosture},
+    {"hand_motion", kHandMotion},
+    {"com_angular_rate", kComAngularRate},
+    {"com_and_wheels", kComPosition | kComVelocity | kComAcceleration | kWheelRates |
+                           kWheelAccelerations | kWheelModes},
 };
 
 std::string CaseName(const ::testing::TestParamInfo<std::tuple<FamilyCase, unsigned>>& info) {
@@ -462,15 +507,11 @@ INSTANTIATE_TEST_SUITE_P(Families, GovernedStreams,
                          CaseName);
 
 // Where the governor does not deliver yet (docs/daemon.md, "Reference governor", what is open):
-// hand orientations over the whole sphere, random quadruped angular rates, the CoM's and the
-// wheels' families together, and every family at once tip the robot or end in a joint-limit or QP
-// fault in some seeds (docs/daemon.md has the counts). Kept runnable
-// (--gtest_also_run_disabled_tests) so that the next fix is measured the same way.
+// every family at once tilts the base beyond 0.3 rad in some seeds (docs/daemon.md has the
+// counts): the CoM task's angular rows hold the quadruped's average angular velocity, which the
+// legs can satisfy while the trunk pitches. Kept runnable (--gtest_also_run_disabled_tests) so
+// that the next fix is measured the same way.
 const FamilyCase kOpenFamilies[] = {
-    {"hand_motion", kHandMotion},
-    {"com_angular_rate", kComAngularRate},
-    {"com_and_wheels", kComPosition | kComVelocity | kComAcceleration | kWheelRates |
-                           kWheelAccelerations | kWheelModes},
     {"everything", kEverything},
 };
 

@@ -32,7 +32,6 @@ target_include_directories(wbcd_daemon_core PUBLIC $<BUILD_INTERFACE:${PROJECT_S
 target_link_libraries(wbcd_daemon_core PUBLIC wbcd::lcmtypes)
 
 add_library(wbcd_daemon
-  backend_factory.cc
   reference_convert.cc
   estimator.cc
   rt_loop.cc
@@ -45,15 +44,22 @@ add_library(wbcd_daemon
 add_library(wbcd::daemon ALIAS wbcd_daemon)
 wbcd_target_settings(wbcd_daemon)
 target_include_directories(wbcd_daemon PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-# sim_backend PRIVATE: only backend_factory.cc builds a SimBackend; the daemon's headers and its
-# users never see Bullet (docs/architecture.md, "Layers").
+# The daemon core runs on any hal::Backend and links none (docs/architecture.md, "Layers").
 target_link_libraries(wbcd_daemon PUBLIC wbcd_daemon_core wbcd::config wbcd::rt wbcd::lcmtypes wbcd::hal
-  wbcd::hal_can_backend wbcd::wbc_controller PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation
-  wbcd::sim_backend wbcd::scenario)
+  wbcd::wbc_controller PkgConfig::SYSTEMD Threads::Threads PRIVATE wbcd::estimation)
+
+# The backend the configuration names: linked by the wbcd main (and the tests that run the loop
+# on a backend); sim_backend and scenario PRIVATE, so that nothing above sees Bullet.
+add_library(wbcd_backend_factory backend_factory.cc)
+add_library(wbcd::backend_factory ALIAS wbcd_backend_factory)
+wbcd_target_settings(wbcd_backend_factory)
+target_include_directories(wbcd_backend_factory PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(wbcd_backend_factory PUBLIC wbcd::config wbcd::hal PRIVATE
+  wbcd::hal_can_backend wbcd::sim_backend wbcd::scenario)
 
 add_executable(wbcd wbcd_main.cc config_check.cc)
 wbcd_target_settings(wbcd)
-target_link_libraries(wbcd PRIVATE wbcd::daemon wbcd::common)
+target_link_libraries(wbcd PRIVATE wbcd::daemon wbcd::backend_factory wbcd::common)
 
 # Where the units expect them (systemd/wbcd.service, wbcd-planner.service: /usr/lib/wbcd/NAME).
 include(GNUInstallDirs)

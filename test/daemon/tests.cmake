@@ -83,12 +83,12 @@ wbcd_add_gtest(daemon_reference_validator_test
   LIBS wbcd_daemon_core)
 wbcd_add_gtest(daemon_rt_loop_test
   SOURCES daemon/rt_loop_test.cc
-  LIBS wbcd::daemon wbcd::scenario wbcd_daemon_test_support)
+  LIBS wbcd::daemon wbcd::backend_factory wbcd::scenario wbcd_daemon_test_support)
 # The governor's property over seconds of closed loop (72 runs of 3 s): label scenario, and no
 # "daemon" in the name, so the sanitizer passes (ctest -R daemon) leave it to the ci pass.
 wbcd_add_gtest(reference_governor_test
   SOURCES daemon/reference_governor_test.cc
-  LIBS wbcd::daemon wbcd::scenario
+  LIBS wbcd::daemon wbcd::backend_factory wbcd::scenario
   LABELS scenario)
 # systemd/wbcd.service's TimeoutStopSec against the longest damping phase the loader accepts.
 wbcd_add_gtest(systemd_stop_timeout_test
@@ -149,7 +149,7 @@ set_tests_properties(door_mission_e2e_test PROPERTIES RUN_SERIAL TRUE)
 # only like the missions.
 wbcd_add_gtest(can_rt_loop_test
   SOURCES daemon/can_rt_loop_test.cc
-  LIBS wbcd::daemon wbcd::scenario wbcd::rig_engine wbcd::planner
+  LIBS wbcd::daemon wbcd::hal_can_backend wbcd::scenario wbcd::rig_engine wbcd::planner
   LABELS scenario)
 
 # A hostile process on the loopback against the daemon, planner and logger (lcm-netns).

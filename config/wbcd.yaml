@@ -35,7 +35,9 @@ controller:
   qp_time_budget_s: 4.0e-4
   tasks:                          # priority 0 is the highest
     # com rows: [average angular velocity (kd damps the momentum, eq. 26; kp pulls the base
-    # orientation, our addition: 0 is the paper's task); CoM position]
+    # orientation, our addition: 0 is the paper's task); CoM position]. Weight 100: the priority
+    # in the cost too, where the constraints make the tasks conflict (docs/controller.md,
+    # "Priority in the weights").
     - {name: com, type: com, priority: 0, weight: 100.0,
        kp: [100, 100, 100, 400, 400, 400], kd: [20, 20, 20, 40, 40, 40]}
     - {name: wheels, type: wheels, priority: 1, weight: 1.0, kp: 0.0, kd: 50.0}

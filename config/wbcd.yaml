@@ -95,7 +95,7 @@ safety:
     max_tilt_rate_rad_s: 0.2      # roll and pitch rates of the quadruped [rad/s]
     max_yaw_rate_rad_s: 0.1       # yaw rate of the quadruped: the wheels do not steer [rad/s]
     max_wheel_disagreement_m_s: 0.3  # wheel rate x r from the CoM's forward velocity reference [m/s]
-    max_wheel_drift_m_s: 0.02     # the wheels' mean from it, a side's front from its hind wheel [m/s]
+    max_wheel_drift_m_s: 0.02     # the wheels' mean from it, the two sides' turn, a side's front from its hind wheel [m/s]
     max_tilt_rad: 0.1             # base roll/pitch reference from level [rad]
     max_yaw_error_rad: 0.3        # base heading reference from the measured heading [rad]
     max_angular_rate_rad_s: 1.0   # base and quadruped angular rates [rad/s]

@@ -106,18 +106,19 @@ double ForwardSpeed(const Eigen::Quaterniond& R_WB, const Eigen::Vector3d& v_WG)
 
 // The wheel rates (LF RF LH RH) [rad/s] agree with the rate `c` that rolls at the CoM's forward
 // velocity reference: their mean within `drift` of it, the front and hind wheel of each side within
-// 2 `drift` of each other, the two sides' difference (a turn) within `turn` of it. The wheels
+// 2 `drift` of each other, half the two sides' difference (a turn) within `drift`. The wheels
 // roll where the hubs go: a mean that disagrees with the CoM (or a front wheel with its hind
 // wheel) is a CoM that moves over its wheels, the legs sweeping until they reach their limits
-// (the property test's CoM-velocity and wheel-rate streams fell that way with a 0.3 m/s band).
-// Unchanged (bit for bit) when they agree.
-bool AgreeWithCom(double c, double drift, double turn, Eigen::Vector4d* qd) noexcept {
+// (the property test's CoM-velocity and wheel-rate streams fell that way with a 0.3 m/s band);
+// a turn the robot cannot make (it does not steer, its contacts do not slip) sweeps them too
+// (the CoM-and-wheels streams, with a 0.3 m/s turn band). Unchanged (bit for bit) when they agree.
+bool AgreeWithCom(double c, double drift, Eigen::Vector4d* qd) noexcept {
   const Eigen::Vector4d d = qd->array() - c;
   const double left = 0.5 * (d(0) + d(2)), right = 0.5 * (d(1) + d(3));
   double mean = 0.5 * (left + right), half_diff = 0.5 * (right - left);
   double left_split = 0.5 * (d(0) - d(2)), right_split = 0.5 * (d(1) - d(3));
   bool cut = ClampScalar(&mean, -drift, drift);
-  cut |= ClampScalar(&half_diff, -turn, turn);
+  cut |= ClampScalar(&half_diff, -drift, drift);
   cut |= ClampScalar(&left_split, -drift, drift);
   cut |= ClampScalar(&right_split, -drift, drift);
   if (!cut) return false;
@@ -259,8 +260,8 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   }
   // The wheels roll with the CoM as asked (a reference whose wheels agree with its CoM passes
   // bit for bit). Those of a reference that disagrees are kept with the CoM as governed, below.
-  wheels_disagree_ = AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
-                                  l_.max_wheel_drift_m_s / r_, &r.qd_wheel);
+  wheels_disagree_ =
+      AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_, &r.qd_wheel);
   limited |= wheels_disagree_;
   limited |= Slew(v_WG_, l_.max_accel_m_s2 * dt_, &r.v_WG);
   v_WG_ = r.v_WG;
@@ -391,8 +392,8 @@ bool ReferenceGovernor::LimitDemands(const GovernorMeasurement& m,
   // the base, the wheels' the hubs) and the legs sweep again. A consistent reference keeps its
   // wheels (the door mission's do not follow a CoM that the panel holds back).
   if (wheels_disagree_) {
-    limited |= AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_,
-                            l_.max_wheel_drift_m_s / r_, &r.qd_wheel);
+    limited |=
+        AgreeWithCom(ForwardSpeed(m.R_WB, r.v_WG) / r_, l_.max_wheel_drift_m_s / r_, &r.qd_wheel);
   }
   // CoM (eq. 26): linear rows; angular rows (the base orientation, no feed-forward).
   Eigen::Vector3d no_feed_forward = Eigen::Vector3d::Zero();

@@ -33,8 +33,9 @@ struct GovernorLimits {
   double max_yaw_rate_rad_s = 0.1;
   /// Each driven wheel's rate times r within this of the CoM's forward velocity reference [m/s].
   double max_wheel_disagreement_m_s = 0.3;
-  /// The wheels' mean rate times r from the CoM's forward velocity reference as asked, and half
-  /// the difference of the front and hind wheel of one side [m/s]: beyond it the CoM moves over
+  /// The wheels' mean rate times r from the CoM's forward velocity reference as asked, half the
+  /// difference of the two sides (a turn), and half the difference of the front and hind wheel
+  /// of one side [m/s]: beyond it the CoM moves over
   /// its wheels and the legs sweep; wheels that disagreed are then kept within it of the CoM's
   /// velocity as governed (docs/daemon.md, "Reference governor").
   double max_wheel_drift_m_s = 0.02;

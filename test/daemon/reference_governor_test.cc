@@ -153,6 +153,14 @@ TEST(ReferenceGovernor, TheWheelsRollWithTheCom) {
   EXPECT_NEAR(r.qd_wheel.mean(), c - l.max_wheel_drift_m_s / 0.1, 1e-9);
   EXPECT_NEAR(r.qd_wheel(1) - r.qd_wheel(0), 0.2, 1e-9);
   EXPECT_NEAR(r.qd_wheel(0), r.qd_wheel(2), 1e-9);
+  // A turn beyond the band (the sides 1 rad/s apart, 0.05 m/s each way) is cut to it: the robot
+  // does not steer, and its rolling contacts do not slip.
+  r.qd_wheel = Eigen::Vector4d(9.5, 10.5, 9.5, 10.5);
+  m.qd_wheel = r.qd_wheel;
+  g.Reset(m, r);
+  EXPECT_TRUE(g.Apply(m, &r));
+  EXPECT_NEAR(r.qd_wheel(1) - r.qd_wheel(0), 2.0 * l.max_wheel_drift_m_s / 0.1, 1e-9);
+  EXPECT_NEAR(r.qd_wheel.mean(), c, 1e-9);
 }
 
 TEST(ReferenceGovernor, TheComStaysOverItsWheels) {

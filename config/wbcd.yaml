@@ -34,11 +34,11 @@ controller:
   qp_max_iterations: 200
   qp_time_budget_s: 4.0e-4
   tasks:                          # priority 0 is the highest
-    # com rows: [average angular velocity (kd damps the momentum, eq. 26; kp pulls the base
-    # orientation, our addition: 0 is the paper's task); CoM position]. Weight 100: the priority
-    # in the cost too, where the constraints make the tasks conflict (docs/controller.md,
-    # "Priority in the weights").
-    - {name: com, type: com, priority: 0, weight: 100.0,
+    # com rows: [base orientation, a PD (`momentum`: the paper's eq. 26, kd on the quadruped's
+    # average angular velocity, kp 0); CoM position] (docs/controller.md, "The CoM task's angular
+    # rows"). Weight 100: the priority in the cost too, where the constraints make the tasks
+    # conflict (docs/controller.md, "Priority in the weights").
+    - {name: com, type: com, priority: 0, weight: 100.0, angular: base_orientation,
        kp: [100, 100, 100, 400, 400, 400], kd: [20, 20, 20, 40, 40, 40]}
     - {name: wheels, type: wheels, priority: 1, weight: 1.0, kp: 0.0, kd: 50.0}
     - {name: end_effector, type: end_effector, priority: 2, weight: 1.0,

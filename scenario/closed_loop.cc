@@ -140,8 +140,7 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->torque_at_limit = false;
   for (Eigen::Index j = 0; j < out_.tau.size(); ++j) {
     const double limit = tau_max_(j);
-    rec->torque_clamped = rec->torque_clamped ||
-                          std::abs(out_.tau_qp(j) + out_.tau_feedback(j)) > limit * (1.0 + 1e-9);
+    rec->torque_clamped = rec->torque_clamped || std::abs(out_.tau_qp(j)) > limit * (1.0 + 1e-9);
     rec->torque_at_limit = rec->torque_at_limit || std::abs(out_.tau(j)) >= limit * (1.0 - 1e-9);
   }
   rec->qp_status = out_.qp_status;

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <regex>
+#include <tuple>
 
 #include "daemon/config/config.h"
 #include "test/support/bad_corpus.h"
@@ -109,6 +110,45 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
     } catch (const wbc::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("wbcd.yaml:"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// The com task's `angular` key (docs/configuration.md): read for the com task only, and the
+// paper's momentum rows refuse a stiffness they have no orientation for.
+TEST(ControllerKeys, ComAngularAndTheRemovedWheelImpedanceNameTheKey) {
+  std::ifstream in(kConfig);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string shipped =
+      std::regex_replace(text.str(), std::regex("urdf: towrisir.urdf"),
+                         "urdf: " + std::string(WBCD_SOURCE_DIR) + "/config/towrisir.urdf");
+  ASSERT_NE(shipped.find("angular: base_orientation,"), std::string::npos);
+  const auto load = [&](const std::string& from, const std::string& to) {
+    const std::string path = ::testing::TempDir() + "/com_angular.yaml";
+    std::ofstream(path) << (from.empty() ? shipped
+                                         : std::regex_replace(shipped, std::regex(from), to));
+    return wbcd::LoadConfig(path);
+  };
+  EXPECT_EQ(load("", "").controller.tasks.front().com_angular, wbc::ComAngular::kBaseOrientation);
+  const wbcd::Config momentum = load("angular: base_orientation,\n       kp: \\[100, 100, 100,",
+                                     "angular: momentum,\n       kp: [0, 0, 0,");
+  EXPECT_EQ(momentum.controller.tasks.front().com_angular, wbc::ComAngular::kMomentum);
+  std::vector<std::tuple<std::string, std::string, std::string>> bad = {
+      {"angular: base_orientation,", "angular: momentum,", "kp"},
+      {"angular: base_orientation,", "angular: sideways,", "angular"},
+      {"type: wheels,", "type: wheels, angular: momentum,", "angular"},
+  };
+  // The removed eq. (27) torque path: refused with the reason, not as an unknown key.
+  bad.emplace_back("  friction_mu: 0.6\n",
+                   "  friction_mu: 0.6\n  wheel_impedance: {enabled: true}\n", "wheels task");
+  for (const auto& [from, to, key] : bad) {
+    try {
+      load(from, to);
+      ADD_FAILURE() << to << " was accepted";
+    } catch (const wbc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("com_angular.yaml:"), std::string::npos) << e.what();
     }
   }
 }

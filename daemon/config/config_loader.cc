@@ -62,6 +62,19 @@ TaskConfig ReadTask(YamlReader r, int num_joints) {
   task.weight = r.RequiredVector("weight", dim, 1e-9, 1e9);
   task.kp = r.RequiredVector("kp", dim, 0.0, 1e5);
   task.kd = r.RequiredVector("kd", dim, 0.0, 1e4);
+  if (task.type == "com") {
+    task.com_angular = r.OptionalChoice("angular", "base_orientation",
+                                        {"base_orientation", "momentum"}) == "momentum"
+                           ? wbc::ComAngular::kMomentum
+                           : wbc::ComAngular::kBaseOrientation;
+    if (task.com_angular == wbc::ComAngular::kMomentum && !task.kp.head<3>().isZero()) {
+      r.Fail("kp",
+             "angular: momentum has no orientation to pull; the first three entries must "
+             "be 0");
+    }
+  } else if (r.Has("angular")) {
+    r.Fail("angular", "only a task of type com has angular rows to choose");
+  }
   r.Finish();
   return task;
 }
@@ -91,13 +104,12 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   if (c.normal_force_min_n > c.normal_force_max_n) {
     r.Fail("normal_force_min_n", "is above normal_force_max_n");
   }
+  // Removed, and named rather than left to the unknown-key error: a file that relied on it
+  // gets the reason and where its gains went.
   if (r.Has("wheel_impedance")) {
-    YamlReader w = r.RequiredMap("wheel_impedance");
-    c.wheel_impedance.enabled = w.OptionalBool("enabled", true);
-    c.wheel_impedance.stiffness_nm_per_rad =
-        w.OptionalDouble("stiffness_nm_per_rad", 0.0, 0.0, 1e4);
-    c.wheel_impedance.damping_nms_per_rad = w.OptionalDouble("damping_nms_per_rad", 0.0, 0.0, 1e3);
-    w.Finish();
+    r.Fail("wheel_impedance",
+           "is no longer a key: eq. (27)'s wheel impedance is the wheels task's kp and kd, "
+           "inside the QP (docs/controller.md, \"Eq. (27): the wheel impedance\")");
   }
   c.qp_max_iterations = r.OptionalInt("qp_max_iterations", 200, 1, 100000);
   c.qp_time_budget_s = r.OptionalDouble("qp_time_budget_s", 4e-4, 1e-6, 1.0);

@@ -9,6 +9,7 @@
 
 #include <Eigen/LU>
 #include <random>
+#include <tuple>
 
 #include "daemon/config/config.h"
 #include "test/support/no_alloc_guard.h"
@@ -118,12 +119,18 @@ Eigen::VectorXd ContactJdotV(const wbc::Model& model, const Eigen::VectorXd& q,
 
 namespace {
 
-class FormulationTest : public ::testing::TestWithParam<wbc::Formulation> {};
+// Each formulation with either choice of the com task's angular rows (tasks.h: ComAngular).
+class FormulationTest
+    : public ::testing::TestWithParam<std::tuple<wbc::Formulation, wbc::ComAngular>> {};
 
 TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
   const Robot robot;
   const wbc::Model& model = robot.model;
-  wbc::Controller controller(model, robot.Setup(GetParam(), /*feedforward_only=*/true));
+  const auto [formulation, com_angular] = GetParam();
+  wbc::ControllerSetup setup = robot.Setup(formulation, /*feedforward_only=*/true);
+  ASSERT_EQ(setup.config.tasks.front().type, "com");
+  setup.config.tasks.front().com_angular = com_angular;
+  wbc::Controller controller(model, setup);
   wbc::ControllerState state = controller.MakeState();
   state.q = robot.NominalQ();
   std::mt19937 rng(3);
@@ -146,9 +153,13 @@ TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
   wbc::CrbaAtPlacements(model, &ws);
   wbc::Centroidal G(model);
   wbc::ComputeCentroidal(model, ws, wbc::BodySubset::kQuadruped, &G);
-  const Eigen::Vector3d w_G_dot = G.J_G.topRows<3>() * truth.qdd + G.JGdot_v.head<3>();
+  // The angular rows' reference is 0: the base's angular acceleration (base axes, v's first
+  // three) or the rate of the quadruped's average angular velocity.
+  const Eigen::Vector3d w_dot = com_angular == wbc::ComAngular::kBaseOrientation
+                                    ? Eigen::Vector3d(truth.qdd.head<3>())
+                                    : G.J_G.topRows<3>() * truth.qdd + G.JGdot_v.head<3>();
   const Eigen::Vector3d a_G = G.J_com_W * truth.qdd + G.a_WG_bias;
-  EXPECT_LT(w_G_dot.norm(), 1e-6);
+  EXPECT_LT(w_dot.norm(), 1e-6) << w_dot.transpose();
   EXPECT_LT((a_G - ref.a_WG).norm(), 1e-6) << a_G.transpose();
   const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
   for (int k = 0; k < 4; ++k) {
@@ -176,41 +187,61 @@ TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
       << truth.Fc.transpose();
 }
 
-INSTANTIATE_TEST_SUITE_P(AllFormulations, FormulationTest,
-                         ::testing::Values(wbc::Formulation::kNullspaceOpspace,
-                                           wbc::Formulation::kNullspaceJointspace,
-                                           wbc::Formulation::kWeighted,
-                                           wbc::Formulation::kHierarchical),
-                         [](const auto& info) { return std::string(wbc::ToString(info.param)); });
+INSTANTIATE_TEST_SUITE_P(
+    AllFormulations, FormulationTest,
+    ::testing::Combine(
+        ::testing::Values(wbc::Formulation::kNullspaceOpspace,
+                          wbc::Formulation::kNullspaceJointspace, wbc::Formulation::kWeighted,
+                          wbc::Formulation::kHierarchical),
+        ::testing::Values(wbc::ComAngular::kBaseOrientation, wbc::ComAngular::kMomentum)),
+    [](const auto& info) {
+      return std::string(wbc::ToString(std::get<0>(info.param))) +
+             (std::get<1>(info.param) == wbc::ComAngular::kMomentum ? "_momentum" : "");
+    });
 
-TEST(Controller, WheelImpedanceTorqueIsCompensatedByTheQp) {
-  // Eq. (27)-(28): the wheel impedance torque is added to the QP's torque, and the QP knows it:
-  // the sum still gives exactly the requested task accelerations.
+TEST(Controller, WheelImpedanceIsTheWheelTaskInsideTheQp) {
+  // Eq. (27) lives in the wheels task (docs/controller.md, "Eq. (27): the wheel impedance"): the
+  // true wheel accelerations of the written torque are qdd^d + kp (q^d - q) + kd (qd^d - qd),
+  // the CoM's are its reference's, with the contact forces those the QP kept in the pyramid.
   const Robot robot;
   const wbc::Model& model = robot.model;
   wbc::ControllerSetup setup = robot.Setup(wbc::Formulation::kNullspaceOpspace, true);
-  setup.config.wheel_impedance.enabled = true;
-  setup.config.wheel_impedance.stiffness_nm_per_rad = 20.0;
-  setup.config.wheel_impedance.damping_nms_per_rad = 2.0;
+  ASSERT_EQ(setup.config.tasks[1].type, "wheels");
+  setup.config.tasks[1].kp.setConstant(20.0);
+  setup.config.tasks[1].kd.setConstant(2.0);
   wbc::Controller controller(model, setup);
   wbc::ControllerState state = controller.MakeState();
   state.q = robot.NominalQ();
+  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
+  Eigen::Vector4d q_wheel, qd_wheel;
+  for (int k = 0; k < 4; ++k) {
+    const wbc::Body& wheel = model.body(model.FindJoint(wheels[k]));
+    state.v(wheel.v_index) = 0.1 * (k + 1);  // the wheels turn; the base is still
+    q_wheel(k) = state.q(wheel.q_index);
+    qd_wheel(k) = state.v(wheel.v_index);
+  }
   wbc::ControllerReference ref = controller.MakeReference();
-  ref.q_wheel = Eigen::Vector4d(0.2, -0.1, 0.3, 0.05);  // the wheels lag their references
+  ref.q_wheel = q_wheel + Eigen::Vector4d(0.2, -0.1, 0.3, 0.05);  // the wheels lag
+  ref.qd_wheel = Eigen::Vector4d(0.5, 0.5, 0.5, 0.5);
   ref.qdd_wheel = Eigen::Vector4d(1.0, 1.0, 1.0, 1.0);
   ref.a_WG = Eigen::Vector3d(0.1, 0.0, 0.0);
   wbc::ControllerOutput out = controller.MakeOutput();
   ASSERT_EQ(controller.Update(state, ref, &out), wbc::ControllerStatus::kOk);
-  EXPECT_GT(out.tau_feedback.norm(), 1.0);
-  EXPECT_NEAR(out.tau_feedback(12), 20.0 * 0.2, 1e-12);  // lf_wheel: K (q^d - q), at rest
-  EXPECT_LT((out.tau - (out.tau_qp + out.tau_feedback)).norm(), 1e-12);
+  EXPECT_LT((out.tau - out.tau_qp).norm(), 1e-9);  // nothing is added after the QP
   const TrueDynamics truth = SolveConstrained(model, state.q, state.v, out.tau);
-  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
   for (int k = 0; k < 4; ++k) {
     const int v = model.body(model.FindJoint(wheels[k])).v_index;
-    EXPECT_NEAR(truth.qdd(v), 1.0, 1e-6) << wheels[k];
+    const double want = ref.qdd_wheel(k) + 20.0 * (ref.q_wheel(k) - q_wheel(k)) +
+                        2.0 * (ref.qd_wheel(k) - qd_wheel(k));
+    EXPECT_NEAR(truth.qdd(v), want, 1e-6) << wheels[k];
   }
   EXPECT_LT((out.contact_force - truth.Fc).norm(), 1e-8 * truth.Fc.norm());
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d f = truth.Fc.segment<3>(3 * k);
+    const double mu = setup.config.friction_mu / std::sqrt(2.0);
+    EXPECT_LE(std::abs(f.x()), mu * f.z() + 1e-6) << wheels[k];
+    EXPECT_LE(std::abs(f.y()), mu * f.z() + 1e-6) << wheels[k];
+  }
 }
 
 TEST(Controller, AnyTickCanDumpItsQpAsAnInstanceFile) {

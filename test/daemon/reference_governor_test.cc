@@ -502,6 +502,11 @@ const FamilyCase kFamilies[] = {
     {"com_angular_rate", kComAngularRate},
     {"com_and_wheels", kComPosition | kComVelocity | kComAcceleration | kWheelRates |
                            kWheelAccelerations | kWheelModes},
+    // Every family at once: it tilted the trunk 0.31-0.47 rad in 4 seeds of 6 while the com
+    // task's angular rows damped the quadruped's average angular velocity, which the legs can
+    // hold at zero while the trunk pitches; the base-orientation rows keep it within 0.21 rad
+    // (docs/controller.md, "The CoM task's angular rows").
+    {"everything", kEverything},
 };
 
 std::string CaseName(const ::testing::TestParamInfo<std::tuple<FamilyCase, unsigned>>& info) {
@@ -511,20 +516,6 @@ std::string CaseName(const ::testing::TestParamInfo<std::tuple<FamilyCase, unsig
 
 INSTANTIATE_TEST_SUITE_P(Families, GovernedStreams,
                          ::testing::Combine(::testing::ValuesIn(kFamilies),
-                                            ::testing::Values(1u, 2u, 3u, 4u, 5u, 6u)),
-                         CaseName);
-
-// Where the governor does not deliver yet (docs/daemon.md, "Reference governor", what is open):
-// every family at once tilts the base beyond 0.3 rad in some seeds (docs/daemon.md has the
-// counts): the CoM task's angular rows hold the quadruped's average angular velocity, which the
-// legs can satisfy while the trunk pitches. Kept runnable (--gtest_also_run_disabled_tests) so
-// that the next fix is measured the same way.
-const FamilyCase kOpenFamilies[] = {
-    {"everything", kEverything},
-};
-
-INSTANTIATE_TEST_SUITE_P(DISABLED_OpenFamilies, GovernedStreams,
-                         ::testing::Combine(::testing::ValuesIn(kOpenFamilies),
                                             ::testing::Values(1u, 2u, 3u, 4u, 5u, 6u)),
                          CaseName);
 

@@ -30,10 +30,6 @@ void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
   setup.wheel_radius_m = robot.config.robot.wheel_radius_m;
   setup.end_effector_frame = robot.config.robot.end_effector_frame;
   setup.clock = &SteadyNow;
-  // All impedances: the task-space ones of the stack and the wheels' joint torque (27).
-  setup.config.wheel_impedance.enabled = true;
-  setup.config.wheel_impedance.stiffness_nm_per_rad = 0.0;
-  setup.config.wheel_impedance.damping_nms_per_rad = 2.0;
   wbc::Controller controller(robot.model, setup);
   wbc::ControllerState state = controller.MakeState();
   state.q = wbc::StandingConfiguration(robot.model, robot.config.robot.nominal_posture,

@@ -118,7 +118,6 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   last_good_tau_ = Eigen::VectorXd::Zero(na_);
   damping_tau_ = Eigen::VectorXd::Zero(na_);
   scale_ = Eigen::VectorXd::Ones(na_);
-  tau_feedback_ = Eigen::VectorXd::Zero(na_);
   const bool nullspace = setup.config.formulation == Formulation::kNullspaceOpspace ||
                          setup.config.formulation == Formulation::kNullspaceJointspace;
   contacts_.set_compute_phi(nullspace && setup.config.contact_consistent_nullspace);
@@ -154,7 +153,6 @@ ControllerOutput Controller::MakeOutput() const {
   ControllerOutput o;
   o.tau = Eigen::VectorXd::Zero(na_);
   o.tau_qp = Eigen::VectorXd::Zero(na_);
-  o.tau_feedback = Eigen::VectorXd::Zero(na_);
   o.contact_force = Eigen::VectorXd::Zero(3 * kNumWheels);
   o.task_error = Eigen::VectorXd::Zero(task_rows_.back());
   return o;
@@ -200,21 +198,6 @@ bool Controller::ValidInput(const ControllerState& state,
   return true;
 }
 
-void Controller::ComputeFeedback(const ControllerState& state,
-                                 const ControllerReference& reference) noexcept {
-  tau_feedback_.setZero();
-  const WheelImpedanceConfig& w = setup_.config.wheel_impedance;
-  if (!w.enabled) return;
-  for (int k = 0; k < kNumWheels; ++k) {
-    const Body& wheel = model_.body(wheel_bodies_[static_cast<std::size_t>(k)]);
-    const int j = wheel.v_index - kBaseNv;
-    const double t = w.stiffness_nm_per_rad * (reference.q_wheel(k) - state.q(wheel.q_index)) +
-                     w.damping_nms_per_rad * (reference.qd_wheel(k) - state.v(wheel.v_index));
-    // At most half the wheel's torque: the QP keeps the rest to balance the tasks.
-    tau_feedback_(j) = std::clamp(t, -0.5 * tau_max_(j), 0.5 * tau_max_(j));
-  }
-}
-
 bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
   ForwardKinematics(model_, state.q, state.v, &ws_);
   CrbaAtPlacements(model_, &ws_);
@@ -222,8 +205,6 @@ bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
   M_inv_.setIdentity(nv_, nv_);
   ws_.M_llt.solveInPlace(M_inv_);
   h_ = NonlinearEffectsAtKinematics(model_, &ws_);
-  // Known torques enter eq. (2) like -h (eq. 28; ContactElimination's header).
-  h_.tail(na_) -= tau_feedback_;
   ComputeCentroidal(model_, ws_, BodySubset::kQuadruped, &quadruped_);
   return M_inv_.allFinite() && h_.allFinite();
 }
@@ -346,7 +327,6 @@ void Controller::Fallback(const ControllerState& state, ControllerStatus status,
   }
   last_good_tau_ = out->tau;
   out->tau_qp.setZero();
-  out->tau_feedback.setZero();
   out->contact_force.setZero();
   out->task_error.setZero();
   out->status = status;
@@ -368,7 +348,6 @@ ControllerStatus Controller::Update(const ControllerState& state,
     Fallback(state, ControllerStatus::kInvalidInput, out);
     return out->status;
   }
-  ComputeFeedback(state, reference);
   if (!ComputeDynamics(state)) {
     Fallback(state, ControllerStatus::kDynamicsError, out);
     return out->status;
@@ -422,13 +401,13 @@ ControllerStatus Controller::Update(const ControllerState& state,
     have_warm_ = true;
   }
   out->tau_qp = result_.x.cwiseProduct(scale_);
-  out->tau_feedback = tau_feedback_;
-  out->tau = (out->tau_qp + out->tau_feedback).cwiseMax(-tau_max_).cwiseMin(tau_max_);
+  // The QP's bounds are the limits, so this clamp moves a torque by the solver's tolerance at
+  // most; it keeps the written torque strictly inside them.
+  out->tau = out->tau_qp.cwiseMax(-tau_max_).cwiseMin(tau_max_);
   last_good_tau_ = out->tau;
   consecutive_failures_ = 0;
   out->consecutive_failures = 0;
-  // Predicted contact forces (9) and the true task acceleration errors of this torque. The maps
-  // were built with h - tau_feedback, so they take the QP's part of the torque.
+  // Predicted contact forces (9) and the true task acceleration errors of this torque.
   out->contact_force.setZero();
   int active = 0;
   for (int k = 0; k < kNumWheels; ++k) {

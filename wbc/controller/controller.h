@@ -102,7 +102,6 @@ class Controller {
  private:
   bool ValidInput(const ControllerState& state,
                   const ControllerReference& reference) const noexcept;
-  void ComputeFeedback(const ControllerState& state, const ControllerReference& reference) noexcept;
   bool ComputeDynamics(const ControllerState& state) noexcept;
   void ComputeContacts(const ControllerState& state) noexcept;
   void ComputeTasks(const ControllerState& state, const ControllerReference& reference) noexcept;
@@ -154,7 +153,6 @@ class Controller {
   Eigen::VectorXd last_good_tau_;
   Eigen::VectorXd damping_tau_;
   Eigen::VectorXd scale_;         // Jacobi scaling of the QP variables (na)
-  Eigen::VectorXd tau_feedback_;  // eq. (27) wheel impedance torque (na), zero if disabled
   int consecutive_failures_ = 0;
 };
 

@@ -29,7 +29,8 @@ struct ControllerReference {
   Eigen::Vector3d p_WG = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_WG = Eigen::Vector3d::Zero();
   Eigen::Vector3d a_WG = Eigen::Vector3d::Zero();
-  /// Desired average angular velocity of the quadruped, G axes [rad/s] (zero: damp it).
+  /// The com task's angular-rate reference, G (= base) axes [rad/s]: the base's angular
+  /// velocity, or with `angular: momentum` the quadruped's average angular velocity (tasks.h).
   Eigen::Vector3d w_G = Eigen::Vector3d::Zero();
   // Base orientation (eq. 30) [-, rad/s].
   Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();
@@ -74,7 +75,6 @@ struct ControllerOutput {
   ControllerStatus status = ControllerStatus::kInvalidInput;
   Eigen::VectorXd tau;            ///< torque to send (na), clamped to the limits [N m]
   Eigen::VectorXd tau_qp;         ///< the QP's feed-forward torque (na)
-  Eigen::VectorXd tau_feedback;   ///< joint impedance torques (na), eq. (27)
   Eigen::VectorXd contact_force;  ///< predicted Fc (3 per wheel, world, zero if not in contact)
   Eigen::VectorXd task_error;     ///< xdd* - predicted xdd per stacked task row
   qp::QpStatus qp_status = qp::QpStatus::kInvalidInput;

@@ -21,6 +21,17 @@ enum class Formulation {
 
 const char* ToString(Formulation formulation);
 
+/// What the com task's three angular rows control (tasks.h; docs/controller.md, "The CoM
+/// task's angular rows").
+enum class ComAngular {
+  /// The base's attitude: P on the base orientation error, D on the base angular velocity,
+  /// both of the same frame (the default: the trunk is held even when the legs move).
+  kBaseOrientation,
+  /// Eq. (26) as printed: D on the quadruped's average angular velocity inv(I_G) kG only
+  /// (kp must be 0: the average angular velocity is not the rate of any orientation).
+  kMomentum,
+};
+
 /// One task of the stack. Its dimension follows from its type:
 /// com 6, wheels 4, end_effector 6, base_orientation 3, suspension 4, posture = joints.
 struct TaskConfig {
@@ -30,15 +41,7 @@ struct TaskConfig {
   Eigen::VectorXd weight;  ///< diagonal of W (dimensionless, > 0)
   Eigen::VectorXd kp;      ///< stiffness [1/s^2] (task-space acceleration per unit error)
   Eigen::VectorXd kd;      ///< damping [1/s]
-};
-
-/// A joint-space impedance torque on the wheel joints, eq. (27): tau_w = K (q^d - q) + D (qd^d -
-/// qd). It enters the contact forces and the task maps as a known torque (eq. 28), so the QP
-/// compensates its effect on every task; the output torque is the QP's plus this one.
-struct WheelImpedanceConfig {
-  bool enabled = false;
-  double stiffness_nm_per_rad = 0.0;  ///< K [N m/rad]
-  double damping_nms_per_rad = 0.0;   ///< D [N m s/rad]
+  ComAngular com_angular = ComAngular::kBaseOrientation;  ///< type com only
 };
 
 struct ControllerConfig {
@@ -59,7 +62,6 @@ struct ControllerConfig {
   int qp_max_iterations = 200;
   double qp_time_budget_s = 4e-4;        ///< wall-time budget of one QP solve [s]
   std::vector<TaskConfig> tasks;         ///< in priority order after loading
-  WheelImpedanceConfig wheel_impedance;  ///< eq. (27) as a joint torque; off by default
 };
 
 }  // namespace wbc

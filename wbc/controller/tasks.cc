@@ -28,32 +28,50 @@ Eigen::Vector3d RotationError(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d&
 
 namespace {
 
-// Eq. (26). Rows: [inv(I_G) kG (G = base axes); p_WG (world)].
+// Eq. (26): the quadruped CoM position (world) below three angular rows, whose quantity
+// ComAngular chooses (docs/controller.md, "The CoM task's angular rows"). Either way the P and
+// the D term act on one quantity and its own rate:
+//   kBaseOrientation  rows w_B (base axes, v's first three): J = [I 0], Jd qd = 0 (vd's first
+//                     three are d/dt w_B), e = R_WB' log(R^d R_WB'), ed = w^d - w_B
+//   kMomentum         rows inv(I_G) kG (G = base axes), D only: ed = w^d - inv(I_G) kG
+// The paper's task is kMomentum. It leaves the trunk's attitude to nothing once the legs move:
+// the legs can keep the average angular velocity at zero while the trunk pitches (the P term
+// this task used to add on the base orientation, with a D term on the average angular velocity,
+// was satisfied by a trunk turning at 0.3 rad/s against folding hind legs).
 class ComTask final : public Task {
  public:
-  explicit ComTask(const TaskConfig& config) : Task(config, 6) {}
+  explicit ComTask(const TaskConfig& config) : Task(config, 6) {
+    if (config.com_angular == ComAngular::kMomentum && !config.kp.head<3>().isZero()) {
+      throw ConfigError("task '" + config.name +
+                        "': angular: momentum has no orientation to pull; kp's first three "
+                        "entries must be 0");
+    }
+  }
 
   void Compute(const TaskContext& ctx, Eigen::Ref<Eigen::MatrixXd> J,
                Eigen::Ref<Eigen::VectorXd> Jd_qd,
                Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
     const Centroidal& G = ctx.quadruped;
     const ControllerReference& r = ctx.reference;
-    J.topRows<3>() = G.J_G.topRows<3>();
-    J.bottomRows<3>() = G.J_com_W;
-    Jd_qd.head<3>() = G.JGdot_v.head<3>();
-    Jd_qd.tail<3>() = G.a_WG_bias;
-    const Eigen::Vector3d w_G = G.J_G.topRows<3>() * ctx.state.v;
-    // Eq. (26) damps the angular momentum only (kp = 0 for these rows is the paper's task). With
-    // four wheels down, the paper's three tasks take every free direction, so nothing else holds
-    // the trunk's attitude, and it drifts while the momentum is damped (a 0.09 rad pitch after 3 s
-    // of driving in test/scenario/closed_loop_test.cc). A stiffness on the base orientation error,
-    // in G (= base) axes, closes that loop in the same channel.
-    const Eigen::Matrix3d& R_WB = ctx.ws.X_WB[0].rotation();
-    error_.head<3>() = R_WB.transpose() * RotationError(r.R_WB.toRotationMatrix(), R_WB);
-    error_.tail<3>() = r.p_WG - G.p_WG;
     Eigen::Matrix<double, 6, 1> ff, ed;
+    if (config_.com_angular == ComAngular::kBaseOrientation) {
+      J.topRows<3>().setZero();
+      J.topLeftCorner<3, 3>().setIdentity();
+      Jd_qd.head<3>().setZero();
+      const Eigen::Matrix3d& R_WB = ctx.ws.X_WB[0].rotation();
+      error_.head<3>() = R_WB.transpose() * RotationError(r.R_WB.toRotationMatrix(), R_WB);
+      ed.head<3>() = r.w_G - ctx.state.v.head<3>();
+    } else {
+      J.topRows<3>() = G.J_G.topRows<3>();
+      Jd_qd.head<3>() = G.JGdot_v.head<3>();
+      error_.head<3>().setZero();
+      ed.head<3>() = r.w_G - G.J_G.topRows<3>() * ctx.state.v;
+    }
+    J.bottomRows<3>() = G.J_com_W;
+    Jd_qd.tail<3>() = G.a_WG_bias;
+    error_.tail<3>() = r.p_WG - G.p_WG;
     ff << Eigen::Vector3d::Zero(), r.a_WG;
-    ed << r.w_G - w_G, r.v_WG - G.v_WG;
+    ed.tail<3>() = r.v_WG - G.v_WG;
     Impedance(ff, error_, ed, xdd_ref);
   }
 };

@@ -4,11 +4,11 @@
 // at configure that writes, for the current kinematics, its Jacobian J (m x nv), its Jd qd (m)
 // and its reference acceleration xdd* (m) with the impedance of the paper built in:
 //
-//   com              6  [avg. angular velocity (G axes); CoM (world)]   eq. (26): the angular
-//                       part damps the quadruped's angular momentum (kd) and, beyond the
-//                       paper, pulls the base orientation to its reference (kp, 0 = paper),
-//                       the linear part is a PD on the CoM position with the planner's
-//                       velocity and acceleration
+//   com              6  [base angular velocity (base axes); CoM (world)] eq. (26): the
+//                       angular rows hold the base orientation (PD), or with `angular:
+//                       momentum` damp the quadruped's average angular velocity (the
+//                       paper's rows, D only); the linear part is a PD on the CoM position
+//                       with the planner's velocity and acceleration
 //   wheels           4  wheel joint accelerations, LF RF LH RH          eq. (27), joint space
 //   end_effector     6  [angular; linear] of the end-effector frame,    eq. (29), as a
 //                       world axes                                      Cartesian impedance

@@ -7,6 +7,7 @@
 
 #include "common/robot_layout.h"
 #include "daemon/config/controller_setup.h"
+#include "daemon/reference_extrapolation.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
@@ -273,6 +274,8 @@ void RtLoop::RunController() noexcept {
   if (fresh_) {
     holding_ = false;
     in_use_ = ref_.ref;
+    // The sample at this tick, not at its acceptance (reference_extrapolation.h).
+    ExtrapolateReference(ref_age_s_, &in_use_);
     // A driven wheel tracks its rate only: its angle reference is where it is.
     for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
       if (ref_.wheel_modes[i] == reference_t::WHEEL_DRIVE) {
@@ -378,6 +381,7 @@ void RtLoop::Tick(const TickTiming& timing) noexcept {
     have_ref_ = true;
   }
   fresh_ = have_ref_ && now - ref_.accepted_us <= ref_.valid_us;
+  ref_age_s_ = fresh_ ? 1e-6 * static_cast<double>(now - ref_.accepted_us) : 0.0;
 
   // Controller (ACTIVE) or damping; then the end of damping phases.
   if (safety_.controller_active() && healthy_) {

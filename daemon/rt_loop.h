@@ -129,6 +129,7 @@ class RtLoop {
   wbc::ControllerState state_;
   wbc::ControllerReference hold_;
   wbc::ControllerReference in_use_;
+  double ref_age_s_ = 0.0;  // this tick's time since ref_ was accepted, 0 when stale [s]
   wbc::ControllerOutput out_;
   AcceptedReference incoming_;
   AcceptedReference ref_;

@@ -78,13 +78,16 @@ endif()
 wbcd_add_gtest(daemon_safety_state_machine_test
   SOURCES daemon/safety_state_machine_test.cc
   LIBS wbcd_daemon_core)
+wbcd_add_gtest(daemon_reference_extrapolation_test
+  SOURCES daemon/reference_extrapolation_test.cc
+  LIBS wbcd::daemon wbcd_daemon_test_support)
 wbcd_add_gtest(daemon_reference_validator_test
   SOURCES daemon/reference_validator_test.cc
   LIBS wbcd_daemon_core)
 wbcd_add_gtest(daemon_rt_loop_test
   SOURCES daemon/rt_loop_test.cc
   LIBS wbcd::daemon wbcd::backend_factory wbcd::scenario wbcd_daemon_test_support)
-# The governor's property over seconds of closed loop (72 runs of 3 s): label scenario, and no
+# The governor's property over seconds of closed loop (84 runs of 3 s): label scenario, and no
 # "daemon" in the name, so the sanitizer passes (ctest -R daemon) leave it to the ci pass.
 wbcd_add_gtest(reference_governor_test
   SOURCES daemon/reference_governor_test.cc
@@ -110,7 +113,8 @@ wbcd_add_gtest(daemon_lcm_bridge_test
   SOURCES daemon/lcm_bridge_test.cc
   LIBS wbcd::daemon)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
-  daemon_reference_validator_test daemon_command_gate_test daemon_lcm_udp_receiver_test
+  daemon_reference_validator_test daemon_reference_extrapolation_test daemon_command_gate_test
+  daemon_lcm_udp_receiver_test
   daemon_rt_loop_test daemon_latency_histogram_test
   daemon_hal_warnings_test daemon_lcm_bridge_test)
 

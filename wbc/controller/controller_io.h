@@ -54,7 +54,7 @@ struct ControllerReference {
 
 /// Why Update produced the torque it did.
 enum class ControllerStatus : std::uint8_t {
-  kOk = 0,         ///< the QP solved; tau = feed-forward + feedback
+  kOk = 0,         ///< the QP solved; tau is its torque
   kInvalidInput,   ///< NaN or out-of-range state or reference: tau is the safe damping torque
   kDynamicsError,  ///< M not positive definite or dependent contacts: fallback torque
   kQpFailed,       ///< the QP did not solve: last good torque decayed towards damping

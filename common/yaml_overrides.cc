@@ -20,6 +20,26 @@ std::vector<std::string> SplitDots(const std::string& key) {
   return parts;
 }
 
+// The entry of a list a path part names: its index (`bumps.0.height_m`) or, in a list of maps,
+// the one whose `name` is the part (`controller.tasks.posture.weight`: the task list's entries
+// have unique names, and a name does not change when the stack is reordered). False if none.
+bool FindListEntry(const YAML::Node& list, const std::string& part, YAML::Node* entry) {
+  if (part.find_first_not_of("0123456789") == std::string::npos) {
+    if (part.size() > 9) return false;  // no list is that long (and stoul cannot overflow)
+    const std::size_t index = std::stoul(part);
+    if (index >= list.size()) return false;
+    entry->reset(list[index]);
+    return true;
+  }
+  for (const YAML::Node& e : list) {
+    if (e.IsMap() && e["name"] && e["name"].IsScalar() && e["name"].Scalar() == part) {
+      entry->reset(e);
+      return true;
+    }
+  }
+  return false;
+}
+
 // Replaces the value of an existing key (the key node keeps its line for messages).
 void ApplyOverride(YAML::Node root, const std::string& file, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
@@ -31,10 +51,15 @@ void ApplyOverride(YAML::Node root, const std::string& file, const std::string& 
   const std::vector<std::string> parts = SplitDots(key);
   YAML::Node node = root;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    if (parts[i].empty() || !node.IsMap() || !node[parts[i]]) {
-      throw ConfigError("--set " + assignment + ": " + file + " has no key " + key);
+    YAML::Node child;  // reset, never assigned: operator= would overwrite the tree
+    bool found = false;
+    if (!parts[i].empty() && node.IsMap() && node[parts[i]]) {
+      child.reset(node[parts[i]]);
+      found = true;
+    } else if (!parts[i].empty() && node.IsSequence()) {
+      found = FindListEntry(node, parts[i], &child);
     }
-    YAML::Node child = node[parts[i]];
+    if (!found) throw ConfigError("--set " + assignment + ": " + file + " has no key " + key);
     if (i + 1 == parts.size()) {
       if (child.IsMap() || child.IsSequence()) {
         throw ConfigError("--set " + assignment + ": " + key + " is not a scalar");

@@ -4,6 +4,8 @@
 // exists in the file; it is applied to the parsed document before the strict reader sees it, so the
 // value goes through the same validation as the file's (range, type, unknown keys). A key the file
 // lacks, a non-scalar target or a malformed assignment is a wbc::ConfigError naming the assignment.
+// A list entry is addressed by its index or, in a list of maps, by its `name` (`bumps.0.height_m`,
+// `controller.tasks.posture.weight`).
 
 #include <yaml-cpp/yaml.h>
 

@@ -113,6 +113,40 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
   }
 }
 
+// --set reaches a list entry by its name or its index (common/yaml_overrides.h): what
+// scripts/missions uses to give the weighted baseline its posture weight (docs/results.md).
+TEST(Overrides, ReachTaskEntriesByNameAndIndex) {
+  const auto posture_weight = [](const wbcd::Config& c) {
+    for (const wbc::TaskConfig& t : c.controller.tasks) {
+      if (t.name == "posture") return t.weight(0);
+    }
+    return -1.0;
+  };
+  EXPECT_DOUBLE_EQ(
+      posture_weight(wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks.posture.weight=1e-6"})),
+      1e-6);
+  EXPECT_DOUBLE_EQ(
+      posture_weight(wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks.3.weight=0.5"})), 0.5);
+  EXPECT_DOUBLE_EQ(posture_weight(wbcd::LoadConfig(kConfig)), 0.01);  // the file's, untouched
+  for (const std::string bad :
+       {"controller.tasks.nosuch.weight=1", "controller.tasks.4.weight=1",
+        "controller.tasks.posture.nosuch=1", "controller.tasks.99999999999.weight=1"}) {
+    try {
+      wbcd::LoadConfig(kConfig, nullptr, {bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const wbc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("has no key"), std::string::npos) << e.what();
+    }
+  }
+  // A value out of range is the reader's error at the key's line, as for any other key.
+  try {
+    wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks.posture.weight=0"});
+    ADD_FAILURE() << "a zero weight was accepted";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("wbcd.yaml:"), std::string::npos) << e.what();
+  }
+}
+
 // The shipped configuration puts the state on its own port (docs/daemon.md, "LCM URLs"); a file
 // without state_url has one URL for both; two URLs are refused unless both are udpm.
 TEST(LcmKeys, StateUrlIsItsOwnPortAndOnlyUdpmMaySplit) {

@@ -98,7 +98,9 @@ bool ClosedLoop::Step(TickRecord* rec) {
   estimation::StateFromSensors(sensors_, &state_.q, &state_.v);
   state_.wheel_in_contact = sensors_.wheel_contact;
   mission_->Reference(t, &ref_);
+  const double t_update = HostSeconds();
   rec->status = controller_.Update(state_, ref_, &out_);
+  rec->controller_s = HostSeconds() - t_update;
   cmd_.joint_torque = out_.tau;
   if (backend_.Write(0, cmd_) != hal::IoStatus::kOk) return false;
   rec->tick_s = HostSeconds() - t0;

@@ -76,6 +76,9 @@ struct TickRecord {
   int qp_iterations = 0;
   double qp_time_s = 0.0;  ///< controller's QP stage, host time [s] (0 without host_timing)
   double tick_s = 0.0;     ///< host time of read + controller + write (physics) [s]
+  /// Host time of the controller's Update alone [s]: measured around the call and never given
+  /// to the controller, so a lockstep run stays deterministic (docs/simulation.md).
+  double controller_s = 0.0;
 };
 
 /// Roll, pitch, yaw (ZYX convention: R = Rz(yaw) Ry(pitch) Rx(roll)) [rad].

@@ -45,8 +45,13 @@ TEST(Scenario, DoorMissionMeetsItsTargets) {
   EXPECT_FALSE(j["fell"].get<bool>());
   EXPECT_LE(j["com_x_rms_m"].get<double>(), 0.01) << j.dump(2);
   EXPECT_LE(j["wheel_rms_rad"].get<double>(), 0.02) << j.dump(2);
-  // Over the contact phase (summary.json: ee_rms_window_s).
-  EXPECT_LE(j["ee_pos_rms_m"].get<double>(), 0.03) << j.dump(2);
+  // The target is over the push (docs/simulation.md, "wbcd-sim"): the push phase's own RMS.
+  EXPECT_LE(j["phases"]["push"]["ee_pos_rms_m"].get<double>(), 0.03) << j.dump(2);
+  // The top-level end-effector metrics are over the measured contact, which outlasts the push
+  // (7.0-7.6 s): the hand leaves the panel during the release (docs/results.md).
+  EXPECT_EQ(j["ee_rms_window_source"], "contact") << j.dump(2);
+  EXPECT_GT(j["ee_rms_window_s"][1].get<double>(), 7.6) << j.dump(2);
+  EXPECT_GT(j["phases"]["release"]["contact_ticks"].get<int>(), 0) << j.dump(2);
   EXPECT_GE(j["door_max_angle_rad"].get<double>(), 0.6) << j.dump(2);
   EXPECT_GE(j["ee_contact_fraction"].get<double>(), 0.9) << j.dump(2);
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);

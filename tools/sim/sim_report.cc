@@ -24,8 +24,16 @@ double Rms(double sum_sq, std::int64_t n) {
   return n > 0 ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
 }
 
+// Only the end-effector sums (the contact span's, known once the run has ended).
+void AddEe(const EeTick& e, ErrorSums* s) {
+  ++s->n;
+  s->ee_pos2 += e.pos2;
+  s->ee_rot2 += e.rot2;
+}
+
 nlohmann::json ErrorsJson(const ErrorSums& s) {
   return {{"ticks", s.n},
+          {"com_rms_m", Rms(s.com2, s.n)},
           {"com_x_rms_m", Rms(s.com_x2, s.n)},
           {"com_z_rms_m", Rms(s.com_z2, s.n)},
           {"wheel_rms_rad", Rms(s.wheel2, s.n)},
@@ -38,6 +46,7 @@ nlohmann::json ErrorsJson(const ErrorSums& s) {
 void ErrorSums::Add(const TickRecord& r) {
   ++n;
   const Eigen::Vector3d e = r.p_WG - r.p_WG_ref;
+  com2 += e.squaredNorm();
   com_x2 += e.x() * e.x();
   com_z2 += e.z() * e.z();
   wheel2 += (r.q_wheel - r.q_wheel_ref).squaredNorm() / 4.0;  // mean over the four wheels
@@ -131,7 +140,12 @@ void SimReport::Add(const TickRecord& r) {
   qp_iterations_max_ = std::max(qp_iterations_max_, r.qp_iterations);
   if (r.tilt_rad > kFallTiltRad || r.base_z_m < kFallBaseHeightM) fell_ = true;
   tick_us_.push_back(r.tick_s * 1e6);
+  controller_us_.push_back(r.controller_s * 1e6);
   tick_sum_s_ += r.tick_s;
+  const bool touching =
+      setup_.contact_object != 0 && r.ee_in_contact && r.ee_contact_object == setup_.contact_object;
+  ee_ticks_.push_back(EeTick{r.t_s, r.phase, (r.p_WE - r.p_WE_ref).squaredNorm(),
+                             r.ee_rot_err_rad * r.ee_rot_err_rad, touching});
 }
 
 std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_clamps,
@@ -139,22 +153,49 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   std::fclose(csv_);
   csv_ = nullptr;
   const bool windowed = !setup_.contact_window.empty();
-  const ErrorSums& ee = windowed ? contact_ : all_;
+  // The measured contact: from the first to the last tick touching the plan's object (the
+  // door's hand stays on the panel well into the release, docs/results.md). Without one (no
+  // touch, or a log without contact data: wbcd-log) the plan's window, else the whole run.
+  std::size_t first = ee_ticks_.size(), last = 0;
+  for (std::size_t k = 0; k < ee_ticks_.size(); ++k) {
+    if (!ee_ticks_[k].touching) continue;
+    first = std::min(first, k);
+    last = k;
+  }
+  const bool measured = first < ee_ticks_.size();
+  ErrorSums ee = windowed ? contact_ : all_;
+  std::vector<ErrorSums> phase_contact(phases_.size());
+  if (measured) {
+    ee = ErrorSums{};
+    for (std::size_t k = first; k <= last; ++k) {
+      const EeTick& e = ee_ticks_[k];
+      AddEe(e, &ee);
+      if (e.phase >= 0 && e.phase < static_cast<int>(phases_.size())) {
+        AddEe(e, &phase_contact[static_cast<std::size_t>(e.phase)]);
+      }
+    }
+  }
   nlohmann::json j;
   j["scenario"] = scenario;
   j["mission"] = setup_.mission;
   j["sim_time_s"] = sim_s;
   j["ticks"] = all_.n;
+  j["com_rms_m"] = Rms(all_.com2, all_.n);
   j["com_x_rms_m"] = Rms(all_.com_x2, all_.n);
   j["com_z_rms_m"] = Rms(all_.com_z2, all_.n);
   j["com_max_err_m"] = com_max_err_;
   j["wheel_rms_rad"] = Rms(all_.wheel2, all_.n);
-  // Over the contact phase when the mission has one (the targets), else the whole run.
-  j["ee_pos_rms_m"] = Rms(ee.ee_pos2, ee.n);
-  j["ee_rot_rms_rad"] = Rms(ee.ee_rot2, ee.n);
+  // Over the measured contact, else the plan's contact phase, else the whole run (above).
+  // null when the window has no tick (a run that stopped with a fall before it): not a 0 error.
+  j["ee_pos_rms_m"] = ee.n > 0 ? nlohmann::json(Rms(ee.ee_pos2, ee.n)) : nlohmann::json(nullptr);
+  j["ee_rot_rms_rad"] = ee.n > 0 ? nlohmann::json(Rms(ee.ee_rot2, ee.n)) : nlohmann::json(nullptr);
+  // [first touch, last touch] when measured (both ticks included), else the plan's [begin, end).
   j["ee_rms_window_s"] =
-      windowed ? nlohmann::json::array({setup_.contact_window.begin_s, setup_.contact_window.end_s})
-               : nlohmann::json(nullptr);
+      measured ? nlohmann::json::array({ee_ticks_[first].t_s, ee_ticks_[last].t_s})
+      : windowed
+          ? nlohmann::json::array({setup_.contact_window.begin_s, setup_.contact_window.end_s})
+          : nlohmann::json(nullptr);
+  j["ee_rms_window_source"] = measured ? "contact" : windowed ? "plan" : "run";
   j["base_pitch_max_rad"] = pitch_max_;
   j["base_tilt_max_rad"] = tilt_max_;
   j["door_max_angle_rad"] = door_max_;
@@ -180,6 +221,12 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   j["torque_at_limit_ticks"] = torque_at_limit_ticks_;
   j["tick_us_p50"] = Percentile(tick_us_, 0.50);
   j["tick_us_p99"] = Percentile(tick_us_, 0.99);
+  // The controller's Update alone (host clock, measured beside the run: reported, not a target).
+  double controller_sum_us = 0.0;
+  for (double us : controller_us_) controller_sum_us += us;
+  j["controller_us_mean"] =
+      controller_us_.empty() ? 0.0 : controller_sum_us / static_cast<double>(controller_us_.size());
+  j["controller_us_p99"] = Percentile(controller_us_, 0.99);
   // Physics + controller only (read, Update, write); the run's wall time includes the logging.
   j["realtime_factor"] = tick_sum_s_ > 0.0 ? sim_s / tick_sum_s_ : 0.0;
   j["realtime_factor_with_logging"] = wall_s > 0.0 ? sim_s / wall_s : 0.0;
@@ -190,6 +237,11 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
     nlohmann::json ph = ErrorsJson(phases_[p]);
     ph["t_begin_s"] = phase_begin_[p];
     ph["t_end_s"] = phase_end_[p];
+    // The part of the phase inside the measured contact (0 ticks: none of it).
+    const ErrorSums& c = phase_contact[p];
+    ph["contact_ticks"] = c.n;
+    ph["contact_ee_pos_rms_m"] = Rms(c.ee_pos2, c.n);
+    ph["contact_ee_rot_rms_rad"] = Rms(c.ee_rot2, c.n);
     // A phase name can repeat in a plan's list only once; keep the index for the CSV's column.
     phases[setup_.phase_names[p]] = ph;
   }

@@ -21,9 +21,14 @@ inline constexpr double kFallBaseHeightM = 0.25;
 struct ReportSetup {
   std::string mission = "drive";
   std::vector<std::string> phase_names = {"drive"};
-  /// The end effector's contact phase: ee_pos_rms_m and ee_rot_rms_rad are taken over it (over
-  /// the whole run when empty), and so is wall_contact_fraction.
+  /// The plan's contact phase: ee_contact_fraction and wall_contact_fraction are taken over it,
+  /// and so are ee_pos_rms_m and ee_rot_rms_rad when the contact was not measured (below; over
+  /// the whole run when this is empty too).
   planner::TimeWindow contact_window;
+  /// What the plan's contact is with (sim_backend/world_objects.h, ContactObject: kDoor, kWall;
+  /// 0 = none). ee_pos_rms_m and ee_rot_rms_rad are taken over the measured contact, from the
+  /// first tick the end effector touches it to the last (docs/simulation.md, "Outputs in DIR").
+  int contact_object = 0;
   /// The band of normal force in which a wall contact counts [N] (mission wall).
   double wall_force_min_n = 0.0;
   double wall_force_max_n = 0.0;
@@ -32,8 +37,17 @@ struct ReportSetup {
 /// Sums for the RMS errors over a set of ticks.
 struct ErrorSums {
   std::int64_t n = 0;
-  double com_x2 = 0.0, com_z2 = 0.0, wheel2 = 0.0, ee_pos2 = 0.0, ee_rot2 = 0.0;
+  double com2 = 0.0, com_x2 = 0.0, com_z2 = 0.0, wheel2 = 0.0, ee_pos2 = 0.0, ee_rot2 = 0.0;
   void Add(const TickRecord& r);
+};
+
+/// The end-effector errors of one tick, kept until the run's contact span is known.
+struct EeTick {
+  double t_s = 0.0;
+  int phase = 0;
+  double pos2 = 0.0;      ///< squared position error [m^2]
+  double rot2 = 0.0;      ///< squared rotation error [rad^2]
+  bool touching = false;  ///< touching ReportSetup::contact_object
 };
 
 class SimReport {
@@ -70,8 +84,9 @@ class SimReport {
   std::int64_t torque_clamped_ticks_ = 0, torque_at_limit_ticks_ = 0;
   int qp_iterations_max_ = 0;
   bool fell_ = false;
-  std::vector<double> tick_us_;
+  std::vector<double> tick_us_, controller_us_;
   double tick_sum_s_ = 0.0;
+  std::vector<EeTick> ee_ticks_;
 };
 
 }  // namespace wbcd::sim

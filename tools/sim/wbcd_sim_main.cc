@@ -29,6 +29,7 @@
 #include "scenario/closed_loop.h"
 #include "scenario/scenario.h"
 #include "scenario/standing_robot.h"
+#include "sim_backend/world_objects.h"
 #include "tools/sim/sim_report.h"
 #include "wbc/dynamics/standing_posture.h"
 #include "wbc/errors.h"
@@ -161,6 +162,10 @@ int Run(int argc, char** argv) {
   report_setup.wall_force_min_n = scenario.wall_force_min_n;
   report_setup.wall_force_max_n = scenario.wall_force_max_n;
   report_setup.mission = wbcd::sim::ToString(scenario.mission);
+  report_setup.contact_object = static_cast<int>(
+      scenario.mission == wbcd::sim::MissionKind::kDoor   ? wbcd::sim::ContactObject::kDoor
+      : scenario.mission == wbcd::sim::MissionKind::kWall ? wbcd::sim::ContactObject::kWall
+                                                          : wbcd::sim::ContactObject::kNone);
   wbcd::sim::SimReport report(out_dir, report_setup);
   const long steps = std::lround(scenario.duration_s / robot.config.control_period_s);
   const long period_ns = std::lround(robot.config.control_period_s * 1e9);

@@ -216,6 +216,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
               : mission == "wall" ? MissionKind::kWall
                                   : MissionKind::kDrive;
   s.realtime = r.OptionalBool("realtime", false);
+  s.reach_check = r.OptionalBool("reach_check", true);
 
   YamlReader drive = r.RequiredMap("drive");
   s.drive.speed_m_s = drive.RequiredDouble("speed_m_s", 0.0, 3.0);

@@ -39,6 +39,10 @@ struct Scenario {
   std::vector<std::string> config_overrides;  ///< --set config.* without the prefix
   MissionKind mission = MissionKind::kDrive;
   bool realtime = false;  ///< pace the loop to the wall clock (else lockstep, as fast as possible)
+  /// `reach_check` (optional, default true): sample the arm's plan with the IK before the run
+  /// and refuse one the arm cannot reach (docs/planner.md, "Reach check"). false runs such a plan
+  /// on purpose: the priority benchmark's reach beyond the workspace (docs/results.md).
+  bool reach_check = true;
   planner::DriveProfile drive;
   // world
   double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground [-]

@@ -16,3 +16,10 @@ wbcd_add_gtest(sim_scenario_test
   LABELS scenario)
 add_dependencies(sim_scenario_test wbcd-sim)
 target_compile_definitions(sim_scenario_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
+# The priority benchmark's scenario files load, validate and run 20 ticks (docs/results.md,
+# "Priority benchmark"); cheap, so in every build.
+wbcd_add_gtest(priority_scenarios_test
+  SOURCES scenario/priority_scenarios_test.cc
+  LIBS wbcd::scenario wbcd_test_support nlohmann_json::nlohmann_json)
+add_dependencies(priority_scenarios_test wbcd-sim)
+target_compile_definitions(priority_scenarios_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")

@@ -151,7 +151,9 @@ int Run(int argc, char** argv) {
   setup.arm_plan = [&scenario](const wbcd::planner::Path& path, const wbcd::planner::Pose& ee0) {
     return wbcd::sim::MakeArmPlan(scenario, path, ee0);
   };
-  setup.reach_check_s = scenario.duration_s;
+  // An unreachable plan is refused before the first tick unless the scenario runs one on purpose
+  // (reach_check: false, docs/simulation.md).
+  setup.reach_check_s = scenario.reach_check ? scenario.duration_s : 0.0;
   // Lockstep runs read no host clock (deterministic); a real-time run is timed like the daemon.
   setup.host_timing = scenario.realtime;
 

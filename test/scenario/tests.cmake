@@ -23,3 +23,7 @@ wbcd_add_gtest(priority_scenarios_test
   LIBS wbcd::scenario wbcd_test_support nlohmann_json::nlohmann_json)
 add_dependencies(priority_scenarios_test wbcd-sim)
 target_compile_definitions(priority_scenarios_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
+# wbcd-sim's report on synthetic ticks: the end-effector window (docs/simulation.md, "Outputs in DIR").
+wbcd_add_gtest(sim_report_test
+  SOURCES scenario/sim_report_test.cc
+  LIBS wbcd_sim_report nlohmann_json::nlohmann_json)

@@ -10,38 +10,58 @@ namespace wbcd::sim {
 
 namespace {
 
-BulletLinkFrame LinkFrameOf(const wbc::Body& body) {
+BulletLinkFrame LinkFrameOf(const wbc::SpatialInertia& inertia) {
   // Principal axes of the inertia about the CoM, as a proper rotation (det +1).
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(body.inertia.inertia_com());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(inertia.inertia_com());
   Eigen::Matrix3d R = eig.eigenvectors();
   if (R.determinant() < 0.0) R.col(2) = -R.col(2);
   // Keep the body axes when the inertia is already diagonal (eigenvectors only permuted/signed).
-  const Eigen::Matrix3d& I = body.inertia.inertia_com();
+  const Eigen::Matrix3d& I = inertia.inertia_com();
   if (I.isDiagonal(1e-14 * std::max(1.0, I.norm()))) {
     R.setIdentity();
   }
   BulletLinkFrame f;
-  f.X_BL = wbc::RigidTransform(R, body.inertia.com());
+  f.X_BL = wbc::RigidTransform(R, inertia.com());
   f.principal_inertia = (R.transpose() * I * R).diagonal();
   return f;
 }
 
 }  // namespace
 
-MultiBodyBuilder::MultiBodyBuilder(const wbc::Model& model) : model_(model) {
-  for (const wbc::Body& b : model.bodies()) {
+namespace {
+
+std::vector<wbc::SpatialInertia> ModelInertias(const wbc::Model& model) {
+  std::vector<wbc::SpatialInertia> inertias;
+  for (const wbc::Body& b : model.bodies()) inertias.push_back(b.inertia);
+  return inertias;
+}
+
+}  // namespace
+
+MultiBodyBuilder::MultiBodyBuilder(const wbc::Model& model)
+    : MultiBodyBuilder(model, ModelInertias(model)) {}
+
+MultiBodyBuilder::MultiBodyBuilder(const wbc::Model& model,
+                                   std::vector<wbc::SpatialInertia> inertias)
+    : model_(model), inertias_(std::move(inertias)) {
+  if (inertias_.size() != model.bodies().size()) {
+    throw wbc::ConfigError("sim world: " + std::to_string(inertias_.size()) +
+                           " plant inertias for the " + std::to_string(model.bodies().size()) +
+                           " bodies of " + model.source());
+  }
+  for (std::size_t i = 0; i < inertias_.size(); ++i) {
+    const wbc::Body& b = model.bodies()[i];
     if (b.joint_type == wbc::JointType::kFloating && b.parent >= 0) {
       throw wbc::ConfigError(model.source() + ":" + std::to_string(b.urdf_line) + ": link '" +
                              b.name + "': floating joint below the root (Bullet cannot build it)");
     }
-    frames_.push_back(LinkFrameOf(b));
+    frames_.push_back(LinkFrameOf(inertias_[i]));
   }
 }
 
 std::unique_ptr<btMultiBody> MultiBodyBuilder::Build() const {
   const int n_links = model_.num_bodies() - 1;
-  const wbc::Body& base = model_.bodies()[0];
-  auto mb = std::make_unique<btMultiBody>(n_links, base.inertia.mass(),
+  auto mb = std::make_unique<btMultiBody>(n_links, inertias_[0].mass(),
                                           ToBt(frames_[0].principal_inertia),
                                           /*fixedBase=*/false, /*canSleep=*/false);
   for (int i = 1; i < model_.num_bodies(); ++i) {
@@ -56,12 +76,14 @@ std::unique_ptr<btMultiBody> MultiBodyBuilder::Build() const {
         R_PLp.transpose() * (b.X_PJ.translation() - fp.X_BL.translation());
     const Eigen::Vector3d pivot_to_com = R_BL.transpose() * f.X_BL.translation();
     if (b.joint_type == wbc::JointType::kPrismatic) {
-      mb->setupPrismatic(i - 1, b.inertia.mass(), ToBt(f.principal_inertia), b.parent - 1,
-                         ToBt(R_L_Lp), ToBt(axis_L), ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
+      mb->setupPrismatic(i - 1, inertias_[static_cast<std::size_t>(i)].mass(),
+                         ToBt(f.principal_inertia), b.parent - 1, ToBt(R_L_Lp), ToBt(axis_L),
+                         ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
                          /*disableParentCollision=*/true);
     } else {
-      mb->setupRevolute(i - 1, b.inertia.mass(), ToBt(f.principal_inertia), b.parent - 1,
-                        ToBt(R_L_Lp), ToBt(axis_L), ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
+      mb->setupRevolute(i - 1, inertias_[static_cast<std::size_t>(i)].mass(),
+                        ToBt(f.principal_inertia), b.parent - 1, ToBt(R_L_Lp), ToBt(axis_L),
+                        ToBt(parent_com_to_pivot), ToBt(pivot_to_com),
                         /*disableParentCollision=*/true);
     }
   }

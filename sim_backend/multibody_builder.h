@@ -41,8 +41,12 @@ struct BulletLinkFrame {
 
 class MultiBodyBuilder {
  public:
-  /// Computes the link frames. Throws wbc::ConfigError for joint types Bullet lacks.
+  /// Computes the link frames from the model's inertias. Throws wbc::ConfigError for joint
+  /// types Bullet lacks.
   explicit MultiBodyBuilder(const wbc::Model& model);
+  /// The same with every body's inertia (body order, body frames) replaced by `inertias`: a
+  /// plant that differs from the model (plant.h). The joints and frames stay the model's.
+  MultiBodyBuilder(const wbc::Model& model, std::vector<wbc::SpatialInertia> inertias);
 
   /// A new floating-base btMultiBody: links in body order (Bullet link i-1 = body i), no sleeping,
   /// linear and angular damping 0 (Bullet's default 0.04 is removed), coordinate velocity clamp
@@ -66,6 +70,7 @@ class MultiBodyBuilder {
 
  private:
   const wbc::Model& model_;
+  std::vector<wbc::SpatialInertia> inertias_;  // of the multibody built, body order
   std::vector<BulletLinkFrame> frames_;
 };
 

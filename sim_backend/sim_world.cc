@@ -2,6 +2,7 @@
 
 #include <BulletCollision/CollisionShapes/btMultiSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <Eigen/Geometry>
@@ -42,10 +43,19 @@ constexpr int kDoorMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::Stat
 constexpr int kEndEffectorMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::DefaultFilter;
 constexpr int kStaticMask = btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter;
 
-void ValidateObjects(const SimWorldParams& p) {
-  for (std::size_t i = 0; i < p.bumps.size(); ++i) {
-    Validate(p.bumps[i], "bumps[" + std::to_string(i) + "]");
+template <typename Params>
+void ValidateList(const std::vector<Params>& list, const std::string& name) {
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    Validate(list[i], name + "[" + std::to_string(i) + "]");
   }
+}
+
+void ValidateObjects(const SimWorldParams& p) {
+  ValidateList(p.bumps, "bumps");
+  ValidateList(p.slopes, "slopes");
+  ValidateList(p.steps, "steps");
+  ValidateList(p.friction_patches, "friction_patches");
+  ValidateList(p.base_pulses, "base_pulses");
   if (p.door) Validate(*p.door, "door");
   if (p.wall) Validate(*p.wall, "wall");
   if (!p.ee_frame.empty()) CheckPositive(p.ee_radius_m, "ee_radius_m");
@@ -54,10 +64,36 @@ void ValidateObjects(const SimWorldParams& p) {
   }
 }
 
+// A joint limit that Bullet's island solver never drops. btMultiBodyJointLimitConstraint takes
+// its island from the colliders of its link and of the link's parent, and a constraint with
+// neither (-1) is skipped when the world splits islands: the legs' and most arm links carry no
+// collider (docs/robot-model.md, "Collision"), so only the HAA limits (parent: the base) acted
+// and the knees folded through their stops. Every link of the robot moves with the base, so the
+// base collider's island is the constraint's.
+class RobotJointLimit final : public btMultiBodyJointLimitConstraint {
+ public:
+  using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;
+  int getIslandIdA() const override { return BaseIsland(); }
+  int getIslandIdB() const override { return BaseIsland(); }
+
+ private:
+  int BaseIsland() const {
+    const btMultiBodyLinkCollider* base = m_bodyA->getBaseCollider();
+    return base != nullptr ? base->getIslandTag() : -1;
+  }
+};
+
+// The plant's inertias (plant.h), checked first: the builder is built before the body runs.
+std::vector<wbc::SpatialInertia> CheckedPlantInertias(const wbc::Model& model,
+                                                      const SimWorldParams& p) {
+  Validate(p.plant);
+  return PlantInertias(model, p.plant, p.ee_frame);
+}
+
 }  // namespace
 
 SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
-    : model_(model), params_(params), builder_(model) {
+    : model_(model), params_(params), builder_(model, CheckedPlantInertias(model, params)) {
   CheckPositive(params.time_step_s, "time_step_s");
   CheckPositive(params.wheel_radius_m, "wheel_radius_m");
   CheckPositive(params.wheel_width_m, "wheel_width_m");
@@ -83,7 +119,8 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
   ground_->setRollingFriction(0.0);
   ground_->setUserIndex(static_cast<int>(ContactObject::kGround));
   world_->addCollisionObject(ground_.get(), btBroadphaseProxy::StaticFilter, kStaticMask);
-  statics_ = std::make_unique<StaticObjects>(params.bumps, params.wall ? &*params.wall : nullptr);
+  statics_ = std::make_unique<StaticObjects>(params.bumps, params.slopes, params.steps,
+                                             params.wall ? &*params.wall : nullptr);
   for (const auto& bump : statics_->bumps()) {
     world_->addCollisionObject(bump.get(), btBroadphaseProxy::StaticFilter, kStaticMask);
   }
@@ -186,11 +223,27 @@ SimWorld::SimWorld(const wbc::Model& model, const SimWorldParams& params)
     col->setSpinningFriction(0.0);
     ee_collider_ = col;
   }
+  if (params.joint_limits) AddJointLimits();
   tau_ = Eigen::VectorXd::Zero(model.num_joints());
   SetState(model.NeutralConfiguration(), Eigen::VectorXd::Zero(model.nv()));
 }
 
+void SimWorld::AddJointLimits() {
+  // One unilateral constraint pair per limited joint, solved with the contacts in the same
+  // multibody solver (a stiff stop, no spring): the URDF's <limit lower upper>, which
+  // wbc::Model keeps (continuous joints, the wheels, have none).
+  for (int i = 1; i < model_.num_bodies(); ++i) {
+    const wbc::Body& b = model_.bodies()[static_cast<std::size_t>(i)];
+    if (!std::isfinite(b.limits.lower) || !std::isfinite(b.limits.upper)) continue;
+    auto limit =
+        std::make_unique<RobotJointLimit>(mb_.get(), i - 1, b.limits.lower, b.limits.upper);
+    world_->addMultiBodyConstraint(limit.get());
+    joint_limits_.push_back(std::move(limit));
+  }
+}
+
 SimWorld::~SimWorld() {
+  for (auto& limit : joint_limits_) world_->removeMultiBodyConstraint(limit.get());
   // The world touches its objects' broadphase proxies when it is destroyed: detach them first.
   for (auto& col : colliders_) world_->removeCollisionObject(col.get());
   world_->removeCollisionObject(ground_.get());
@@ -237,9 +290,45 @@ void SimWorld::Step() noexcept {
     mb_->addJointTorque(i - 1, tau_(v_index - wbc::kBaseNv));
   }
   if (door_) door_->ApplyTorques();
+  ApplyBasePulses();
+  ApplyFrictionPatches();
   world_->stepSimulation(params_.time_step_s, 0, params_.time_step_s);
   ++steps_;
   UpdateContacts();
+}
+
+void SimWorld::ApplyBasePulses() noexcept {
+  // A step covers [t, t + dt): it carries a pulse when t is in the pulse's window, judged at the
+  // step's middle so that a window on the tick grid gets exactly duration / dt steps whatever
+  // the rounding of t. Bullet's base force acts at the base link's frame, the base CoM
+  // (multibody_builder.h), so a force at another point adds its moment about that CoM; Bullet
+  // clears the forces after every step.
+  const double t = time_s() + 0.5 * params_.time_step_s;
+  for (const WrenchPulse& p : params_.base_pulses) {
+    if (t < p.time_s || t >= p.time_s + p.duration_s) continue;
+    const Eigen::Matrix3d R_WL0 = FromBt(mb_->getWorldToBaseRot()).transpose();
+    const wbc::RigidTransform& X_BL0 = builder_.link_frame(0).X_BL;
+    const Eigen::Matrix3d R_WB = R_WL0 * X_BL0.rotation().transpose();
+    // Lever from the base CoM to the point, world frame: R_WB (p_B - p_BL0).
+    const Eigen::Vector3d lever_W = R_WB * (p.point_B_m - X_BL0.translation());
+    mb_->addBaseForce(ToBt(p.force_W_n));
+    mb_->addBaseTorque(ToBt(Eigen::Vector3d(p.torque_W_nm + lever_W.cross(p.force_W_n))));
+  }
+}
+
+void SimWorld::ApplyFrictionPatches() noexcept {
+  // The contact's coefficient is the product of both objects' (the terrain has 1.0) and Bullet
+  // recomputes it for every contact point at every collision pass (btManifoldResult), so the
+  // wheel's own coefficient, set here before the step, is the one its contacts use.
+  if (params_.friction_patches.empty()) return;
+  for (btMultiBodyLinkCollider* wheel : wheel_colliders_) {
+    const btVector3& c = wheel->getWorldTransform().getOrigin();
+    double friction = params_.wheel_friction;
+    for (const FrictionPatchParams& patch : params_.friction_patches) {
+      if (patch.Contains(c.x(), c.y())) friction = patch.friction;
+    }
+    wheel->setFriction(friction);
+  }
 }
 
 }  // namespace wbcd::sim

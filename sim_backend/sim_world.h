@@ -14,8 +14,9 @@
 //  - the joint torques are re-applied before every step (Bullet clears them after each one);
 //  - friction combines as the product of both objects' coefficients, so the ground gets 1.0 and
 //    the wheel carries the configured coefficient (likewise rolling friction, r0 f1 + r1 f0);
-//  - URDF joint damping is ignored by Bullet, and the builder adds no joint limits: the model
-//    here is the ideal rigid robot the controller assumes;
+//  - URDF joint damping is ignored by Bullet; joint limits, inertial errors and pushes on the base
+//    are off unless asked for (SimWorldParams::joint_limits, plant, base_pulses; plant.h): by
+//    default the model here is the ideal rigid robot the controller assumes;
 //  - the end-effector sphere collides with the world (ground, bumps, door, wall) but never with
 //    the robot's own colliders (collision groups, and Bullet's no-self-collision default).
 
@@ -31,10 +32,13 @@
 
 #include "common/robot_layout.h"
 #include "sim_backend/multibody_builder.h"
+#include "sim_backend/plant.h"
+#include "sim_backend/terrain.h"
 #include "sim_backend/world_objects.h"
 #include "wbc/model.h"
 
 class btMultiBodyConstraintSolver;
+class btMultiBodyJointLimitConstraint;
 class btMultiBodyLinkCollider;
 
 namespace wbcd::sim {
@@ -72,7 +76,11 @@ struct SimWorldParams {
   Eigen::Vector3d base_box_m = Eigen::Vector3d(0.8, 0.36, 0.18);  ///< base collider size [m]
   int solver_iterations = 10;  ///< multibody constraint solver iterations per step
 
-  std::vector<BumpParams> bumps;   ///< terrain bumps across the path (none: flat ground)
+  std::vector<BumpParams> bumps;    ///< terrain bumps across the path (none: flat ground)
+  std::vector<SlopeParams> slopes;  ///< ramps with a plateau (terrain.h)
+  std::vector<StepParams> steps;    ///< steps up (terrain.h)
+  /// Wheel-terrain friction over x ranges instead of wheel_friction (terrain.h).
+  std::vector<FrictionPatchParams> friction_patches;
   std::optional<DoorParams> door;  ///< a hinged door (none by default)
   std::optional<WallParams> wall;  ///< a wall beside the path (none by default)
 
@@ -81,6 +89,13 @@ struct SimWorldParams {
   std::string ee_frame = "arm_ee";
   double ee_radius_m = 0.04;  ///< end-effector sphere radius [m] (the URDF's arm_link_6 sphere)
   double ee_friction = 0.5;   ///< its Coulomb coefficient [-] (x the other object's, see above)
+
+  // The plant where it differs from the model (plant.h); the controller never sees these.
+  PlantMismatch plant;  ///< payload at ee_frame, base mass and CoM errors (default: none)
+  /// The URDF's position limits of every revolute joint with finite ones, as Bullet joint-limit
+  /// constraints (unilateral, solved with the contacts). Off by default: the ideal robot.
+  bool joint_limits = false;
+  std::vector<WrenchPulse> base_pulses;  ///< pushes on the base (default: none)
 };
 
 /// Contact state of one wheel after the last step.
@@ -138,6 +153,9 @@ class SimWorld {
 
  private:
   void UpdateContacts() noexcept;
+  void ApplyBasePulses() noexcept;
+  void ApplyFrictionPatches() noexcept;
+  void AddJointLimits();
   ContactObject Classify(const btCollisionObject* object) const noexcept;
   void AddEndEffectorCollider();
 
@@ -156,7 +174,8 @@ class SimWorld {
   std::unique_ptr<Door> door_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders_;
-  std::array<const btCollisionObject*, kNumWheels> wheel_colliders_{};
+  std::array<btMultiBodyLinkCollider*, kNumWheels> wheel_colliders_{};
+  std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> joint_limits_;
   std::array<int, kNumWheels> wheel_links_{};  // Bullet link index of each wheel
   const btCollisionObject* ee_collider_ = nullptr;
   EndEffectorContact ee_contact_;

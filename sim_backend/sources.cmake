@@ -6,6 +6,8 @@ list(APPEND SIM_BACKEND_SOURCES
   sim_world.cc
   sim_world_contacts.cc
   world_objects.cc
+  terrain.cc
+  plant.cc
   door.cc
   sensor_model.cc
   sim_backend.cc

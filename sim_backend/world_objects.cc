@@ -74,6 +74,7 @@ void Validate(const BumpParams& p, const std::string& what) {
   CheckNonNegative(p.height_m, what, "height_m");
   CheckPositive(p.length_m, what, "length_m");
   CheckPositive(p.half_width_m, what, "half_width_m");
+  CheckFinite(p.y_center_m, what, "y_center_m");
 }
 
 void Validate(const DoorParams& p, const std::string& what) {
@@ -101,7 +102,32 @@ void Validate(const WallParams& p, const std::string& what) {
   CheckNonNegative(p.friction, what, "friction");
 }
 
-StaticObjects::StaticObjects(const std::vector<BumpParams>& bumps, const WallParams* wall) {
+void StaticObjects::AddTerrainBox(double xa, double za, double xb, double zb, double dx,
+                                  double depth, const LateralExtent& lateral) {
+  const double chord = std::hypot(dx, zb - za);
+  const double slope = std::atan2(zb - za, dx);  // rotation about -y lifts +x: pitch -slope
+  auto shape =
+      std::make_unique<btBoxShape>(btVector3(0.5 * chord, lateral.half_width_m, 0.5 * depth));
+  shape->setMargin(0.0);
+  // Box centre: the chord's midpoint moved down by half the depth along the chord's normal.
+  const Eigen::Vector2d normal(-std::sin(slope), std::cos(slope));
+  const Eigen::Vector2d mid(0.5 * (xa + xb), 0.5 * (za + zb));
+  const Eigen::Vector2d centre = mid - 0.5 * depth * normal;
+  auto object = std::make_unique<btCollisionObject>();
+  object->setCollisionShape(shape.get());
+  object->setWorldTransform(btTransform(btQuaternion(btVector3(0, 1, 0), -slope),
+                                        btVector3(centre.x(), lateral.y_center_m, centre.y())));
+  // Ground friction 1.0: the product rule leaves the wheel's coefficient (sim_world.h).
+  object->setFriction(1.0);
+  object->setRollingFriction(0.0);
+  object->setUserIndex(static_cast<int>(ContactObject::kBump));
+  shapes_.push_back(std::move(shape));
+  bumps_.push_back(std::move(object));
+}
+
+StaticObjects::StaticObjects(const std::vector<BumpParams>& bumps,
+                             const std::vector<SlopeParams>& slopes,
+                             const std::vector<StepParams>& steps, const WallParams* wall) {
   for (const BumpParams& b : bumps) {
     if (b.height_m == 0.0) continue;  // flat: the ground plane is already there
     // The profile as a polyline of chords, each the top face of its own box (margin 0, so edges
@@ -115,29 +141,26 @@ StaticObjects::StaticObjects(const std::vector<BumpParams>& bumps, const WallPar
     const double dx = b.length_m / n;
     const double x0 = b.x_center_m - 0.5 * b.length_m;
     const double depth = b.height_m + 0.1;  // below z = 0 everywhere
+    const LateralExtent lateral{b.y_center_m, b.half_width_m};
     for (int i = 0; i < n; ++i) {
       const double xa = x0 + i * dx, xb = xa + dx;
-      const double za = b.Height(xa), zb = b.Height(xb);
-      const double chord = std::hypot(dx, zb - za);
-      const double slope = std::atan2(zb - za, dx);  // rotation about -y lifts +x: pitch -slope
-      auto shape =
-          std::make_unique<btBoxShape>(btVector3(0.5 * chord, b.half_width_m, 0.5 * depth));
-      shape->setMargin(0.0);
-      // Box centre: the chord's midpoint moved down by half the depth along the chord's normal.
-      const Eigen::Vector2d normal(-std::sin(slope), std::cos(slope));
-      const Eigen::Vector2d mid(0.5 * (xa + xb), 0.5 * (za + zb));
-      const Eigen::Vector2d centre = mid - 0.5 * depth * normal;
-      auto object = std::make_unique<btCollisionObject>();
-      object->setCollisionShape(shape.get());
-      object->setWorldTransform(btTransform(btQuaternion(btVector3(0, 1, 0), -slope),
-                                            btVector3(centre.x(), 0.0, centre.y())));
-      // Ground friction 1.0: the product rule leaves the wheel's coefficient (sim_world.h).
-      object->setFriction(1.0);
-      object->setRollingFriction(0.0);
-      object->setUserIndex(static_cast<int>(ContactObject::kBump));
-      shapes_.push_back(std::move(shape));
-      bumps_.push_back(std::move(object));
+      AddTerrainBox(xa, b.Height(xa), xb, b.Height(xb), dx, depth, lateral);
     }
+  }
+  // A slope: one box for the ramp (its lower end face is buried under the ground, its upper one
+  // under the plateau) and one for the plateau, both with the same chord-top construction.
+  for (const SlopeParams& s : slopes) {
+    const double h = s.top_height_m();
+    const double x_top = s.x_start_m + s.length_m;
+    AddTerrainBox(s.x_start_m, 0.0, x_top, h, s.length_m, h + 0.1, s.lateral);
+    if (s.plateau_length_m > 0.0) {
+      AddTerrainBox(x_top, h, x_top + s.plateau_length_m, h, s.plateau_length_m, h + 0.1,
+                    s.lateral);
+    }
+  }
+  for (const StepParams& s : steps) {
+    AddTerrainBox(s.x_m, s.height_m, s.x_m + s.length_m, s.height_m, s.length_m, s.height_m + 0.1,
+                  s.lateral);
   }
   if (wall != nullptr) {
     const WallParams& w = *wall;

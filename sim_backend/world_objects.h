@@ -13,11 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "sim_backend/terrain.h"
+
 class btMultiBodyLinkCollider;
 
 namespace wbcd::sim {
 
-/// A bump across the path: a cosine ridge along x that spans |y| <= half_width_m,
+/// A bump across the path: a cosine ridge along x that spans |y - y_center_m| <= half_width_m,
 ///   z(x) = height_m / 2 (1 + cos(2 pi (x - x_center_m) / length_m)) for |x - x_center_m| <=
 ///   length_m / 2, and 0 outside.
 /// The slope is continuous (no impact at the foot, unlike a circular arc) and the largest
@@ -27,7 +29,10 @@ struct BumpParams {
   double x_center_m = 1.0;    ///< crest position along world x [m]
   double height_m = 0.04;     ///< crest height above the ground [m], >= 0
   double length_m = 0.6;      ///< foot-to-foot length along x [m], > 0
-  double half_width_m = 3.0;  ///< half extent in y, centred on y = 0 [m], > 0
+  double half_width_m = 3.0;  ///< half extent in y about y_center_m [m], > 0
+  /// Centre of the lateral extent, world y [m]: 0 spans both tracks; a one-sided bump (under one
+  /// side's wheels only) has it at that track, y = +-0.25 m, with half_width_m below 0.25 m.
+  double y_center_m = 0.0;
 
   /// The profile z(x) [m] (any y within the width).
   double Height(double x_m) const;
@@ -103,16 +108,19 @@ void Validate(const BumpParams& p, const std::string& what);
 void Validate(const DoorParams& p, const std::string& what);
 void Validate(const WallParams& p, const std::string& what);
 
-/// Bullet's static objects of a world: the bumps (a row of boxes each, world_objects.cc) and
-/// the wall. Owns the shapes; the caller adds the objects to its world. Each object's user index
-/// is its ContactObject.
+/// Bullet's static objects of a world: the terrain (a row of boxes per bump, world_objects.cc; a
+/// box per slope's ramp and plateau and per step) and the wall. Owns the shapes; the caller adds
+/// the objects to its world. Each object's user index is its ContactObject (every terrain piece
+/// is a kBump).
 class StaticObjects {
  public:
-  StaticObjects(const std::vector<BumpParams>& bumps, const WallParams* wall);
+  StaticObjects(const std::vector<BumpParams>& bumps, const std::vector<SlopeParams>& slopes,
+                const std::vector<StepParams>& steps, const WallParams* wall);
   ~StaticObjects();
   StaticObjects(const StaticObjects&) = delete;
   StaticObjects& operator=(const StaticObjects&) = delete;
 
+  /// Every terrain box: bumps, slopes, steps.
   const std::vector<std::unique_ptr<btCollisionObject>>& bumps() const { return bumps_; }
   btCollisionObject* wall() const { return wall_.get(); }
 
@@ -120,6 +128,11 @@ class StaticObjects {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btCollisionObject>> bumps_;
   std::unique_ptr<btCollisionObject> wall_;
+
+  // A terrain box whose top face is the chord from (xa, za) to (xb, zb) in the x-z plane
+  // (dx = xb - xa, passed as computed by the caller), reaching `depth` below it, over `lateral`.
+  void AddTerrainBox(double xa, double za, double xb, double zb, double dx, double depth,
+                     const LateralExtent& lateral);
 };
 
 }  // namespace wbcd::sim

@@ -10,6 +10,11 @@ namespace wbcd {
 using wbc::ConfigError;
 
 namespace {
+// "file:line", or "file (--set)" for a node an override created (it has no place in the file).
+std::string At(const std::string& file, const YAML::Mark& mark) {
+  return mark.is_null() ? file + " (--set)" : file + ":" + std::to_string(mark.line + 1);
+}
+
 std::string FormatNumber(double value) {
   std::ostringstream out;
   out << value;
@@ -21,15 +26,15 @@ YamlReader::YamlReader(const YAML::Node& node, std::string file, std::string pat
                        std::shared_ptr<DefaultsLog> defaults)
     : node_(node), file_(std::move(file)), path_(std::move(path)), defaults_(std::move(defaults)) {
   if (!node_.IsMap()) {
-    throw ConfigError(file_ + ":" + std::to_string(node_.Mark().line + 1) + ": " +
+    throw ConfigError(At(file_, node_.Mark()) + ": " +
                       (path_.empty() ? std::string("document") : path_) + ": expected a mapping");
   }
   // yaml-cpp keeps the first of two equal keys silently: a duplicate is an error here.
   std::set<std::string> seen;
   for (const auto& entry : node_) {
     if (!seen.insert(entry.first.Scalar()).second) {
-      throw ConfigError(file_ + ":" + std::to_string(entry.first.Mark().line + 1) + ": " +
-                        FullKey(entry.first.Scalar()) + ": key appears twice");
+      throw ConfigError(At(file_, entry.first.Mark()) + ": " + FullKey(entry.first.Scalar()) +
+                        ": key appears twice");
     }
   }
 }
@@ -62,7 +67,8 @@ int YamlReader::LineOf(const std::string& key) const {
 }
 
 std::string YamlReader::Where(const std::string& key) const {
-  return file_ + ":" + std::to_string(LineOf(key)) + ": " + FullKey(key);
+  const int line = LineOf(key);
+  return (line > 0 ? file_ + ":" + std::to_string(line) : file_ + " (--set)") + ": " + FullKey(key);
 }
 
 void YamlReader::Fail(const std::string& key, const std::string& what) const {
@@ -79,8 +85,7 @@ YAML::Node YamlReader::Get(const std::string& key) {
 YAML::Node YamlReader::GetRequired(const std::string& key) {
   YAML::Node value = Get(key);
   if (!value || value.IsNull()) {
-    throw ConfigError(file_ + ":" + std::to_string(node_.Mark().line + 1) + ": " + FullKey(key) +
-                      ": required key is missing");
+    throw ConfigError(At(file_, node_.Mark()) + ": " + FullKey(key) + ": required key is missing");
   }
   return value;
 }
@@ -260,8 +265,7 @@ std::vector<YamlReader> YamlReader::RequiredMapList(const std::string& key) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string item_path = FullKey(key) + "[" + std::to_string(i) + "]";
     if (!node[i].IsMap()) {
-      throw ConfigError(file_ + ":" + std::to_string(node[i].Mark().line + 1) + ": " + item_path +
-                        ": expected a mapping");
+      throw ConfigError(At(file_, node[i].Mark()) + ": " + item_path + ": expected a mapping");
     }
     out.emplace_back(node[i], file_, item_path, defaults_);
   }
@@ -272,8 +276,7 @@ void YamlReader::Finish() const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
     if (consumed_.count(key) == 0) {
-      throw ConfigError(file_ + ":" + std::to_string(entry.first.Mark().line + 1) + ": " +
-                        FullKey(key) + ": unknown key");
+      throw ConfigError(At(file_, entry.first.Mark()) + ": " + FullKey(key) + ": unknown key");
     }
   }
 }

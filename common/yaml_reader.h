@@ -57,7 +57,7 @@ class YamlReader {
 
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
-  /// 1-based line of `key` (of this mapping if key is empty).
+  /// 1-based line of `key` (of this mapping if key is empty); 0 for one a --set created.
   int LineOf(const std::string& key) const;
   std::string Where(const std::string& key) const;
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;

@@ -19,6 +19,14 @@ using wbc::ConfigError;
 
 constexpr const char* kConfigPrefix = "config.";
 
+// Lateral extent of a terrain piece (sim_backend/terrain.h): optional, both tracks by default.
+LateralExtent ReadLateral(YamlReader& r) {
+  LateralExtent l;
+  l.y_center_m = r.OptionalDouble("y_center_m", 0.0, -10.0, 10.0);
+  l.half_width_m = r.OptionalDouble("half_width_m", 3.0, 0.01, 10.0);
+  return l;
+}
+
 std::vector<BumpParams> ReadBumps(YamlReader& world) {
   std::vector<BumpParams> bumps;
   if (!world.Has("bumps")) return bumps;
@@ -27,10 +35,88 @@ std::vector<BumpParams> ReadBumps(YamlReader& world) {
     s.x_center_m = b.RequiredDouble("x_center_m", -1e3, 1e3);
     s.height_m = b.RequiredDouble("height_m", 0.001, 0.2);
     s.length_m = b.RequiredDouble("length_m", 0.05, 10.0);
+    const LateralExtent lateral = ReadLateral(b);
+    s.y_center_m = lateral.y_center_m;
+    s.half_width_m = lateral.half_width_m;
     b.Finish();
     bumps.push_back(s);
   }
   return bumps;
+}
+
+std::vector<SlopeParams> ReadSlopes(YamlReader& world) {
+  std::vector<SlopeParams> slopes;
+  if (!world.Has("slopes")) return slopes;
+  for (YamlReader& r : world.RequiredMapList("slopes")) {
+    SlopeParams s;
+    s.x_start_m = r.RequiredDouble("x_start_m", -1e3, 1e3);
+    s.angle_rad = r.RequiredDouble("angle_rad", 0.001, 0.5);
+    s.length_m = r.RequiredDouble("length_m", 0.05, 100.0);
+    s.plateau_length_m = r.OptionalDouble("plateau_length_m", 100.0, 0.0, 1e3);
+    s.lateral = ReadLateral(r);
+    r.Finish();
+    slopes.push_back(s);
+  }
+  return slopes;
+}
+
+std::vector<StepParams> ReadSteps(YamlReader& world) {
+  std::vector<StepParams> steps;
+  if (!world.Has("steps")) return steps;
+  for (YamlReader& r : world.RequiredMapList("steps")) {
+    StepParams s;
+    s.x_m = r.RequiredDouble("x_m", -1e3, 1e3);
+    // Above the wheel radius (0.1 m) a wheel meets a wall, not a step.
+    s.height_m = r.RequiredDouble("height_m", 0.001, 0.1);
+    s.length_m = r.OptionalDouble("length_m", 100.0, 0.05, 1e3);
+    s.lateral = ReadLateral(r);
+    r.Finish();
+    steps.push_back(s);
+  }
+  return steps;
+}
+
+std::vector<FrictionPatchParams> ReadFrictionPatches(YamlReader& world) {
+  std::vector<FrictionPatchParams> patches;
+  if (!world.Has("friction_patches")) return patches;
+  for (YamlReader& r : world.RequiredMapList("friction_patches")) {
+    FrictionPatchParams s;
+    s.x_start_m = r.RequiredDouble("x_start_m", -1e3, 1e3);
+    s.x_end_m = r.RequiredDouble("x_end_m", -1e3, 1e3);
+    if (!(s.x_end_m > s.x_start_m)) r.Fail("x_end_m", "must be greater than x_start_m");
+    s.friction = r.RequiredDouble("friction", 0.0, 2.0);
+    s.lateral = ReadLateral(r);
+    r.Finish();
+    patches.push_back(s);
+  }
+  return patches;
+}
+
+// `plant`: the simulated robot against the controller's model (sim_backend/plant.h).
+void ReadPlant(YamlReader r, Scenario* s) {
+  PlantMismatch& p = s->plant;
+  p.payload_mass_kg = r.OptionalDouble("payload_mass_kg", 0.0, 0.0, 50.0);
+  p.payload_offset_E_m = r.OptionalVector("payload_offset_m", 3, 0.0, -1.0, 1.0);
+  p.base_mass_scale = r.OptionalDouble("base_mass_scale", 1.0, 0.5, 2.0);
+  p.base_com_offset_B_m = r.OptionalVector("base_com_offset_m", 3, 0.0, -0.2, 0.2);
+  s->joint_limits = r.OptionalBool("joint_limits", true);
+  r.Finish();
+}
+
+std::vector<WrenchPulse> ReadPushes(YamlReader& root) {
+  std::vector<WrenchPulse> pushes;
+  if (!root.Has("pushes")) return pushes;
+  for (YamlReader& r : root.RequiredMapList("pushes")) {
+    WrenchPulse p;
+    p.time_s = r.RequiredDouble("time_s", 0.0, 3600.0);
+    p.duration_s = r.RequiredDouble("duration_s", 0.001, 10.0);
+    p.force_W_n = r.RequiredVector("force_n", 3, -5000.0, 5000.0);
+    p.torque_W_nm = r.OptionalVector("torque_nm", 3, 0.0, -2000.0, 2000.0);
+    p.point_B_m = r.OptionalVector("point_m", 3, 0.0, -1.0, 1.0);
+    r.Finish();
+    pushes.push_back(p);
+  }
+  return pushes;
 }
 
 DoorParams ReadDoor(YamlReader d) {
@@ -149,6 +235,12 @@ void ApplyWorld(const Scenario& s, SimWorldParams* w) {
   w->ee_radius_m = s.ee_radius_m;
   w->ee_friction = s.ee_friction;
   w->bumps = s.bumps;
+  w->slopes = s.slopes;
+  w->steps = s.steps;
+  w->friction_patches = s.friction_patches;
+  w->plant = s.plant;
+  w->joint_limits = s.joint_limits;
+  w->base_pulses = s.pushes;
   w->door = s.door;
   w->wall = s.wall;
 }
@@ -203,7 +295,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
       own.push_back(o);
     }
   }
-  const YAML::Node root = LoadWithOverrides(path, own);
+  // A scenario's optional keys (a payload, pushes, terrain pieces) can be set from the command
+  // line; the strict reader below then refuses any created key the schema does not know.
+  const YAML::Node root = LoadWithOverrides(path, own, /*create_missing=*/true);
   YamlReader r(root, path, "", nullptr);
   s.duration_s = r.RequiredDouble("duration_s", 0.001, 3600.0);
   const std::string cfg = r.RequiredString("controller_config");
@@ -226,6 +320,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   s.wheel_friction = world.RequiredDouble("wheel_friction", 0.0, 2.0);
   s.wheel_rolling_friction = world.RequiredDouble("wheel_rolling_friction", 0.0, 0.1);
   s.bumps = ReadBumps(world);
+  s.slopes = ReadSlopes(world);
+  s.steps = ReadSteps(world);
+  s.friction_patches = ReadFrictionPatches(world);
   if (world.Has("door")) s.door = ReadDoor(world.RequiredMap("door"));
   if (world.Has("wall")) s.wall = ReadWall(world.RequiredMap("wall"));
   YamlReader ee = world.RequiredMap("end_effector");
@@ -237,6 +334,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
           ? WheelCollider::kSphere
           : WheelCollider::kCylinder;
   world.Finish();
+  if (r.Has("plant")) ReadPlant(r.RequiredMap("plant"), &s);
+  s.pushes = ReadPushes(r);
   if (r.Has("sensors")) s.sensors = ReadSensors(r.RequiredMap("sensors"), kNumJoints);
   if (r.Has("actuators")) {
     YamlReader a = r.RequiredMap("actuators");

@@ -3,9 +3,11 @@
 // the strict YamlReader: unknown keys, missing keys, wrong types and out-of-range values are
 // errors naming file:line:key.
 //
-// `--set key.path=value` overrides (daemon/config/yaml_overrides.h) go through the same
-// validation. A key starting with `config.` overrides the controller configuration the scenario
-// names (e.g. `--set config.controller.formulation=weighted`); any other key the scenario file.
+// `--set key.path=value` overrides (common/yaml_overrides.h) go through the same validation. A
+// key starting with `config.` overrides the controller configuration the scenario names (e.g.
+// `--set config.controller.formulation=weighted`; keys it lacks are refused); any other key the
+// scenario file, where list entries (`world.bumps[1].height_m`) and keys the file leaves out
+// (`plant.payload_mass_kg`) can be set too.
 
 #include <Eigen/Core>
 #include <array>
@@ -46,6 +48,9 @@ struct Scenario {
   // The world objects in the simulator's own terms (sim_backend/world_objects.h): every key of
   // world.bumps, world.door and world.wall is required, so their struct defaults never apply.
   std::vector<BumpParams> bumps;
+  std::vector<SlopeParams> slopes;                    ///< world.slopes (optional)
+  std::vector<StepParams> steps;                      ///< world.steps (optional)
+  std::vector<FrictionPatchParams> friction_patches;  ///< world.friction_patches (optional)
   std::optional<DoorParams> door;
   std::optional<WallParams> wall;
   double ee_radius_m = 0.04;  ///< the end effector's sphere collider [m]
@@ -58,6 +63,11 @@ struct Scenario {
   double leg_bandwidth_hz = 0.0;
   double wheel_bandwidth_hz = 0.0;
   double arm_bandwidth_hz = 0.0;
+  /// `plant` (optional): the simulated robot's errors against the controller's model, and its
+  /// joint limits (docs/simulation.md, "The plant").
+  PlantMismatch plant;
+  bool joint_limits = true;         ///< plant.joint_limits: the URDF's stops in the simulated robot
+  std::vector<WrenchPulse> pushes;  ///< `pushes` (optional): wrench pulses on the base
   // missions
   planner::DoorPlanParams door_plan;  ///< mission: door
   planner::WallPlanParams wall_plan;  ///< mission: wall

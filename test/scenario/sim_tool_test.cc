@@ -114,7 +114,10 @@ TEST(WbcdSimTool, OverridesAreValidatedLikeTheFile) {
 
   run = RunSim("run " + kDrive + " --out " + out + " --set drive.sped=1");
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find("has no key drive.sped"), std::string::npos) << run.output;
+  // A key the file lacks is created and then refused by the strict reader (docs/simulation.md,
+  // "--set").
+  EXPECT_NE(run.output.find("drive.yaml (--set): drive.sped: unknown key"), std::string::npos)
+      << run.output;
 
   run = RunSim("run " + kDrive + " --out " + out + " --set duration_s=abc");
   EXPECT_EQ(run.exit_code, 1) << run.output;

@@ -16,3 +16,12 @@ wbcd_add_gtest(sim_scenario_test
   LABELS scenario)
 add_dependencies(sim_scenario_test wbcd-sim)
 target_compile_definitions(sim_scenario_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
+# The scenario file's plant, pushes and terrain keys and `--set` on list entries and absent keys
+# (docs/simulation.md, "Scenario files").
+wbcd_add_gtest(scenario_loader_test
+  SOURCES scenario/scenario_loader_test.cc
+  LIBS wbcd::scenario)
+# A push and a payload in the plant reach the closed loop (docs/simulation.md, "The plant").
+wbcd_add_gtest(sim_plant_closed_loop_test
+  SOURCES scenario/plant_closed_loop_test.cc
+  LIBS wbcd::scenario wbcd::config wbcd_test_support)

@@ -119,8 +119,10 @@ int Run(int argc, char** argv) {
   run.Text("--out", "DIR", &out_dir, "the output directory (created when missing)");
   run.Require("--out");
   run.List("--set", "KEY=VALUE", &overrides,
-           "override a key of the scenario, validated like the file; config.KEY reaches the "
-           "controller configuration (repeatable; e.g. --set drive.speed_m_s=0.5)");
+           "set a key of the scenario, validated like the file: list entries as key[N], keys "
+           "the file leaves out are added (e.g. --set world.bumps[1].height_m=0.08, --set "
+           "plant.payload_mass_kg=2); config.KEY reaches the controller configuration, existing "
+           "keys only (repeatable)");
   tool.Epilog(
       "exit status: 0 on a completed run (even if the robot fell: see summary.json); 1 for a bad "
       "scenario or configuration, or when the loop broke (no summary written); 2 for a bad "

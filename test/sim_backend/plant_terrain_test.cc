@@ -172,9 +172,24 @@ TEST(PlantTerrainTest, ThePayloadAndTheBaseErrorsAreInTheMultibodyOnly) {
   EXPECT_NEAR(model.body(0).inertia.mass(), base_mass, 0.0);
 }
 
-// The robot stands on joint PDs, its arm held by the nominal model's gravity torque plus a PD,
-// for 6 s (the soft wrist PD settles slowly: after 2 s the shoulder was still 27 % off). At rest
-// the arm's torques beyond the model's gravity are what the payload weighs on them:
+// Joint PDs on the legs (2000 N m/rad, 60 N m s/rad); on the arm the nominal model's gravity
+// torque `g` (nv) plus a PD. The wrist's links are light: kd dt / I must stay well below 2 on its
+// rolls (I about 1e-3 kg m^2), so arm_4..6 (joints 19-21) get a soft one. The wheels' entries
+// are the caller's.
+void ArmAndLegTorques(const wbc::Model& model, const Eigen::VectorXd& q_nom, const hal::State& s,
+                      const Eigen::VectorXd& g, Eigen::VectorXd* tau) {
+  *tau = 2000.0 * (q_nom - s.joint_position) - 60.0 * s.joint_velocity;
+  for (int b : model.arm_bodies()) {
+    const int i = model.body(b).v_index - 6;
+    const bool wrist = i >= 19;
+    (*tau)(i) = g(i + 6) + (wrist ? 20.0 : 500.0) * (q_nom(i) - s.joint_position(i)) -
+                (wrist ? 0.3 : 5.0) * s.joint_velocity(i);
+  }
+}
+
+// The robot stands on ArmAndLegTorques for 6 s (the soft wrist PD settles slowly: after 2 s the
+// shoulder was still 27 % off). At rest the arm's torques beyond the model's gravity are what the
+// payload weighs on them:
 //   tau_arm - G_arm(q) = J_P(q)' (0, 0, m g),  J_P the payload point's Jacobian (arm columns).
 // Returns the largest difference between the two sides and the largest of the right-hand side.
 struct PayloadStatics {
@@ -201,18 +216,8 @@ PayloadStatics StandWithPayload(double mass_kg, const Eigen::Vector3d& offset_E_
   for (int k = 0; k < 6000; ++k) {
     EXPECT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
     wbcd::estimation::StateFromSensors(s, &q, &v);
-    cmd.joint_torque = 2000.0 * (q_nom - s.joint_position) - 60.0 * s.joint_velocity;
+    ArmAndLegTorques(model, q_nom, s, wbc::Gravity(model, q, &ws), &cmd.joint_torque);
     cmd.joint_torque.segment<4>(12) = -5.0 * s.joint_velocity.segment<4>(12);  // the wheels
-    const Eigen::VectorXd& g = wbc::Gravity(model, q, &ws);
-    // The wrist's links are light: a stiffer PD than this is unstable at 1 kHz.
-    for (int b : model.arm_bodies()) {
-      const int i = model.body(b).v_index - 6;
-      // arm_1..3 | arm_4..6 (joints 16-21): kd dt / I must stay well below 2 on the wrist's
-      // rolls (I about 1e-3 kg m^2 there).
-      const bool wrist = i >= 19;
-      cmd.joint_torque(i) = g(i + 6) + (wrist ? 20.0 : 500.0) * (q_nom(i) - s.joint_position(i)) -
-                            (wrist ? 0.3 : 5.0) * s.joint_velocity(i);
-    }
     EXPECT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
   }
   backend.world().GetState(&q, &v);
@@ -308,6 +313,61 @@ TEST(PlantTerrainTest, TheJointLimitsHoldAnUnpoweredRobot) {
               free, stopped);
   EXPECT_GT(free, 0.1);
   EXPECT_LT(stopped, 0.02);
+}
+
+// The robot stands on ArmAndLegTorques and every wheel is driven with 5 N m for 0.3 s: 50 N of
+// traction each at the 0.1 m radius, 0.23 g for 90 kg, well inside the world's 0.8; over a patch
+// of 0.02 (4.4 N at most per wheel under its 220 N) the wheels spin and the base barely moves.
+struct Traction {
+  double rim_speed_m_s = 0.0;   // mean of the four wheels' r w at the end
+  double base_speed_m_s = 0.0;  // base x velocity at the end
+};
+
+Traction DriveTheWheels(const std::vector<FrictionPatchParams>& patches) {
+  const wbc::Model& model = Robot().model;
+  wbcd::sim::SimBackendParams p;
+  p.initial_q = wbcd::test::NominalStandingQ(Robot());
+  p.world.wheel_radius_m = Robot().config.robot.wheel_radius_m;
+  p.world.friction_patches = patches;
+  wbcd::sim::SimBackend backend(model, p);
+  backend.Configure();
+  backend.Activate();
+  const Eigen::VectorXd q_nom = p.initial_q.tail(model.num_joints());
+  hal::State s = backend.MakeState();
+  hal::Command cmd = backend.MakeCommand();
+  wbc::Workspace ws(model);
+  Eigen::VectorXd q(model.nq()), v(model.nv());
+  for (int k = 0; k < 300; ++k) {
+    EXPECT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
+    wbcd::estimation::StateFromSensors(s, &q, &v);
+    ArmAndLegTorques(model, q_nom, s, wbc::Gravity(model, q, &ws), &cmd.joint_torque);
+    cmd.joint_torque.segment<4>(12).setConstant(5.0);  // the wheels (joints 12-15)
+    EXPECT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
+  }
+  backend.world().GetState(&q, &v);
+  Traction t;
+  t.rim_speed_m_s = p.world.wheel_radius_m * v.segment<4>(6 + 12).mean();
+  t.base_speed_m_s = v(3);  // v_B x: the base barely turns in 0.3 s
+  return t;
+}
+
+TEST(PlantTerrainTest, AFrictionPatchLetsTheWheelsSpin) {
+  FrictionPatchParams ice;
+  ice.x_start_m = -1.0;
+  ice.x_end_m = 1.0;
+  ice.friction = 0.02;
+  FrictionPatchParams elsewhere = ice;
+  elsewhere.x_start_m = 2.0;
+  elsewhere.x_end_m = 3.0;
+  const Traction grip = DriveTheWheels({elsewhere});
+  const Traction slip = DriveTheWheels({ice});
+  std::printf(
+      "wheels at 5 N m for 0.3 s: rim %.3f m/s, base %.3f m/s on 0.8; rim %.3f m/s, "
+      "base %.3f m/s on a 0.02 patch\n",
+      grip.rim_speed_m_s, grip.base_speed_m_s, slip.rim_speed_m_s, slip.base_speed_m_s);
+  EXPECT_GT(grip.base_speed_m_s, 0.1);
+  EXPECT_NEAR(grip.rim_speed_m_s, grip.base_speed_m_s, 0.05 * grip.base_speed_m_s + 0.01);
+  EXPECT_GT(slip.rim_speed_m_s, 5.0 * slip.base_speed_m_s);
 }
 
 }  // namespace

@@ -67,9 +67,9 @@ void ValidateObjects(const SimWorldParams& p) {
 // A joint limit that Bullet's island solver never drops. btMultiBodyJointLimitConstraint takes
 // its island from the colliders of its link and of the link's parent, and a constraint with
 // neither (-1) is skipped when the world splits islands: the legs' and most arm links carry no
-// collider (docs/robot-model.md, "Collision"), so only the HAA limits (parent: the base) acted
-// and the knees folded through their stops. Every link of the robot moves with the base, so the
-// base collider's island is the constraint's.
+// collider (docs/robot-model.md, "Collision geometry"), so only the HAA limits (parent: the base)
+// acted and the knees folded through their stops. Every link of the robot moves with the base, so
+// the base collider's island is the constraint's.
 class RobotJointLimit final : public btMultiBodyJointLimitConstraint {
  public:
   using btMultiBodyJointLimitConstraint::btMultiBodyJointLimitConstraint;

@@ -1,8 +1,9 @@
 #pragma once
-// The objects of the issue-6 worlds besides the robot and the ground plane: terrain bumps, a
-// hinged door with a torsional spring, a wall, and the contact readout of the end-effector
-// sphere. Parameters are plain numbers in the world frame W (z up, robot paths along +x), SI
-// units; SimWorld builds the Bullet objects (world_objects.cc, door.cc).
+// The objects of the simulated worlds besides the robot and the ground plane: terrain bumps (and
+// the other terrain pieces of terrain.h), a hinged door with a torsional spring, a wall, and the
+// contact readout of the end-effector sphere. Parameters are plain numbers in the world frame W (z
+// up, robot paths along +x), SI units; SimWorld builds the Bullet objects (world_objects.cc,
+// door.cc).
 
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 

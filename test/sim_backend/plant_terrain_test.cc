@@ -14,6 +14,7 @@
 #include "sim_backend/sim_backend.h"
 #include "sim_backend/sim_world.h"
 #include "test/sim_backend/sim_test_util.h"
+#include "test/support/no_alloc_guard.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
@@ -368,6 +369,45 @@ TEST(PlantTerrainTest, AFrictionPatchLetsTheWheelsSpin) {
   EXPECT_GT(grip.base_speed_m_s, 0.1);
   EXPECT_NEAR(grip.rim_speed_m_s, grip.base_speed_m_s, 0.05 * grip.base_speed_m_s + 0.01);
   EXPECT_GT(slip.rim_speed_m_s, 5.0 * slip.base_speed_m_s);
+}
+
+// With the plant keys on (joint limits, a payload, a friction patch under the robot and pushes
+// through the run) Write allocates nothing after Bullet's warm-up, as on the ideal robot
+// (sim_backend_test): the limit rows are there from the first step, and the pushes and the
+// patch only set numbers.
+TEST(PlantTerrainTest, WriteDoesNotAllocateWithThePlantKeysOn) {
+  if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "allocations cannot be counted";
+  const wbc::Model& model = Robot().model;
+  wbcd::sim::SimBackendParams p;
+  p.initial_q = wbcd::test::NominalStandingQ(Robot());
+  p.world.wheel_radius_m = Robot().config.robot.wheel_radius_m;
+  p.world.joint_limits = true;
+  p.world.plant.payload_mass_kg = 1.0;
+  p.world.friction_patches.resize(1);
+  p.world.friction_patches[0].x_start_m = -1.0;
+  p.world.friction_patches[0].x_end_m = 1.0;
+  for (double t : {0.2, 0.7, 1.2}) {
+    p.world.base_pulses.push_back(
+        WrenchPulse{.time_s = t, .duration_s = 0.1, .force_W_n = Eigen::Vector3d(0.0, 50.0, 0.0)});
+  }
+  wbcd::sim::SimBackend backend(model, p);
+  backend.Configure();
+  backend.Activate();
+  const Eigen::VectorXd q_nom = p.initial_q.tail(model.num_joints());
+  hal::State s = backend.MakeState();
+  hal::Command cmd = backend.MakeCommand();
+  std::int64_t warm_up_allocs = 0, steady_allocs = 0;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
+    cmd.joint_torque.noalias() = 2000.0 * (q_nom - s.joint_position);
+    cmd.joint_torque.noalias() -= 60.0 * s.joint_velocity;
+    wbcd::test::NoAllocGuard guard;
+    ASSERT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
+    (k < 500 ? warm_up_allocs : steady_allocs) += guard.count();
+  }
+  std::printf("allocations with the plant keys on: Write %lld in ticks 0-499, %lld in 500-1499\n",
+              static_cast<long long>(warm_up_allocs), static_cast<long long>(steady_allocs));
+  EXPECT_EQ(steady_allocs, 0);
 }
 
 }  // namespace

@@ -45,8 +45,10 @@ struct Scenario {
   // world
   double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground [-]
   double wheel_rolling_friction = 0.0;  ///< [m]
-  // The world objects in the simulator's own terms (sim_backend/world_objects.h): every key of
-  // world.bumps, world.door and world.wall is required, so their struct defaults never apply.
+  // The world objects in the simulator's own terms (sim_backend/world_objects.h, terrain.h):
+  // every key of world.door and world.wall and the shape of every terrain piece is required; the
+  // optional ones (a piece's lateral extent, a slope's plateau, a step's length) take the
+  // defaults of docs/simulation.md, the structs' own.
   std::vector<BumpParams> bumps;
   std::vector<SlopeParams> slopes;                    ///< world.slopes (optional)
   std::vector<StepParams> steps;                      ///< world.steps (optional)

@@ -166,16 +166,21 @@ TEST(Overrides, ReachTaskEntriesByNameAndIndex) {
       posture_weight(wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks.posture.weight=1e-6"})),
       1e-6);
   EXPECT_DOUBLE_EQ(
-      posture_weight(wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks.3.weight=0.5"})), 0.5);
+      posture_weight(wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks[3].weight=0.5"})), 0.5);
   EXPECT_DOUBLE_EQ(posture_weight(wbcd::LoadConfig(kConfig)), 0.01);  // the file's, untouched
-  for (const std::string bad :
-       {"controller.tasks.nosuch.weight=1", "controller.tasks.4.weight=1",
-        "controller.tasks.posture.nosuch=1", "controller.tasks.99999999999.weight=1"}) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"controller.tasks.nosuch.weight=1", "has no entry named 'nosuch'"},
+      {"controller.tasks[4].weight=1", "has 4 entries (no [4])"},
+      {"controller.tasks.posture.nosuch=1", "has no key controller.tasks.posture.nosuch"},
+      {"controller.tasks[99999999999].weight=1", "bad list index"},
+  };
+  for (const auto& [assignment, why] : bad) {
     try {
-      wbcd::LoadConfig(kConfig, nullptr, {bad});
-      ADD_FAILURE() << bad << " was accepted";
+      wbcd::LoadConfig(kConfig, nullptr, {assignment});
+      ADD_FAILURE() << assignment << " was accepted";
     } catch (const wbc::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("has no key"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("--set " + assignment), std::string::npos) << e.what();
     }
   }
   // A value out of range is the reader's error at the key's line, as for any other key.

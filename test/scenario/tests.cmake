@@ -27,3 +27,12 @@ target_compile_definitions(priority_scenarios_test PRIVATE WBCD_SIM_TOOL="$<TARG
 wbcd_add_gtest(sim_report_test
   SOURCES scenario/sim_report_test.cc
   LIBS wbcd_sim_report nlohmann_json::nlohmann_json)
+# The scenario file's plant, pushes and terrain keys and `--set` on list entries and absent keys
+# (docs/simulation.md, "Scenario files").
+wbcd_add_gtest(scenario_loader_test
+  SOURCES scenario/scenario_loader_test.cc
+  LIBS wbcd::scenario)
+# A push and a payload in the plant reach the closed loop (docs/simulation.md, "The plant").
+wbcd_add_gtest(sim_plant_closed_loop_test
+  SOURCES scenario/plant_closed_loop_test.cc
+  LIBS wbcd::scenario wbcd::config wbcd_test_support)

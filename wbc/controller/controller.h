@@ -152,7 +152,7 @@ class Controller {
   bool have_warm_ = false;
   Eigen::VectorXd last_good_tau_;
   Eigen::VectorXd damping_tau_;
-  Eigen::VectorXd scale_;         // Jacobi scaling of the QP variables (na)
+  Eigen::VectorXd scale_;  // Jacobi scaling of the QP variables (na)
   int consecutive_failures_ = 0;
 };
 

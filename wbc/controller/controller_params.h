@@ -60,8 +60,8 @@ struct ControllerConfig {
   double normal_force_min_n = 10.0;  ///< per wheel [N]
   double normal_force_max_n = 1500.0;
   int qp_max_iterations = 200;
-  double qp_time_budget_s = 4e-4;        ///< wall-time budget of one QP solve [s]
-  std::vector<TaskConfig> tasks;         ///< in priority order after loading
+  double qp_time_budget_s = 4e-4;  ///< wall-time budget of one QP solve [s]
+  std::vector<TaskConfig> tasks;   ///< in priority order after loading
 };
 
 }  // namespace wbc

@@ -69,7 +69,8 @@ void Mission::Reference(double t, wbc::ControllerReference* ref) noexcept {
   for (int k = 0; k < ik_.num_arm_joints(); ++k) ref->posture(ik_.joint_index(k)) = q_arm_(k);
 }
 
-ReachCheck Mission::SampleReach(double duration_s, double step_s) {
+ReachCheck Mission::SampleReach(double duration_s, double step_s, double position_tol_m,
+                                double rotation_tol_rad) {
   ReachCheck check;
   const Eigen::VectorXd saved = q_arm_;
   for (double t = 0.0; t <= duration_s + 1e-9; t += step_s) {
@@ -80,21 +81,33 @@ ReachCheck Mission::SampleReach(double duration_s, double step_s) {
     }
     check.worst_position_error_m = std::max(check.worst_position_error_m, r.position_error_m);
     check.worst_rotation_error_rad = std::max(check.worst_rotation_error_rad, r.rotation_error_rad);
+    if (!check.failed &&
+        (r.position_error_m > position_tol_m || r.rotation_error_rad > rotation_tol_rad)) {
+      check.failed = true;
+      check.first_failure_time_s = t;
+      check.first_position_error_m = r.position_error_m;
+      check.first_rotation_error_rad = r.rotation_error_rad;
+    }
   }
   q_arm_ = saved;
   return check;
 }
 
 void Mission::CheckReach(double duration_s, double position_tol_m, double rotation_tol_rad) {
-  const ReachCheck c = SampleReach(duration_s, 0.01);
-  if (c.worst_position_error_m > position_tol_m || c.worst_rotation_error_rad > rotation_tol_rad) {
-    throw wbc::ConfigError(
-        "mission: the arm cannot reach the end-effector target at t = " +
-        std::to_string(c.worst_time_s) + " s (phase " +
-        plan_->PhaseNames()[static_cast<std::size_t>(plan_->PhaseAt(c.worst_time_s))] +
-        "): IK residual " + std::to_string(c.worst_position_error_m) + " m, " +
-        std::to_string(c.worst_rotation_error_rad) + " rad");
-  }
+  const ReachCheck c = SampleReach(duration_s, 0.01, position_tol_m, rotation_tol_rad);
+  if (!c.failed) return;
+  const auto phase = [&](double t) {
+    return std::string(plan_->PhaseNames()[static_cast<std::size_t>(plan_->PhaseAt(t))]);
+  };
+  throw wbc::ConfigError(
+      "mission: the arm cannot reach the end-effector target from t = " +
+      std::to_string(c.first_failure_time_s) + " s (phase " + phase(c.first_failure_time_s) +
+      "): IK residual " + std::to_string(c.first_position_error_m) + " m, " +
+      std::to_string(c.first_rotation_error_rad) + " rad (tolerances " +
+      std::to_string(position_tol_m) + " m, " + std::to_string(rotation_tol_rad) +
+      " rad); the worst at t = " + std::to_string(c.worst_time_s) + " s (phase " +
+      phase(c.worst_time_s) + "): " + std::to_string(c.worst_position_error_m) + " m, " +
+      std::to_string(c.worst_rotation_error_rad) + " rad");
 }
 
 }  // namespace wbcd::planner

@@ -37,11 +37,17 @@ struct MissionStart {
   std::string end_effector_frame = "arm_ee";
 };
 
-/// Worst IK residual of a plan sampled over [0, duration]: where the arm cannot follow.
+/// IK residuals of a plan sampled over [0, duration]: where the arm cannot follow. The first
+/// sample beyond the tolerances is the problem to fix (everything after it may follow from it);
+/// the worst tells how far off the plan is.
 struct ReachCheck {
   double worst_position_error_m = 0.0;
   double worst_rotation_error_rad = 0.0;
   double worst_time_s = 0.0;
+  bool failed = false;                ///< some sample exceeds a tolerance
+  double first_failure_time_s = 0.0;  ///< the first such sample [s]
+  double first_position_error_m = 0.0;
+  double first_rotation_error_rad = 0.0;
 };
 
 class Mission {
@@ -54,9 +60,10 @@ class Mission {
   void Reference(double t, wbc::ControllerReference* ref) noexcept;
 
   /// Samples the plan every `step_s` over [0, duration_s] with the IK; a mission whose arm
-  /// cannot follow its plan is a configuration error (CheckReach throws one naming the time
-  /// and the residual when it exceeds the tolerances).
-  ReachCheck SampleReach(double duration_s, double step_s);
+  /// cannot follow its plan is a configuration error (CheckReach throws one naming the first
+  /// time, its phase and residual beyond the tolerances [m, rad], then the worst).
+  ReachCheck SampleReach(double duration_s, double step_s, double position_tol_m = 2e-3,
+                         double rotation_tol_rad = 0.02);
   void CheckReach(double duration_s, double position_tol_m = 2e-3, double rotation_tol_rad = 0.02);
 
   const EndEffectorPlan& plan() const { return *plan_; }

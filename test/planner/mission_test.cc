@@ -194,14 +194,38 @@ TEST_F(MissionTest, UnreachablePlanIsRefusedNamingTheTime) {
   p.face_y_m = 2.0;  // the wall is 2 m away: the arm reaches 0.87 m
   wbcd::planner::Mission mission(robot_.model, path, start_,
                                  std::make_unique<WallPlan>(path, Ee0(), p));
+  // The first sample beyond the tolerances is named before the worst one, and it is earlier.
+  const wbcd::planner::ReachCheck c = mission.SampleReach(16.0, 0.01);
+  ASSERT_TRUE(c.failed);
+  EXPECT_GT(c.first_position_error_m, 2e-3);
+  EXPECT_LE(c.first_failure_time_s, c.worst_time_s);
+  EXPECT_LE(c.first_position_error_m, c.worst_position_error_m);
   try {
     mission.CheckReach(16.0);
     FAIL() << "an unreachable plan was accepted";
   } catch (const wbc::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot reach the end-effector target at t = "),
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cannot reach the end-effector target from t = " +
+                        std::to_string(c.first_failure_time_s) + " s (phase "),
               std::string::npos)
-        << e.what();
+        << what;
+    EXPECT_NE(what.find("the worst at t = " + std::to_string(c.worst_time_s)), std::string::npos)
+        << what;
   }
+}
+
+TEST_F(MissionTest, TheFirstUnreachableSampleComesBeforeTheWorstOne) {
+  // A wall that is reachable at first contact and recedes: with the wall 1.2 m away the arm
+  // falls short as soon as the approach needs more than its reach, well before the worst.
+  const Path path = DrivePath();
+  WallPlanParams p;
+  p.face_y_m = 1.0;
+  wbcd::planner::Mission mission(robot_.model, path, start_,
+                                 std::make_unique<WallPlan>(path, Ee0(), p));
+  const wbcd::planner::ReachCheck c = mission.SampleReach(16.0, 0.01);
+  ASSERT_TRUE(c.failed);
+  EXPECT_LT(c.first_position_error_m, c.worst_position_error_m);
+  EXPECT_LT(c.first_failure_time_s, c.worst_time_s);
 }
 
 }  // namespace

@@ -193,7 +193,7 @@ TEST(WbcdSimTool, UnreachableMissionIsRefusedNamingTheTime) {
   const ToolRun run =
       RunSim("run " + wall + " --out " + TempDir("reach") + " --set world.wall.face_y_m=2.5");
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find("cannot reach the end-effector target at t = "), std::string::npos)
+  EXPECT_NE(run.output.find("cannot reach the end-effector target from t = "), std::string::npos)
       << run.output;
 }
 

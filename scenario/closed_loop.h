@@ -67,7 +67,7 @@ struct TickRecord {
   bool ee_in_contact = false;      ///< the end effector's sphere touches something
   double ee_normal_force_n = 0.0;  ///< its contact normal force [N]
   int ee_contact_object = 0;       ///< what it touches (world_objects.h ContactObject)
-  /// The controller's torque (QP + joint impedance) exceeded an effort limit and was clamped.
+  /// The QP's torque exceeded an effort limit (beyond the solver's tolerance) and was clamped.
   bool torque_clamped = false;
   /// Some commanded joint torque is at its effort limit (clamped, or the QP's bound active).
   bool torque_at_limit = false;
@@ -97,6 +97,8 @@ class ClosedLoop {
 
   const SimBackend& backend() const { return backend_; }
   const planner::Mission& mission() const { return *mission_; }
+  /// The controller, for what a tick leaves behind (its last QP: wbcd-sim --dump-qp).
+  const wbc::Controller& controller() const { return controller_; }
 
  private:
   const wbc::Model& model_;

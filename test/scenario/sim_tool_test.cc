@@ -14,6 +14,8 @@
 #include <string>
 
 #include "test/support/run_tool.h"
+#include "wbc/qp/active_set_solver.h"
+#include "wbc/qp/qp_file.h"
 
 namespace {
 
@@ -95,6 +97,33 @@ TEST(WbcdSimTool, DriveOneSecondWritesCsvSummaryAndPlots) {
     EXPECT_NE(run.output.find("gnuplot not found"), std::string::npos) << run.output;
   }
   std::filesystem::remove_all(out);
+}
+
+// --dump-qp DIR --every N: the controller's QPs of a run as instance files the solver re-solves
+// (docs/qp.md), one per N ticks from tick 0.
+TEST(WbcdSimTool, DumpQpWritesEveryNthTicksQpAsAnInstanceFile) {
+  const std::string out = TempDir("dump");
+  const std::string dump = TempDir("dump_qp");
+  const ToolRun run = RunSim("run " + kDrive + " --out " + out +
+                             " --set duration_s=0.05 --dump-qp " + dump + " --every 10");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dump)) {
+    names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"tick_000000.qp", "tick_000010.qp", "tick_000020.qp",
+                                             "tick_000030.qp", "tick_000040.qp"}));
+  for (const std::string& name : names) {
+    const wbc::qp::QpProblem problem = wbc::qp::ReadQpFile(dump + "/" + name);
+    wbc::qp::ActiveSetSolver solver(problem.dims());
+    wbc::qp::QpResult result(problem.dims());
+    EXPECT_EQ(solver.Solve(problem, &result), wbc::qp::QpStatus::kOptimal) << name;
+  }
+  const ToolRun bad = RunSim("run " + kDrive + " --out " + out + " --set duration_s=0.01 " +
+                             "--dump-qp " + dump + " --every 2.5");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--every 2.5"), std::string::npos) << bad.output;
 }
 
 TEST(WbcdSimTool, UnknownKeyExits1NamingFileLineKey) {

@@ -5,7 +5,7 @@ wbcd_add_gtest(sim_closed_loop_test
   LIBS wbcd::scenario wbcd::config wbcd_test_support)
 wbcd_add_gtest(sim_tool_test
   SOURCES scenario/sim_tool_test.cc
-  LIBS wbcd_test_support nlohmann_json::nlohmann_json)
+  LIBS wbcd_test_support wbcd::wbc_qp nlohmann_json::nlohmann_json)
 add_dependencies(sim_tool_test wbcd-sim)
 target_compile_definitions(sim_tool_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
 # The two missions against their targets (docs/simulation.md, "wbcd-sim"; label scenario: Release

@@ -106,8 +106,9 @@ timespec AddNs(timespec t, long ns) {
 }
 
 int Run(int argc, char** argv) {
-  std::string scenario_path, out_dir;
+  std::string scenario_path, out_dir, dump_dir;
   std::vector<std::string> overrides;
+  double dump_every = 1.0;
   wbcd::cli::CommandSet tool(
       "wbcd-sim",
       "Runs wbc::Controller on the Bullet simulation backend in closed loop (docs/simulation.md).");
@@ -124,6 +125,11 @@ int Run(int argc, char** argv) {
            "the file leaves out are added (e.g. --set world.bumps[1].height_m=0.08, --set "
            "plant.payload_mass_kg=2); config.KEY reaches the controller configuration, existing "
            "keys only (repeatable)");
+  run.Text("--dump-qp", "DIR", &dump_dir,
+           "write the controller's QP of every N-th tick (--every) as DIR/tick_K.qp, the "
+           "instance format of wbcd-qp (docs/qp.md), for offline re-solves and benchmarks; ticks "
+           "whose controller fell back before its QP write none");
+  run.Number("--every", "N", &dump_every, "with --dump-qp: every N-th tick, from tick 0 (1)");
   tool.Epilog(
       "exit status: 0 on a completed run (even if the robot fell: see summary.json); 1 for a bad "
       "scenario or configuration, or when the loop broke (no summary written); 2 for a bad "
@@ -131,6 +137,12 @@ int Run(int argc, char** argv) {
   std::string command;
   if (tool.Parse(argc, argv, &command) != wbcd::cli::Outcome::kRun) return 0;
   const long break_tick = TestBreakTick();
+  const long every = std::lround(dump_every);
+  if (static_cast<double>(every) != dump_every) {
+    std::fprintf(stderr, "wbcd-sim: --every %g: expected a whole number of ticks\n", dump_every);
+    return 2;
+  }
+  if (!dump_dir.empty()) std::filesystem::create_directories(dump_dir);
 
   const wbcd::sim::Scenario scenario = wbcd::sim::LoadScenario(scenario_path, overrides);
   const wbcd::LoadedRobot robot =
@@ -202,6 +214,14 @@ int Run(int argc, char** argv) {
       return 1;
     }
     report.Add(record);
+    // The QP of this tick (solved or failed); a tick that fell back before its QP has none.
+    if (!dump_dir.empty() && k % every == 0 &&
+        (record.status == wbc::ControllerStatus::kOk ||
+         record.status == wbc::ControllerStatus::kQpFailed)) {
+      char name[32];
+      std::snprintf(name, sizeof name, "tick_%06ld.qp", k);
+      loop.controller().WriteLastQp((std::filesystem::path(dump_dir) / name).string());
+    }
     progress.Update(record.t_s);
     if (report.fell()) {
       progress.Done();

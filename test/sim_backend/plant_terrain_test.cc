@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "estimation/state_from_sensors.h"
@@ -199,29 +200,49 @@ struct PayloadStatics {
   double measured_max_nm = 0.0;
 };
 
-PayloadStatics StandWithPayload(double mass_kg, const Eigen::Vector3d& offset_E_m) {
+// The nominal standing robot with `edit` applied to its world, run for `ticks` ticks with the
+// legs and the arm held at the initial posture (ArmAndLegTorques) and the wheels' torques [N m]
+// from `wheels` (joints 12-15). Returns the backend for what the caller reads afterwards.
+std::unique_ptr<wbcd::sim::SimBackend> HoldStanding(
+    const std::function<void(SimWorldParams*)>& edit, int ticks,
+    const std::function<Eigen::Vector4d(const hal::State&)>& wheels) {
   const wbc::Model& model = Robot().model;
   wbcd::sim::SimBackendParams p;
   p.initial_q = wbcd::test::NominalStandingQ(Robot());
   p.world.wheel_radius_m = Robot().config.robot.wheel_radius_m;
-  p.world.plant.payload_mass_kg = mass_kg;
-  p.world.plant.payload_offset_E_m = offset_E_m;
-  wbcd::sim::SimBackend backend(model, p);
-  backend.Configure();
-  backend.Activate();
+  edit(&p.world);
+  auto backend = std::make_unique<wbcd::sim::SimBackend>(model, p);
+  backend->Configure();
+  backend->Activate();
   const Eigen::VectorXd q_nom = p.initial_q.tail(model.num_joints());
-  hal::State s = backend.MakeState();
-  hal::Command cmd = backend.MakeCommand();
+  hal::State s = backend->MakeState();
+  hal::Command cmd = backend->MakeCommand();
   wbc::Workspace ws(model);
   Eigen::VectorXd q(model.nq()), v(model.nv());
-  for (int k = 0; k < 6000; ++k) {
-    EXPECT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
+  for (int k = 0; k < ticks; ++k) {
+    EXPECT_EQ(backend->Read(0, &s), hal::IoStatus::kOk);
     wbcd::estimation::StateFromSensors(s, &q, &v);
     ArmAndLegTorques(model, q_nom, s, wbc::Gravity(model, q, &ws), &cmd.joint_torque);
-    cmd.joint_torque.segment<4>(12) = -5.0 * s.joint_velocity.segment<4>(12);  // the wheels
-    EXPECT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
+    cmd.joint_torque.segment<4>(12) = wheels(s);
+    EXPECT_EQ(backend->Write(0, cmd), hal::IoStatus::kOk);
   }
-  backend.world().GetState(&q, &v);
+  return backend;
+}
+
+PayloadStatics StandWithPayload(double mass_kg, const Eigen::Vector3d& offset_E_m) {
+  const wbc::Model& model = Robot().model;
+  const auto backend = HoldStanding(
+      [&](SimWorldParams* w) {
+        w->plant.payload_mass_kg = mass_kg;
+        w->plant.payload_offset_E_m = offset_E_m;
+      },
+      6000,
+      [](const hal::State& s) -> Eigen::Vector4d {
+        return -5.0 * s.joint_velocity.segment<4>(12);
+      });
+  wbc::Workspace ws(model);
+  Eigen::VectorXd q(model.nq()), v(model.nv());
+  backend->world().GetState(&q, &v);
   const Eigen::VectorXd g = wbc::Gravity(model, q, &ws);  // a copy: the workspace is reused
   wbc::ForwardKinematics(model, q, &ws);
   const int frame = model.FindFrame("arm_ee");
@@ -232,7 +253,7 @@ PayloadStatics StandWithPayload(double mass_kg, const Eigen::Vector3d& offset_E_
   PayloadStatics out;
   for (int b : model.arm_bodies()) {
     const int vi = model.body(b).v_index;
-    const double measured = backend.applied_torque()(vi - 6) - g(vi);
+    const double measured = backend->applied_torque()(vi - 6) - g(vi);
     const double expected = J.col(vi).dot(Eigen::Vector3d(0.0, 0.0, mass_kg * 9.81));
     out.mismatch_nm = std::max(out.mismatch_nm, std::abs(measured - expected));
     out.expected_max_nm = std::max(out.expected_max_nm, std::abs(expected));
@@ -326,28 +347,13 @@ struct Traction {
 
 Traction DriveTheWheels(const std::vector<FrictionPatchParams>& patches) {
   const wbc::Model& model = Robot().model;
-  wbcd::sim::SimBackendParams p;
-  p.initial_q = wbcd::test::NominalStandingQ(Robot());
-  p.world.wheel_radius_m = Robot().config.robot.wheel_radius_m;
-  p.world.friction_patches = patches;
-  wbcd::sim::SimBackend backend(model, p);
-  backend.Configure();
-  backend.Activate();
-  const Eigen::VectorXd q_nom = p.initial_q.tail(model.num_joints());
-  hal::State s = backend.MakeState();
-  hal::Command cmd = backend.MakeCommand();
-  wbc::Workspace ws(model);
+  const auto backend = HoldStanding(
+      [&](SimWorldParams* w) { w->friction_patches = patches; }, 300,
+      [](const hal::State&) -> Eigen::Vector4d { return Eigen::Vector4d::Constant(5.0); });
   Eigen::VectorXd q(model.nq()), v(model.nv());
-  for (int k = 0; k < 300; ++k) {
-    EXPECT_EQ(backend.Read(0, &s), hal::IoStatus::kOk);
-    wbcd::estimation::StateFromSensors(s, &q, &v);
-    ArmAndLegTorques(model, q_nom, s, wbc::Gravity(model, q, &ws), &cmd.joint_torque);
-    cmd.joint_torque.segment<4>(12).setConstant(5.0);  // the wheels (joints 12-15)
-    EXPECT_EQ(backend.Write(0, cmd), hal::IoStatus::kOk);
-  }
-  backend.world().GetState(&q, &v);
+  backend->world().GetState(&q, &v);
   Traction t;
-  t.rim_speed_m_s = p.world.wheel_radius_m * v.segment<4>(6 + 12).mean();
+  t.rim_speed_m_s = Robot().config.robot.wheel_radius_m * v.segment<4>(6 + 12).mean();
   t.base_speed_m_s = v(3);  // v_B x: the base barely turns in 0.3 s
   return t;
 }

@@ -99,6 +99,9 @@ class ClosedLoop {
   const planner::Mission& mission() const { return *mission_; }
   /// The controller, for what a tick leaves behind (its last QP: wbcd-sim --dump-qp).
   const wbc::Controller& controller() const { return controller_; }
+  /// The last tick's controller inputs, as Update saw them (for replaying recorded ticks).
+  const wbc::ControllerState& last_state() const { return state_; }
+  const wbc::ControllerReference& last_reference() const { return ref_; }
 
  private:
   const wbc::Model& model_;

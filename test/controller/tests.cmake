@@ -2,6 +2,8 @@ wbcd_add_gtest(contact_elimination_test SOURCES controller/contact_elimination_t
                LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(nullspace_task_maps_test SOURCES controller/nullspace_task_maps_test.cc
                LIBS wbcd::wbc_controller wbcd_test_support)
+wbcd_add_gtest(projected_task_maps_test SOURCES controller/projected_task_maps_test.cc
+               LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(qp_formulation_test SOURCES controller/qp_formulation_test.cc
                LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(controller_test SOURCES controller/controller_test.cc

@@ -36,3 +36,8 @@ wbcd_add_gtest(scenario_loader_test
 wbcd_add_gtest(sim_plant_closed_loop_test
   SOURCES scenario/plant_closed_loop_test.cc
   LIBS wbcd::scenario wbcd::config wbcd_test_support)
+# The tick against its reference implementation on the door mission's recorded ticks
+# (docs/benchmarks.md, "The controller tick").
+wbcd_add_gtest(tick_reference_test
+  SOURCES scenario/tick_reference_test.cc
+  LIBS wbcd::scenario wbcd::config)

@@ -21,7 +21,8 @@ double SteadyNow() noexcept {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
+void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation,
+                       bool reference_tick = false) {
   const wbcd::LoadedRobot robot =
       wbcd::LoadConfigAndModel(std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml");
   wbc::ControllerSetup setup;
@@ -30,6 +31,7 @@ void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
   setup.wheel_radius_m = robot.config.robot.wheel_radius_m;
   setup.end_effector_frame = robot.config.robot.end_effector_frame;
   setup.clock = &SteadyNow;
+  setup.reference_tick = reference_tick;
   wbc::Controller controller(robot.model, setup);
   wbc::ControllerState state = controller.MakeState();
   state.q = wbc::StandingConfiguration(robot.model, robot.config.robot.nominal_posture,
@@ -48,10 +50,14 @@ void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
   ticks.reserve(1 << 20);
   wbc::StageTimes sum;
   int failures = 0;
+  double iterations = 0.0;
+  double active = 0.0;
   for (auto _ : bench) {
     for (int i = 0; i < robot.model.nv(); ++i) state.v(i) = 0.05 + noise(rng);
     controller.Update(state, ref, &out);
     if (out.status != wbc::ControllerStatus::kOk) ++failures;
+    iterations += out.qp_iterations;
+    active += out.qp_active_constraints;
     if (ticks.size() < ticks.capacity()) ticks.push_back(out.times.total);
     sum.dynamics += out.times.dynamics;
     sum.projections += out.times.projections;
@@ -70,11 +76,21 @@ void BM_ControllerTick(benchmark::State& bench, wbc::Formulation formulation) {
   bench.counters["cost_constraints_us"] = sum.cost / n * 1e6;
   bench.counters["qp_us"] = sum.qp / n * 1e6;
   bench.counters["failures"] = failures;
+  bench.counters["qp_iterations"] = iterations / n;
+  bench.counters["qp_active"] = active / n;
 }
 
 BENCHMARK_CAPTURE(BM_ControllerTick, nullspace_opspace, wbc::Formulation::kNullspaceOpspace)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControllerTick, nullspace_jointspace, wbc::Formulation::kNullspaceJointspace)
+    ->Unit(benchmark::kMicrosecond);
+// The two null-space formulations with the reference tick (ControllerSetup::reference_tick: the
+// tick before its speed-ups), for the before/after of docs/benchmarks.md in one run.
+BENCHMARK_CAPTURE(BM_ControllerTick, nullspace_opspace_reference,
+                  wbc::Formulation::kNullspaceOpspace, true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ControllerTick, nullspace_jointspace_reference,
+                  wbc::Formulation::kNullspaceJointspace, true)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ControllerTick, weighted, wbc::Formulation::kWeighted)
     ->Unit(benchmark::kMicrosecond);

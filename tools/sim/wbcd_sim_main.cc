@@ -28,10 +28,10 @@
 #include "planner/wall_plan.h"
 #include "scenario/closed_loop.h"
 #include "scenario/scenario.h"
+#include "scenario/scenario_loop.h"
 #include "scenario/standing_robot.h"
 #include "sim_backend/world_objects.h"
 #include "tools/sim/sim_report.h"
-#include "wbc/dynamics/standing_posture.h"
 #include "wbc/errors.h"
 
 namespace {
@@ -149,28 +149,9 @@ int Run(int argc, char** argv) {
       wbcd::LoadConfigAndModel(scenario.controller_config, nullptr, scenario.config_overrides);
   const wbc::Model& model = robot.model;
 
-  wbcd::sim::ClosedLoopSetup setup;
-  setup.controller = wbcd::ControllerSetupFrom(robot.config);
-  setup.nominal_posture = robot.config.robot.nominal_posture;
-  setup.backend.initial_q = wbc::StandingConfiguration(model, robot.config.robot.nominal_posture,
-                                                       robot.config.robot.wheel_radius_m);
-  wbcd::sim::SimWorldParams& world = setup.backend.world;
-  world.time_step_s = robot.config.control_period_s;
-  world.wheel_radius_m = robot.config.robot.wheel_radius_m;
-  wbcd::sim::ApplyWorld(scenario, &world);
-  setup.backend.sensors = scenario.sensors;
-  setup.backend.actuator_bandwidth_per_joint_hz =
-      wbcd::sim::ActuatorBandwidths(scenario, model, world.wheel_joints);
-  setup.drive = scenario.drive;
-  setup.arm_plan = [&scenario](const wbcd::planner::Path& path, const wbcd::planner::Pose& ee0) {
-    return wbcd::sim::MakeArmPlan(scenario, path, ee0);
-  };
-  // An unreachable plan is refused before the first tick unless the scenario runs one on purpose
-  // (reach_check: false, docs/simulation.md).
-  setup.reach_check_s = scenario.reach_check ? scenario.duration_s : 0.0;
-  // Lockstep runs read no host clock (deterministic); a real-time run is timed like the daemon.
-  setup.host_timing = scenario.realtime;
-
+  const wbcd::sim::ClosedLoopSetup setup = wbcd::sim::ScenarioLoopSetup(
+      scenario, model, wbcd::ControllerSetupFrom(robot.config), robot.config.robot.nominal_posture,
+      robot.config.robot.wheel_radius_m, robot.config.control_period_s);
   wbcd::sim::ClosedLoop loop(model, setup);
   wbcd::sim::ReportSetup report_setup;
   report_setup.phase_names = loop.mission().plan().PhaseNames();

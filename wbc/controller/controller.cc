@@ -124,6 +124,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   maps_.set_metric(setup.config.contact_consistent_nullspace ? NullspaceMetric::kContactConsistent
                                                              : NullspaceMetric::kInverseInertia);
   maps_.set_truncation(setup.config.truncation);
+  maps_.set_always_recursive(setup.reference_tick);
   maps_.set_compute_projected_forces(setup.config.formulation == Formulation::kNullspaceJointspace);
 }
 

@@ -47,6 +47,11 @@ struct ControllerSetup {
   /// Largest |v| entry accepted as a state [rad/s, m/s]; beyond it the state is invalid.
   double max_speed = 100.0;
   qp::QpClock clock = nullptr;  ///< for the stage times and the QP budget; nullptr: none
+  /// Runs the tick as it was before the speed-ups of docs/benchmarks.md ("The controller tick"):
+  /// Algorithm 1 by its printed recursion for every metric (NullspaceTaskMaps::ComputeRecursive).
+  /// The same torques within rounding at a higher cost: the reference that the tests and
+  /// BM_ControllerTick compare the tick with. Not a configuration key.
+  bool reference_tick = false;
 };
 
 class Controller {

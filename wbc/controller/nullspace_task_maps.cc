@@ -3,35 +3,31 @@
 #include "wbc/errors.h"
 
 namespace wbc {
-namespace {
 
-// True if every row of J is a unit row e_k' (a joint-space task: wheels, posture); then the
-// products J X are row gathers of X, which saves the two largest products of a 22-row posture
-// task. `columns` receives k for each row.
-template <typename Rows>
-bool IsSelection(const Rows& J, int* columns) noexcept {
-  for (Eigen::Index r = 0; r < J.rows(); ++r) {
-    int found = -1;
-    for (Eigen::Index c = 0; c < J.cols(); ++c) {
-      const double x = J(r, c);
-      if (x == 0.0) continue;
-      if (x != 1.0 || found >= 0) return false;
-      found = static_cast<int>(c);
-    }
-    if (found < 0) return false;
-    columns[r] = found;
-  }
-  return true;
+NullspaceTaskMaps::NullspaceTaskMaps(int nv) : nv_(nv), projected_(nv) {
+  WBC_DEMAND(nv > 6 && nv <= kMaxDof);
 }
-
-}  // namespace
-
-NullspaceTaskMaps::NullspaceTaskMaps(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
 
 bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
                                 const ContactElimination& contacts, const MatrixSN& J,
                                 const VectorS& Jd_qd, const int* task_rows, int num_tasks,
                                 double threshold) noexcept {
+  projected_active_ = metric_ == NullspaceMetric::kContactConsistent && !always_recursive_;
+  if (!projected_active_) {
+    return ComputeRecursive(M_inv, h, contacts, J, Jd_qd, task_rows, num_tasks, threshold);
+  }
+  if (num_tasks < 1 || num_tasks > kMaxTasks || !stack_.Analyze(J, task_rows, num_tasks)) {
+    return false;
+  }
+  return projected_.Compute(contacts, stack_, J, Jd_qd, task_rows, num_tasks,
+                            truncation_ == TruncationRule::kTaskInertia, threshold);
+}
+
+bool NullspaceTaskMaps::ComputeRecursive(const MatrixN& M_inv, const VectorN& h,
+                                         const ContactElimination& contacts, const MatrixSN& J,
+                                         const VectorS& Jd_qd, const int* task_rows, int num_tasks,
+                                         double threshold) noexcept {
+  projected_active_ = false;
   const int n = nv_;
   const int na = n - 6;
   if (num_tasks < 1 || num_tasks > kMaxTasks || task_rows[0] != 0 ||
@@ -57,7 +53,7 @@ bool NullspaceTaskMaps::Compute(const MatrixN& M_inv, const VectorN& h,
     if (m <= 0 || m > kMaxTaskDim) return false;
     const auto Ji = J.middleRows(row, m);
     int columns[kMaxTaskDim];
-    const bool selection = IsSelection(Ji, columns);
+    const bool selection = StackProducts::IsSelection(Ji, columns);
     if (selection) {
       Jp_.resize(m, n);
       Ji_M_inv_.resize(m, n);

@@ -31,6 +31,8 @@
 
 #include "wbc/controller/contact_elimination.h"
 #include "wbc/controller/fixed_size.h"
+#include "wbc/controller/projected_task_maps.h"
+#include "wbc/controller/stack_products.h"
 #include "wbc/controller/truncated_inverse.h"
 
 namespace wbc {
@@ -82,13 +84,23 @@ class NullspaceTaskMaps {
   /// \param threshold eq. (20)'s threshold, relative as set_truncation says
   /// \return false if a result is not finite. A task left with no freedom by the tasks above it
   /// has rank 0 and a zero map: it asks for nothing (rank() reports it).
+  /// With the contact-consistent metric the maps are computed as ProjectedTaskMaps does (the
+  /// same results within rounding, a fraction of the cost), with inv(M) by the recursion below.
   bool Compute(const MatrixN& M_inv, const VectorN& h, const ContactElimination& contacts,
                const MatrixSN& J, const VectorS& Jd_qd, const int* task_rows, int num_tasks,
                double threshold) noexcept;
 
+  /// The printed recursion (eq. 12-16 as above), for either metric: what Compute did before the
+  /// projected form, kept as its reference (tests and BM_ControllerTick compare the two).
+  bool ComputeRecursive(const MatrixN& M_inv, const VectorN& h, const ContactElimination& contacts,
+                        const MatrixSN& J, const VectorS& Jd_qd, const int* task_rows,
+                        int num_tasks, double threshold) noexcept;
+  /// Makes Compute use the recursion for the contact-consistent metric too.
+  void set_always_recursive(bool on) { always_recursive_ = on; }
+
   /// The stacked maps: xdd = A_T tau + B, rows as in J.
-  const MatrixSA& A_T() const { return A_T_; }
-  const VectorS& B() const { return B_; }
+  const MatrixSA& A_T() const { return projected_active_ ? projected_.A_T() : A_T_; }
+  const VectorS& B() const { return projected_active_ ? projected_.B() : B_; }
   void set_metric(NullspaceMetric metric) { metric_ = metric; }
   void set_truncation(TruncationRule rule) { truncation_ = rule; }
   TruncationRule truncation() const { return truncation_; }
@@ -96,14 +108,19 @@ class NullspaceTaskMaps {
 
   /// Whether Compute also forms L_i|pre J_i|pre (only the joint-space cost needs it; off by
   /// default because it is one of the larger products of a posture task).
-  void set_compute_projected_forces(bool on) { compute_L_Jpre_ = on; }
+  void set_compute_projected_forces(bool on) {
+    compute_L_Jpre_ = on;
+    projected_.set_compute_projected_forces(on);
+  }
 
   /// L_i|pre J_i|pre of every task, stacked like J (the joint-space cost needs it: eq. 22).
-  const MatrixSN& L_Jpre() const { return L_Jpre_; }
+  const MatrixSN& L_Jpre() const { return projected_active_ ? projected_.L_Jpre() : L_Jpre_; }
   /// Rank kept by eq. (20) for task i.
-  int rank(int i) const { return ranks_[static_cast<std::size_t>(i)]; }
+  int rank(int i) const {
+    return projected_active_ ? projected_.rank(i) : ranks_[static_cast<std::size_t>(i)];
+  }
   /// Most tasks a stack may hold.
-  static constexpr int kMaxTasks = 8;
+  static constexpr int kMaxTasks = StackProducts::kMaxTasks;
 
  private:
   int nv_;
@@ -123,6 +140,10 @@ class NullspaceTaskMaps {
   MatrixSN L_Jpre_;
   int ranks_[kMaxTasks] = {};
   bool compute_L_Jpre_ = false;
+  StackProducts stack_;
+  ProjectedTaskMaps projected_;
+  bool projected_active_ = false;
+  bool always_recursive_ = false;
   NullspaceMetric metric_ = NullspaceMetric::kContactConsistent;
   TruncationRule truncation_ = TruncationRule::kTrace;
 };

@@ -2,6 +2,7 @@
 list(APPEND WBC_CONTROLLER_SOURCES
   controller/contact_elimination.cc
   controller/truncated_inverse.cc
+  controller/projected_task_maps.cc
   controller/nullspace_task_maps.cc
   controller/qp_cost.cc
   controller/qp_constraints.cc

@@ -39,9 +39,11 @@ int TruncatedInverse::ComputeProjector(const Matrix& lambda_inv, double threshol
                                        double scale) noexcept {
   const Eigen::Index m = lambda_inv.rows();
   P_.setZero(m, m);
+  K_.resize(m, 0);
   if (!Decompose(lambda_inv, threshold, scale)) return 0;
   const auto U_r = eig_.eigenvectors().rightCols(rank_);
   P_.noalias() = U_r * U_r.transpose();
+  K_.noalias() = U_r * eig_.eigenvalues().tail(rank_).cwiseSqrt().cwiseInverse().asDiagonal();
   return rank_;
 }
 
@@ -97,8 +99,10 @@ int TruncatedInverse::ComputeProjectorRelative(const Matrix& lambda_inv, const M
                                                double threshold) noexcept {
   const Eigen::Index m = lambda_inv.rows();
   P_.setZero(m, m);
+  K_.resize(m, 0);
   if (!DecomposeRelative(lambda_inv, lambda0_inv, threshold)) return 0;
   P_.noalias() = WinvU_ * WU_.transpose();
+  K_.noalias() = WU_ * eig_.eigenvalues().tail(rank_).cwiseSqrt().cwiseInverse().asDiagonal();
   return rank_;
 }
 

@@ -5,6 +5,9 @@
 //   L         = U_r inv(Sigma_r) U_r'   the task-space inertia of the feasible directions (20)
 //   L_pinv    = U_r Sigma_r U_r'         its pseudo-inverse (used for inv(L) in eq. 15)
 //   P         = U_r U_r' = L_pinv L      the projector onto the kept directions
+//   K         = U_r Sigma_r^-1/2         a root of L (L = K K', m x r): for Lambda_inv = Y Y',
+//                                        the columns of Y' K are orthonormal, a basis of the
+//                                        directions the task keeps (ProjectedTaskMaps uses it)
 // When the robot lacks the DOF for a task (J rank-deficient), the infeasible directions drop out
 // instead of producing huge task forces.
 
@@ -30,9 +33,9 @@ class TruncatedInverse {
   /// \return the rank r kept (0 if nothing is above the threshold or the input is not finite)
   int Compute(const Matrix& lambda_inv, double threshold, double scale = 0.0) noexcept;
 
-  /// Only the projector P = U_r U_r' onto the kept directions (L and L_pinv are not formed):
-  /// L_pinv L = P, so a task whose map is all that is needed (the last one of Algorithm 1) can use
-  /// P instead of the two. Same rank rule as Compute.
+  /// Only the projector P = U_r U_r' onto the kept directions and the root K (L and L_pinv are
+  /// not formed): L_pinv L = P, so a task whose map is all that is needed can use P instead of
+  /// the two. Same rank rule as Compute.
   int ComputeProjector(const Matrix& lambda_inv, double threshold, double scale = 0.0) noexcept;
 
   /// The unit-consistent rule (docs/controller.md, "Eq. (20)'s truncation"): the projected
@@ -48,7 +51,7 @@ class TruncatedInverse {
   /// nothing truncated L = inv(lambda_inv) exactly.
   int ComputeRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
                       double threshold) noexcept;
-  /// The same rule, only P (L and L_pinv are not formed).
+  /// The same rule, only P and the root K = W U_r rho_r^-1/2 (L and L_pinv are not formed).
   int ComputeProjectorRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
                                double threshold) noexcept;
   /// Below this fraction of the largest eigenvalue of J G J', a direction is a singularity of the
@@ -58,6 +61,8 @@ class TruncatedInverse {
   const Matrix& L() const { return L_; }
   const Matrix& projector() const { return P_; }
   const Matrix& L_pinv() const { return L_pinv_; }
+  /// K (m x rank) with L = K K', from the last ComputeProjector or ComputeProjectorRelative.
+  const Matrix& root() const { return K_; }
   int rank() const { return rank_; }
 
  private:
@@ -77,6 +82,7 @@ class TruncatedInverse {
   Matrix L_;
   Matrix L_pinv_;
   Matrix P_;
+  Matrix K_;
   int rank_ = 0;
 };
 

@@ -1,0 +1,75 @@
+#include "wbc/controller/projected_task_maps.h"
+
+#include "wbc/errors.h"
+
+namespace wbc {
+
+ProjectedTaskMaps::ProjectedTaskMaps(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
+
+bool ProjectedTaskMaps::Compute(const ContactElimination& contacts, const StackProducts& stack,
+                                const MatrixSN& J, const VectorS& Jd_qd, const int* task_rows,
+                                int num_tasks, bool relative, double threshold) noexcept {
+  const int n = nv_;
+  const int T = static_cast<int>(J.rows());
+  if (num_tasks < 1 || num_tasks > kMaxTasks || task_rows[0] != 0 || task_rows[num_tasks] != T) {
+    return false;
+  }
+  // The exact maps of the constrained dynamics, xdd = J (Aq' tau + Bq) + Jd qd (eq. 11), and the
+  // tasks' Gram matrix in the metric.
+  stack.Left(J, contacts.Aq_T(), &A_exact_);
+  stack.Left(J, contacts.Bq(), &B_exact_);
+  B_exact_ += Jd_qd;
+  stack.Left(J, contacts.Phi(), &J_Phi_);
+  stack.Right(J_Phi_, J, &G_);
+  // The directions Phi leaves: nv minus the independent contact rows (ContactElimination
+  // accepts only contacts with Jc inv(M) Jc' positive definite).
+  const int free_dim = n - contacts.contact_rows();
+  A_T_.setZero(T, n - 6);
+  B_.setZero(T);
+  if (compute_L_Jpre_) L_Jpre_.setZero(T, n);
+  C_.setZero(T, n);
+  R_.resize(n, n);
+  int kept = 0;  // directions kept by the tasks above
+  for (int i = 0; i < num_tasks; ++i) {
+    const int row = task_rows[i];
+    const int m = task_rows[i + 1] - row;
+    if (m <= 0 || m > kMaxTaskDim) return false;
+    ranks_[static_cast<std::size_t>(i)] = 0;
+    if (kept >= free_dim) continue;  // no freedom left: rank 0, a zero map
+    const auto G_ii = G_.block(row, row, m, m);
+    // Y_i Q = G_i< C: the task's rows against the kept directions (m x kept).
+    BoundedMatrix<kMaxTaskDim, kMaxDof> YQ(m, kept);
+    YQ.noalias() = G_.block(row, 0, m, row) * C_.topLeftCorner(row, kept);
+    TruncatedInverse::Matrix lambda_inv = G_ii;
+    lambda_inv.noalias() -= YQ * YQ.transpose();
+    const int r = relative ? truncated_.ComputeProjectorRelative(lambda_inv, G_ii, threshold)
+                           : truncated_.ComputeProjector(lambda_inv, threshold, G_ii.trace());
+    ranks_[static_cast<std::size_t>(i)] = r;
+    if (r == 0) continue;
+    if (kept + r > n) return false;  // more directions than the joint space: not finite input
+    const auto& P = truncated_.projector();
+    A_T_.middleRows(row, m).noalias() = P * A_exact_.middleRows(row, m);
+    B_.segment(row, m).noalias() = P * B_exact_.segment(row, m);
+    const bool last = i + 1 == num_tasks;
+    if (last && !compute_L_Jpre_) break;
+    const auto& K = truncated_.root();  // m x r, L = K K'
+    if (compute_L_Jpre_) {
+      // J_i|pre = J_i - (Y_i Q) R, R the stacked K_j' J_j|pre of the tasks above; then
+      // L_i|pre J_i|pre = K (K' J_i|pre).
+      BoundedMatrix<kMaxTaskDim, kMaxDof> J_pre = J.middleRows(row, m);
+      J_pre.noalias() -= YQ * R_.topRows(kept);
+      R_.middleRows(kept, r).noalias() = K.transpose() * J_pre;
+      L_Jpre_.middleRows(row, m).noalias() = K * R_.middleRows(kept, r);
+    }
+    if (last) break;
+    // The new directions Y_i|pre' K, as coefficients on the rows above and on the task's own.
+    BoundedMatrix<kMaxDof, kMaxTaskDim> YQ_K(kept, r);
+    YQ_K.noalias() = YQ.transpose() * K;
+    C_.block(0, kept, row, r).noalias() = -C_.topLeftCorner(row, kept) * YQ_K;
+    C_.block(row, kept, m, r) = K;
+    kept += r;
+  }
+  return A_T_.allFinite() && B_.allFinite();
+}
+
+}  // namespace wbc

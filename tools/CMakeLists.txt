@@ -20,9 +20,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/planner/planner.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/rig/rig.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/completion/completion.cmake)
 
-# The controller tick.
+# The controller tick (on synthetic states and on the door mission's recorded ticks).
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/controller_bench.cc)
-list(APPEND WBCD_BENCH_LIBS wbcd::wbc_controller wbcd::config)
+list(APPEND WBCD_BENCH_LIBS wbcd::wbc_controller wbcd::config wbcd::scenario)
 
 # The simulated closed loop: its real-time factor.
 list(APPEND WBCD_BENCH_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/bench/closed_loop_bench.cc)

@@ -20,6 +20,13 @@ function(wbc_target_settings target)
   endif()
 endfunction()
 
+# The libraries of the tick are built with -O3 in Release builds (the release and ci presets):
+# measured on the tick and the dynamics benchmarks, docs/benchmarks.md ("Compiler flags"). Still
+# no -march: the robot PC is not the build machine.
+function(wbc_tick_optimization target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O3>)
+endfunction()
+
 # Areas with many files keep their source lists beside them.
 set(WBC_DYNAMICS_SOURCES)
 set(WBC_QP_SOURCES)
@@ -31,6 +38,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/controller/sources.cmake)
 add_library(wbc_spatial spatial/spatial_inertia.cc)
 add_library(wbcd::wbc_spatial ALIAS wbc_spatial)
 wbc_target_settings(wbc_spatial)
+wbc_tick_optimization(wbc_spatial)
 
 # The model is a target of its own, not part of wbc_dynamics: it is what reads the URDF at
 # start-up (urdfdom, TinyXML), and its users that need no dynamics (the model loader's tests) stay
@@ -43,15 +51,18 @@ target_link_libraries(wbc_model PUBLIC wbcd::wbc_spatial PRIVATE wbcd::urdfdom P
 add_library(wbc_dynamics ${WBC_DYNAMICS_SOURCES})
 add_library(wbcd::wbc_dynamics ALIAS wbc_dynamics)
 wbc_target_settings(wbc_dynamics)
+wbc_tick_optimization(wbc_dynamics)
 target_link_libraries(wbc_dynamics PUBLIC wbcd::wbc_model wbcd::wbc_spatial)
 
 add_library(wbc_qp ${WBC_QP_SOURCES})
 add_library(wbcd::wbc_qp ALIAS wbc_qp)
 wbc_target_settings(wbc_qp)
+wbc_tick_optimization(wbc_qp)
 
 add_library(wbc_controller ${WBC_CONTROLLER_SOURCES})
 add_library(wbcd::wbc_controller ALIAS wbc_controller)
 wbc_target_settings(wbc_controller)
+wbc_tick_optimization(wbc_controller)
 target_link_libraries(wbc_controller PUBLIC wbcd::wbc_dynamics wbcd::wbc_model wbcd::wbc_spatial
   wbcd::wbc_qp)
 

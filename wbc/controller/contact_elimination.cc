@@ -21,10 +21,6 @@ bool ContactElimination::Compute(const MatrixN& M_inv, const VectorN& h, const M
   const int na = n - 6;
   const int k = static_cast<int>(Jc.rows());
   Jc_ = Jc;
-  // S' tau places tau in the joint rows: the actuated block of force_A_ is the identity.
-  force_A_.setZero(n, na);
-  force_A_.bottomRows(na).setIdentity();
-  force_B_.setZero(n);
   bool ok = true;
   if (k > 0) {
     M_inv_Jc_T_.noalias() = M_inv * Jc.transpose();
@@ -40,8 +36,6 @@ bool ContactElimination::Compute(const MatrixN& M_inv, const VectorN& h, const M
     Ac_T_ = -Jcbar_T_.rightCols(na);
     Bc_.noalias() = Jcbar_T_ * h;
     Bc_.noalias() -= Lc_ * Jcd_qd;
-    force_A_.noalias() += Jc.transpose() * Ac_T_;
-    force_B_.noalias() = Jc.transpose() * Bc_;
     if (compute_phi_) {
       Phi_ = M_inv;
       Phi_.noalias() -= M_inv_Jc_T_ * Jcbar_T_;
@@ -52,14 +46,27 @@ bool ContactElimination::Compute(const MatrixN& M_inv, const VectorN& h, const M
   } else {
     Phi_ = M_inv;
     qdd_contact_.setZero(n);
+    M_inv_Jc_T_.resize(n, 0);
     Lc_.resize(0, 0);
     Jcbar_T_.resize(0, n);
     Ac_T_.resize(0, na);
     Bc_.resize(0);
   }
-  Aq_T_.noalias() = M_inv * force_A_;
-  VectorN rhs = force_B_ - h;
-  Bq_.noalias() = M_inv * rhs;
+  if (compute_force_) {
+    // S' tau places tau in the joint rows: the actuated block of force_A_ is the identity.
+    force_A_.setZero(n, na);
+    force_A_.bottomRows(na).setIdentity();
+    force_A_.noalias() += Jc.transpose() * Ac_T_;
+    force_B_.noalias() = Jc.transpose() * Bc_;
+  }
+  // (11) without forming Jc' Ac' + S': Aq' = inv(M) S' + inv(M) Jc' Ac', whose first term is the
+  // actuated columns of inv(M); Bq = inv(M) Jc' Bc - inv(M) h.
+  Aq_T_ = M_inv.rightCols(na);
+  Bq_.noalias() = -M_inv * h;
+  if (k > 0) {
+    Aq_T_.noalias() += M_inv_Jc_T_ * Ac_T_;
+    Bq_.noalias() += M_inv_Jc_T_ * Bc_;
+  }
   return ok && Aq_T_.allFinite() && Bq_.allFinite();
 }
 

@@ -44,6 +44,9 @@ class ContactElimination {
   /// Whether Compute forms Phi and ContactAcceleration (on by default; only Algorithm 1 with the
   /// contact-consistent metric reads them, so the controller turns them off otherwise).
   void set_compute_phi(bool on) { compute_phi_ = on; }
+  /// Whether Compute forms GeneralizedForce_A and _B (on by default; only the printed recursion
+  /// of Algorithm 1 reads them, NullspaceTaskMaps::ComputeRecursive).
+  void set_compute_generalized_force(bool on) { compute_force_ = on; }
 
   int nv() const { return nv_; }
   int na() const { return nv_ - 6; }
@@ -58,7 +61,8 @@ class ContactElimination {
   const MatrixNA& Aq_T() const { return Aq_T_; }
   const VectorN& Bq() const { return Bq_; }
   /// Jc' Ac' + S' (nv x na) and Jc' Bc (nv): the generalized force that tau and the contacts
-  /// apply, Jc' Fc + S' tau, as an affine map of tau; Algorithm 1 uses it.
+  /// apply, Jc' Fc + S' tau, as an affine map of tau; the recursion of Algorithm 1 uses it
+  /// (set_compute_generalized_force).
   const MatrixNA& GeneralizedForce_A() const { return force_A_; }
   /// Phi = Nc inv(M) = inv(M) - inv(M) Jc' Lc Jc inv(M) (nv x nv, symmetric): the inverse
   /// inertia of the robot held by its contacts, qdd = Phi (S' tau - h) + ContactAcceleration().
@@ -82,6 +86,7 @@ class ContactElimination {
   MatrixN Phi_;
   VectorN qdd_contact_;
   bool compute_phi_ = true;
+  bool compute_force_ = true;
   Eigen::LLT<MatrixC> llt_;
 };
 

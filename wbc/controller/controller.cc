@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "wbc/controller/spd_inverse.h"
 #include "wbc/dynamics/crba.h"
 #include "wbc/dynamics/kinematics.h"
 #include "wbc/dynamics/rnea.h"
@@ -125,6 +126,9 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
                                                              : NullspaceMetric::kInverseInertia);
   maps_.set_truncation(setup.config.truncation);
   maps_.set_always_recursive(setup.reference_tick);
+  // Only the printed recursion reads the generalized-force maps (16a, 16b).
+  contacts_.set_compute_generalized_force(
+      nullspace && (setup.reference_tick || !setup.config.contact_consistent_nullspace));
   maps_.set_compute_projected_forces(setup.config.formulation == Formulation::kNullspaceJointspace);
 }
 
@@ -203,8 +207,12 @@ bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
   ForwardKinematics(model_, state.q, state.v, &ws_);
   CrbaAtPlacements(model_, &ws_);
   if (!FactorizeMassMatrix(&ws_)) return false;
-  M_inv_.setIdentity(nv_, nv_);
-  ws_.M_llt.solveInPlace(M_inv_);
+  if (setup_.reference_tick) {
+    M_inv_.setIdentity(nv_, nv_);
+    ws_.M_llt.solveInPlace(M_inv_);
+  } else {
+    InverseFromCholesky(ws_.M_llt.matrixLLT(), &L_inv_, &M_inv_);
+  }
   h_ = NonlinearEffectsAtKinematics(model_, &ws_);
   ComputeCentroidal(model_, ws_, BodySubset::kQuadruped, &quadruped_);
   return M_inv_.allFinite() && h_.allFinite();
@@ -257,8 +265,10 @@ bool Controller::ComputeMapsAndCost() noexcept {
   if (c.formulation == Formulation::kWeighted || c.formulation == Formulation::kHierarchical) {
     // The baseline and the strict hierarchy: every task's exact acceleration map, no
     // projections. The hierarchy takes its Jacobi scale from the weighted cost below.
-    A_T_.noalias() = J_ * contacts_.Aq_T();
-    B_.noalias() = J_ * contacts_.Bq();
+    // (Joint-space tasks' rows are gathers: StackProducts.)
+    if (!stack_.Analyze(J_, task_rows_.data(), K)) return false;
+    stack_.Left(J_, contacts_.Aq_T(), &A_T_);
+    stack_.Left(J_, contacts_.Bq(), &B_);
     B_ += Jd_qd_;
   } else {
     const double threshold =
@@ -273,7 +283,12 @@ bool Controller::ComputeMapsAndCost() noexcept {
     return joint_cost_.Compute(contacts_, maps_, xdd_ref_, task_rows_.data(), K,
                                task_scalar_weight_.data(), c.regularization, &H_, &g_);
   }
-  OperationalSpaceCost(A_T_, B_, xdd_ref_, w_diag_, c.regularization, &H_, &g_);
+  // Algorithm 1's trailing rank-0 tasks have zero maps: the cost leaves their rows out.
+  int rows = task_rows_.back();
+  if (c.formulation == Formulation::kNullspaceOpspace) {
+    for (int i = K - 1; i >= 0 && maps_.rank(i) == 0; --i) rows = task_rows_[i];
+  }
+  OperationalSpaceCost(A_T_, B_, xdd_ref_, w_diag_, c.regularization, &H_, &g_, rows);
   return H_.allFinite() && g_.allFinite();
 }
 

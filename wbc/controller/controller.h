@@ -21,6 +21,7 @@
 #include "wbc/controller/nullspace_task_maps.h"
 #include "wbc/controller/qp_constraints.h"
 #include "wbc/controller/qp_cost.h"
+#include "wbc/controller/stack_products.h"
 #include "wbc/controller/tasks.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/workspace.h"
@@ -47,10 +48,11 @@ struct ControllerSetup {
   /// Largest |v| entry accepted as a state [rad/s, m/s]; beyond it the state is invalid.
   double max_speed = 100.0;
   qp::QpClock clock = nullptr;  ///< for the stage times and the QP budget; nullptr: none
-  /// Runs the tick as it was before the speed-ups of docs/benchmarks.md ("The controller tick"):
-  /// Algorithm 1 by its printed recursion for every metric (NullspaceTaskMaps::ComputeRecursive).
-  /// The same torques within rounding at a higher cost: the reference that the tests and
-  /// BM_ControllerTick compare the tick with. Not a configuration key.
+  /// The reference implementation of the tick's linear algebra: Algorithm 1 by its printed
+  /// recursion for every metric (NullspaceTaskMaps::ComputeRecursive, with the generalized-force
+  /// maps it needs) and inv(M) by Eigen's Cholesky solve, as before the speed-ups of
+  /// docs/benchmarks.md ("The controller tick"). The same torques within rounding at a higher
+  /// cost: what tick_reference_test compares the tick with. Not a configuration key.
   bool reference_tick = false;
 };
 
@@ -129,6 +131,7 @@ class Controller {
   Workspace ws_;
   Centroidal quadruped_;
   NullspaceTaskMaps::MatrixN M_inv_;
+  NullspaceTaskMaps::MatrixN L_inv_;  // workspace of InverseFromCholesky
   NullspaceTaskMaps::VectorN h_;
   ContactElimination::MatrixCN Jc_;
   ContactElimination::VectorC Jcd_qd_;
@@ -137,6 +140,7 @@ class Controller {
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jc_wheel_;
   ContactElimination contacts_;
   NullspaceTaskMaps maps_;
+  StackProducts stack_;  // the structure of J_ (weighted and hierarchical maps)
   JointSpaceCost joint_cost_;
   NullspaceTaskMaps::MatrixSN J_;
   NullspaceTaskMaps::VectorS Jd_qd_;

@@ -14,16 +14,15 @@ bool ProjectedTaskMaps::Compute(const ContactElimination& contacts, const StackP
   if (num_tasks < 1 || num_tasks > kMaxTasks || task_rows[0] != 0 || task_rows[num_tasks] != T) {
     return false;
   }
-  // The exact maps of the constrained dynamics, xdd = J (Aq' tau + Bq) + Jd qd (eq. 11), and the
-  // tasks' Gram matrix in the metric.
+  // The exact maps of the constrained dynamics, xdd = J (Aq' tau + Bq) + Jd qd (eq. 11).
   stack.Left(J, contacts.Aq_T(), &A_exact_);
   stack.Left(J, contacts.Bq(), &B_exact_);
   B_exact_ += Jd_qd;
-  stack.Left(J, contacts.Phi(), &J_Phi_);
-  stack.Right(J_Phi_, J, &G_);
   // The directions Phi leaves: nv minus the independent contact rows (ContactElimination
   // accepts only contacts with Jc inv(M) Jc' positive definite).
   const int free_dim = n - contacts.contact_rows();
+  J_Phi_.resize(T, n);
+  G_.resize(T, T);
   A_T_.setZero(T, n - 6);
   B_.setZero(T);
   if (compute_L_Jpre_) L_Jpre_.setZero(T, n);
@@ -36,6 +35,26 @@ bool ProjectedTaskMaps::Compute(const ContactElimination& contacts, const StackP
     if (m <= 0 || m > kMaxTaskDim) return false;
     ranks_[static_cast<std::size_t>(i)] = 0;
     if (kept >= free_dim) continue;  // no freedom left: rank 0, a zero map
+    // The task's block row of G = J Phi J' up to its diagonal (G is symmetric): only the tasks
+    // that reach this point need theirs.
+    const auto& Phi = contacts.Phi();
+    if (stack.selection(i)) {
+      for (int r = row; r < row + m; ++r) J_Phi_.row(r) = Phi.row(stack.columns()[r]);
+    } else {
+      J_Phi_.middleRows(row, m).noalias() = J.middleRows(row, m) * Phi;
+    }
+    for (int j = 0; j <= i; ++j) {
+      const int col = task_rows[j];
+      const int mj = task_rows[j + 1] - col;
+      if (stack.selection(j)) {
+        for (int c = col; c < col + mj; ++c) {
+          G_.block(row, c, m, 1) = J_Phi_.block(row, stack.columns()[c], m, 1);
+        }
+      } else {
+        G_.block(row, col, m, mj).noalias() =
+            J_Phi_.middleRows(row, m) * J.middleRows(col, mj).transpose();
+      }
+    }
     const auto G_ii = G_.block(row, row, m, m);
     // Y_i Q = G_i< C: the task's rows against the kept directions (m x kept).
     BoundedMatrix<kMaxTaskDim, kMaxDof> YQ(m, kept);

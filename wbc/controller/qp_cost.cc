@@ -30,13 +30,15 @@ void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
                           const NullspaceTaskMaps::VectorS& B,
                           const NullspaceTaskMaps::VectorS& xdd_ref,
                           const NullspaceTaskMaps::VectorS& w_diag, double eps, MatrixAA* H,
-                          VectorA* g) noexcept {
+                          VectorA* g, int rows) noexcept {
+  const Eigen::Index r = rows < 0 ? A_T.rows() : rows;
+  const auto A = A_T.topRows(r);
   // W A' with W diagonal: scale the rows of A_T.
-  NullspaceTaskMaps::MatrixSA WA_T = w_diag.asDiagonal() * A_T;
-  H->noalias() = A_T.transpose() * WA_T;
+  NullspaceTaskMaps::MatrixSA WA_T = w_diag.head(r).asDiagonal() * A;
+  H->noalias() = A.transpose() * WA_T;
   Regularize(eps, H);
   Symmetrize(H);
-  NullspaceTaskMaps::VectorS residual = B - xdd_ref;
+  NullspaceTaskMaps::VectorS residual = B.head(r) - xdd_ref.head(r);
   g->noalias() = WA_T.transpose() * residual;
 }
 

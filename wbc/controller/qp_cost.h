@@ -28,12 +28,14 @@ namespace wbc {
 using MatrixAA = BoundedMatrix<kMaxActuated, kMaxActuated>;
 using VectorA = BoundedVector<kMaxActuated>;
 
-/// H and g of eq. (19). \param w_diag the diagonal of W (stack rows).
+/// H and g of eq. (19). \param w_diag the diagonal of W (stack rows). \param rows how many
+/// leading rows of the stack count (-1: all): the tasks below them have rank 0 in Algorithm 1,
+/// a zero map that adds nothing but arithmetic (the posture task with four wheels down).
 void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
                           const NullspaceTaskMaps::VectorS& B,
                           const NullspaceTaskMaps::VectorS& xdd_ref,
                           const NullspaceTaskMaps::VectorS& w_diag, double eps, MatrixAA* H,
-                          VectorA* g) noexcept;
+                          VectorA* g, int rows = -1) noexcept;
 
 /// The joint-space cost of eq. (21)-(23); keeps its QR and projector workspace.
 class JointSpaceCost {

@@ -366,6 +366,129 @@ TEST(ActiveSetSolver, InvalidInputIsRejectedBeforeIterating) {
   EXPECT_EQ(solver.Solve(good, nullptr), QpStatus::kInvalidInput);
 }
 
+// The controller's shape (docs/qp.md, "The controller's problem"): no equality, so a cold start
+// has an empty working set and the unconstrained fast path applies.
+constexpr QpDimensions kNoEqualityDims{22, 0, 60};
+
+ActiveSetSettings WithFastPath(bool on) {
+  ActiveSetSettings settings;
+  settings.unconstrained_fast_path = on;
+  return settings;
+}
+
+void ExpectSameSolution(const QpResult& fast, const QpResult& full) {
+  EXPECT_EQ(fast.status, full.status);
+  EXPECT_NEAR(fast.objective, full.objective, 1e-12 * (1.0 + std::abs(full.objective)));
+  EXPECT_LE((fast.x - full.x).cwiseAbs().maxCoeff(), 1e-10 * (1.0 + full.x.cwiseAbs().maxCoeff()));
+  EXPECT_LE((fast.z_ineq - full.z_ineq).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LE((fast.z_bounds - full.z_bounds).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_EQ(fast.active.rows, full.active.rows);
+  EXPECT_EQ(fast.active.bounds, full.active.bounds);
+}
+
+TEST(ActiveSetSolver, FastPathEqualsFullPathWhenTheUnconstrainedMinimumIsFeasible) {
+  ActiveSetSolver fast(kNoEqualityDims, WithFastPath(true));
+  ActiveSetSolver full(kNoEqualityDims, WithFastPath(false));
+  QpResult rf(kNoEqualityDims), rn(kNoEqualityDims), rw(kNoEqualityDims);
+  // A guess naming only infinite sides adds nothing: the working set still starts empty.
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    SCOPED_TRACE(seed);
+    const QpProblem p = MakeRandomQp(seed, /*active=*/false, kNoEqualityDims);
+    ActiveSet infinite_sides(kNoEqualityDims);
+    for (int i = 0; i < kNoEqualityDims.num_ineq; ++i) {
+      if (p.lA(i) == -kInf) infinite_sides.rows[static_cast<std::size_t>(i)] = ActiveSide::kLower;
+    }
+    ASSERT_EQ(fast.Solve(p, &rf), QpStatus::kOptimal);
+    ASSERT_EQ(full.Solve(p, &rn), QpStatus::kOptimal);
+    ASSERT_EQ(fast.SolveWarm(p, infinite_sides, &rw), QpStatus::kOptimal);
+    ExpectSameSolution(rf, rn);
+    ExpectSameSolution(rw, rn);
+    EXPECT_EQ(rf.active.size(), 0);
+    EXPECT_EQ(rf.iterations, 0);
+    EXPECT_EQ(rf.z_ineq.cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ(rf.z_bounds.cwiseAbs().maxCoeff(), 0.0);
+    ExpectKkt(p, rf, 1e-10);
+    ExpectKkt(p, rw, 1e-10);
+  }
+}
+
+TEST(ActiveSetSolver, FastPathFallsBackWhenTheUnconstrainedMinimumViolatesARowOrABound) {
+  {  // Only a bound violated: min 1/2 ||x - (2, 0.5)||^2, x0 <= 1, row x0 + x1 <= 10.
+    QpProblem p(QpDimensions{2, 0, 1});
+    p.H.setIdentity();
+    p.g << -2.0, -0.5;
+    p.A << 1.0, 1.0;
+    p.lA << -kInf;
+    p.uA << 10.0;
+    p.lb.setConstant(-kInf);
+    p.ub << 1.0, kInf;
+    const QpResult r = SolveCold(p, WithFastPath(true));
+    ASSERT_EQ(r.status, QpStatus::kOptimal);
+    EXPECT_NEAR(r.x(0), 1.0, 1e-14);
+    EXPECT_NEAR(r.x(1), 0.5, 1e-14);
+    EXPECT_EQ(r.active.bounds[0], ActiveSide::kUpper);
+    EXPECT_NEAR(r.z_bounds(0), 1.0, 1e-14);
+    ExpectKkt(p, r);
+  }
+  {  // Only a row violated: the same cost, x0 + x1 <= 1.5; solution (1.5, 0).
+    QpProblem p(QpDimensions{2, 0, 1});
+    p.H.setIdentity();
+    p.g << -2.0, -0.5;
+    p.A << 1.0, 1.0;
+    p.lA << -kInf;
+    p.uA << 1.5;
+    p.lb.setConstant(-kInf);
+    p.ub.setConstant(kInf);
+    const QpResult r = SolveCold(p, WithFastPath(true));
+    ASSERT_EQ(r.status, QpStatus::kOptimal);
+    EXPECT_NEAR(r.x(0), 1.5, 1e-14);
+    EXPECT_NEAR(r.x(1), 0.0, 1e-14);
+    EXPECT_EQ(r.active.rows[0], ActiveSide::kUpper);
+    EXPECT_NEAR(r.z_ineq(0), 0.5, 1e-14);
+    ExpectKkt(p, r);
+  }
+  // Random problems whose unconstrained minimum is infeasible: cold and warm from an empty
+  // guess, against the path without the fast path.
+  ActiveSetSolver fast(kNoEqualityDims, WithFastPath(true));
+  ActiveSetSolver full(kNoEqualityDims, WithFastPath(false));
+  QpResult rf(kNoEqualityDims), rn(kNoEqualityDims), rw(kNoEqualityDims);
+  const ActiveSet empty(kNoEqualityDims);
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    SCOPED_TRACE(seed);
+    const QpProblem p = MakeRandomQp(seed, /*active=*/true, kNoEqualityDims);
+    ASSERT_EQ(fast.Solve(p, &rf), QpStatus::kOptimal);
+    ASSERT_EQ(full.Solve(p, &rn), QpStatus::kOptimal);
+    ASSERT_EQ(fast.SolveWarm(p, empty, &rw), QpStatus::kOptimal);
+    ExpectSameSolution(rf, rn);
+    ExpectSameSolution(rw, rn);
+    EXPECT_GT(rf.active.size(), 0);
+    EXPECT_EQ(rf.iterations, rn.iterations);
+    ExpectKkt(p, rf);
+  }
+}
+
+TEST(ActiveSetSolver, FastPathAllocatesNothing) {
+  if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "allocations not countable here";
+  const QpProblem inside = MakeRandomQp(2, /*active=*/false, kNoEqualityDims);
+  const QpProblem outside = MakeRandomQp(3, /*active=*/true, kNoEqualityDims);
+  ActiveSetSolver solver(kNoEqualityDims);
+  QpResult r(kNoEqualityDims);
+  const ActiveSet empty(kNoEqualityDims);
+  QpStatus statuses[4];
+  {
+    wbcd::test::NoAllocGuard guard;
+    wbcd::test::SetEigenMallocAllowed(false);
+    statuses[0] = solver.Solve(inside, &r);  // Fast path, optimal there.
+    statuses[1] = solver.SolveWarm(inside, empty, &r);
+    statuses[2] = solver.Solve(outside, &r);  // Fast path, then the dual method.
+    statuses[3] = solver.SolveWarm(outside, empty, &r);
+    wbcd::test::SetEigenMallocAllowed(true);
+    EXPECT_EQ(guard.count(), 0);
+  }
+  for (const QpStatus status : statuses) EXPECT_EQ(status, QpStatus::kOptimal);
+  EXPECT_GT(r.active.size(), 0);
+}
+
 TEST(ActiveSetSolver, SolvesAllocateNothing) {
   if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "allocations not countable here";
   // Everything is built before the guard.

@@ -99,8 +99,9 @@ QpStatus ActiveSetSolver::SolveImpl(const QpProblem& problem, const ActiveSet* g
 }
 
 bool ActiveSetSolver::Factorize(const QpProblem& problem) noexcept {
-  // Cholesky H = L L' on the lower triangle, then J = L^-T (the starting J of Goldfarb-Idnani,
-  // for which J' H J = I), then the unconstrained minimum x_unc = -H^-1 g = -J J' g.
+  // Cholesky H = L L' on the lower triangle, then the unconstrained minimum x_unc = -H^-1 g by
+  // two triangular solves (L y = -g, L' x_unc = y). J = L^-T is formed separately (FormJ): the
+  // fast path does not need it.
   const int n = dims_.num_vars;
   const Eigen::MatrixXd& h = problem.H;
   double max_diag = 0.0;
@@ -114,13 +115,35 @@ bool ActiveSetSolver::Factorize(const QpProblem& problem) noexcept {
   for (int j = 0; j < n; ++j) {
     if (!(chol_(j, j) * chol_(j, j) > pivot_tol)) return false;
   }
-  // J = L^-T: solve L' J = I.
+  x_unc_ = -problem.g;
+  chol_.triangularView<Eigen::Lower>().solveInPlace(x_unc_);
+  chol_.triangularView<Eigen::Lower>().transpose().solveInPlace(x_unc_);
+  return x_unc_.allFinite();
+}
+
+void ActiveSetSolver::FormJ() noexcept {
+  // J = L^-T (the starting J of Goldfarb-Idnani, for which J' H J = I): solve L' J = I.
   j_.setIdentity();
   chol_.triangularView<Eigen::Lower>().transpose().solveInPlace(j_);
-  w_.noalias() = j_.transpose() * problem.g;
-  x_unc_.noalias() = j_ * w_;
-  x_unc_ = -x_unc_;
-  return x_unc_.allFinite();
+}
+
+bool ActiveSetSolver::StartsEmpty(const ActiveSet* guess) const noexcept {
+  // The working set starts empty when there is no equality and the guess (if any) names no
+  // finite side: AddWarmConstraints skips infinite sides.
+  if (dims_.num_eq > 0) return false;
+  if (guess == nullptr) return true;
+  const int m = dims_.num_ineq;
+  for (int i = 0; i < m; ++i) {
+    const ActiveSide side = guess->rows[static_cast<std::size_t>(i)];
+    if (side == ActiveSide::kLower && b_(2 * i) != -kInf) return false;
+    if (side == ActiveSide::kUpper && b_(2 * i + 1) != -kInf) return false;
+  }
+  for (int j = 0; j < dims_.num_vars; ++j) {
+    const ActiveSide side = guess->bounds[static_cast<std::size_t>(j)];
+    if (side == ActiveSide::kLower && b_(2 * m + 2 * j) != -kInf) return false;
+    if (side == ActiveSide::kUpper && b_(2 * m + 2 * j + 1) != -kInf) return false;
+  }
+  return true;
 }
 
 void ActiveSetSolver::LoadConstraints(const QpProblem& p) noexcept {
@@ -381,9 +404,20 @@ QpStatus ActiveSetSolver::Run(const ActiveSet* guess, double start) noexcept {
   const auto out_of_time = [&]() { return timed && Now() - start > settings_.max_time_s; };
 
   q_ = 0;
+  num_eq_active_ = 0;
   num_skipped_eq_ = 0;
   std::fill(in_working_.begin(), in_working_.end(), false);
   x_ = x_unc_;
+  // The fast path: with an empty starting working set the dual method starts at x_unc, and
+  // x_unc is the optimum (all multipliers 0) when it violates no row and no bound; J = L^-T
+  // (about 40 % of a solve that finishes there) is then never needed. Otherwise the violated
+  // constraint found here is the first one the dual method adds.
+  int first_violated = -1;
+  if (settings_.unconstrained_fast_path && StartsEmpty(guess)) {
+    first_violated = MostViolated();
+    if (first_violated < 0) return QpStatus::kOptimal;
+  }
+  FormJ();
   // Equalities first; a linearly dependent one is skipped and checked for consistency below.
   for (int e = 0; e < meq; ++e) {
     LoadNormal(e);
@@ -409,7 +443,9 @@ QpStatus ActiveSetSolver::Run(const ActiveSet* guess, double start) noexcept {
 
   // The dual method (Goldfarb-Idnani, Section 3, steps 1-3).
   for (;;) {
-    const int p = MostViolated();
+    // After the fast path the working set is still empty and x = x_unc: its scan stands.
+    const int p = first_violated >= 0 ? first_violated : MostViolated();
+    first_violated = -1;
     if (p < 0) return QpStatus::kOptimal;
     if (iterations_ >= settings_.max_iterations) return QpStatus::kIterationLimit;
     if (out_of_time()) return QpStatus::kTimeLimit;

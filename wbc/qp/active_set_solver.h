@@ -34,6 +34,11 @@ struct ActiveSetSettings {
   double dependence_tol = 1e-10;
   /// Clock for the time budget; nullptr: std::chrono::steady_clock.
   QpClock clock = nullptr;
+  /// When the working set starts empty (no equalities, a cold start or an empty guess), test the
+  /// unconstrained minimum against every row and bound before forming J = L^-T, and return it
+  /// when it violates none (docs/qp.md, "The unconstrained fast path"). Off: J is always formed
+  /// first (the path before the fast path existed; kept to measure it, docs/benchmarks.md).
+  bool unconstrained_fast_path = true;
 };
 
 /// Goldfarb-Idnani dual active-set solver for strictly convex dense QPs of fixed size.
@@ -62,6 +67,8 @@ class ActiveSetSolver final : public QpSolver {
   QpStatus SolveImpl(const QpProblem& problem, const ActiveSet* guess, QpResult* result) noexcept;
   QpStatus Run(const ActiveSet* guess, double start) noexcept;
   bool Factorize(const QpProblem& problem) noexcept;
+  void FormJ() noexcept;
+  bool StartsEmpty(const ActiveSet* guess) const noexcept;
   void LoadConstraints(const QpProblem& problem) noexcept;
   bool AddWarmConstraints(const ActiveSet& guess) noexcept;
   void SolveOnWorkingSet() noexcept;

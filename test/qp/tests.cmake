@@ -16,3 +16,6 @@ if(TARGET wbcd-qp)
   add_dependencies(qp_tool_test wbcd-qp)
   target_compile_definitions(qp_tool_test PRIVATE WBCD_QP_TOOL="$<TARGET_FILE:wbcd-qp>")
 endif()
+wbcd_add_gtest(qp_corpus_test
+  SOURCES qp/qp_corpus_test.cc
+  LIBS wbcd::wbc_qp wbcd::ipopt wbcd_test_support)

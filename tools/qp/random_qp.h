@@ -1,8 +1,10 @@
 #pragma once
-// Seeded random QPs of the controller's shape (22 variables, 12 equalities, 100 two-sided rows,
-// bounds), drawn by the QP benchmarks (tools/bench/qp_bench.cc) and the QP tests: a tool-level
-// helper beside wbcd-qp, so that a benchmark needs no test header (docs/architecture.md,
-// "Layers"). Construction allocates: call it outside allocation guards and timed regions.
+// Seeded random QPs, by default of the shape the solver was first sized for (22 variables, 12
+// equalities, 100 two-sided rows, bounds: harder than the controller's real QP, which has no
+// equality and 60 rows, docs/qp.md "The controller's problem"), drawn by the QP tests: a
+// tool-level helper beside wbcd-qp (docs/architecture.md, "Layers"). The benchmarks solve the
+// real QPs instead (tools/qp/qp_corpus.h). Construction allocates: call it outside allocation
+// guards and timed regions.
 
 #include <cstdint>
 #include <limits>
@@ -14,7 +16,7 @@
 
 namespace wbc::qp::testing {
 
-/// The controller's QP sizes.
+/// The acceptance family's sizes (named for the controller before its real QP was measured).
 inline constexpr QpDimensions kControllerDims{22, 12, 100};
 
 /// Minimizer of 1/2 x'Hx + g'x subject to Aeq x = beq only (dense KKT solve).

@@ -77,4 +77,92 @@ TEST(SimReportWindow, IsNullWhenTheRunStoppedBeforeIt) {
   EXPECT_TRUE(j["ee_rot_rms_rad"].is_null()) << j.dump(2);
 }
 
+// 1 s of a door mission's push, the hand `ee_err_m` off its reference, the door at `door_rad`,
+// the base tilted `tilt_rad`, every tick's QP optimal (TickRecord's default).
+nlohmann::json DoorTargets(const std::string& name, double ee_err_m, double door_rad,
+                           double tilt_rad, bool judge = true, const std::string& mission = "door",
+                           const std::string& phase = "push") {
+  wbcd::sim::ReportSetup setup;
+  setup.mission = mission;
+  setup.phase_names = {phase};
+  setup.contact_window = {0.0, 1.0};
+  setup.contact_object = static_cast<int>(ContactObject::kDoor);
+  setup.judge_targets = judge;
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("wbcd_sim_targets_" + name + "_" + std::to_string(getpid())))
+                              .string();
+  nlohmann::json j;
+  {
+    wbcd::sim::SimReport report(dir, setup);
+    wbcd::sim::TickRecord r;
+    for (int k = 0; k < 100; ++k) {
+      r.t_s = k / 100.0;
+      r.phase = 0;
+      r.p_WE_ref.setZero();
+      r.p_WE = Eigen::Vector3d(ee_err_m, 0.0, 0.0);
+      r.door_angle_rad = door_rad;
+      r.tilt_rad = tilt_rad;
+      r.base_z_m = 0.5;  // standing (kFallBaseHeightM 0.25)
+      report.Add(r);
+    }
+    j = nlohmann::json::parse(report.Finish(1.0, 1.0, 0, "synthetic"));
+  }
+  std::filesystem::remove_all(dir);
+  return j;
+}
+
+// The target named `metric` in summary.json's list.
+nlohmann::json Target(const nlohmann::json& j, const std::string& metric) {
+  for (const nlohmann::json& t : j["targets"]) {
+    if (t["metric"] == metric) return t;
+  }
+  ADD_FAILURE() << "no target " << metric << " in " << j.dump(2);
+  return nlohmann::json::object();
+}
+
+TEST(SimReportTargets, AreMetWhenEveryMetricIsWithinItsLimit) {
+  const nlohmann::json j = DoorTargets("met", 0.02, 0.7, 0.0);
+  ASSERT_TRUE(j.contains("targets")) << j.dump(2);
+  EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
+  EXPECT_EQ(j["targets"].size(), wbcd::sim::MissionTargets("door").size());
+  EXPECT_EQ(j["targets"][0]["metric"], "fell");  // reported first
+  const nlohmann::json push = Target(j, "phases.push.ee_pos_rms_m");
+  EXPECT_NEAR(push["value"].get<double>(), 0.02, 1e-12);
+  EXPECT_EQ(push["op"], "<=");
+  EXPECT_DOUBLE_EQ(push["limit"].get<double>(), 0.03);
+  EXPECT_TRUE(push["met"].get<bool>());
+}
+
+TEST(SimReportTargets, NameTheMetricThatMissed) {
+  const nlohmann::json low = DoorTargets("low_door", 0.02, 0.5, 0.0);
+  EXPECT_FALSE(low["targets_met"].get<bool>()) << low.dump(2);
+  EXPECT_FALSE(Target(low, "door_max_angle_rad")["met"].get<bool>());
+  EXPECT_TRUE(Target(low, "phases.push.ee_pos_rms_m")["met"].get<bool>());
+  const nlohmann::json far = DoorTargets("far_hand", 0.05, 0.7, 0.0);
+  EXPECT_FALSE(far["targets_met"].get<bool>());
+  EXPECT_FALSE(Target(far, "phases.push.ee_pos_rms_m")["met"].get<bool>());
+  // A fall (tilt beyond kFallTiltRad) counts as 1 against 0.
+  const nlohmann::json fell = DoorTargets("fell", 0.0, 0.7, 0.6);
+  EXPECT_FALSE(fell["targets_met"].get<bool>());
+  EXPECT_DOUBLE_EQ(Target(fell, "fell")["value"].get<double>(), 1.0);
+  EXPECT_FALSE(Target(fell, "fell")["met"].get<bool>());
+}
+
+TEST(SimReportTargets, AMissingMetricIsNotMet) {
+  // A door run without a push phase (one that fell before it): the push's error is null.
+  const nlohmann::json j = DoorTargets("no_push", 0.0, 0.7, 0.0, true, "door", "reach");
+  EXPECT_FALSE(j["targets_met"].get<bool>()) << j.dump(2);
+  EXPECT_TRUE(Target(j, "phases.push.ee_pos_rms_m")["value"].is_null());
+  EXPECT_FALSE(Target(j, "phases.push.ee_pos_rms_m")["met"].get<bool>());
+  // A wall run whose window saw no wall: the fraction 0, missed.
+  const nlohmann::json w = DoorTargets("wall", 0.0, 0.0, 0.0, true, "wall");
+  EXPECT_FALSE(w["targets_met"].get<bool>()) << w.dump(2);
+  EXPECT_FALSE(Target(w, "wall_contact_fraction")["met"].get<bool>());
+}
+
+TEST(SimReportTargets, AreLeftOutUnlessAskedForOrWithoutAMissionsTargets) {
+  EXPECT_FALSE(DoorTargets("unjudged", 0.0, 0.7, 0.0, false).contains("targets"));
+  EXPECT_FALSE(DoorTargets("drive", 0.0, 0.7, 0.0, true, "drive").contains("targets"));
+}
+
 }  // namespace

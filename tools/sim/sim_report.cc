@@ -41,7 +41,67 @@ nlohmann::json ErrorsJson(const ErrorSums& s) {
           {"ee_rot_rms_rad", Rms(s.ee_rot2, s.n)}};
 }
 
+// The value of `metric` in the summary: a top-level key or `phases.NAME.KEY`; null when absent
+// or null (a run that fell before the phase, a wall metric of a door run).
+nlohmann::json MetricValue(const nlohmann::json& summary, const std::string& metric) {
+  const nlohmann::json* node = &summary;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t dot = metric.find('.', begin);
+    const std::string part = metric.substr(begin, dot == std::string::npos ? dot : dot - begin);
+    if (!node->is_object() || !node->contains(part)) return nullptr;
+    node = &(*node)[part];
+    if (dot == std::string::npos) break;
+    begin = dot + 1;
+  }
+  if (node->is_boolean()) return node->get<bool>() ? 1.0 : 0.0;
+  return node->is_number() ? *node : nlohmann::json(nullptr);
+}
+
+// summary.json's `targets`: each target with its value and whether it is met (a missing value
+// is not), in MissionTargets' order.
+nlohmann::json JudgeTargets(const nlohmann::json& summary, const std::string& mission,
+                            bool* all_met) {
+  nlohmann::json out = nlohmann::json::array();
+  *all_met = true;
+  for (const MissionTarget& t : MissionTargets(mission)) {
+    const nlohmann::json value = MetricValue(summary, t.metric);
+    bool met = false;
+    if (value.is_number()) {
+      const double v = value.get<double>();
+      const std::string op = t.op;
+      met = op == "<=" ? v <= t.limit : op == ">=" ? v >= t.limit : v == t.limit;
+    }
+    *all_met = *all_met && met;
+    out.push_back(
+        {{"metric", t.metric}, {"op", t.op}, {"limit", t.limit}, {"value", value}, {"met", met}});
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<MissionTarget> MissionTargets(const std::string& mission) {
+  if (mission == "door") {
+    return {{"fell", "==", 0.0},
+            {"qp_failures", "<=", 0.0},
+            {"torque_limit_violations", "<=", 0.0},
+            {"com_x_rms_m", "<=", 0.01},
+            {"wheel_rms_rad", "<=", 0.02},
+            // Over the push: the top-level value is over the whole contact, which the release
+            // prolongs (docs/results.md, "Release from the door").
+            {"phases.push.ee_pos_rms_m", "<=", 0.03},
+            {"door_max_angle_rad", ">=", 0.6}};
+  }
+  if (mission == "wall") {
+    return {{"fell", "==", 0.0},
+            {"qp_failures", "<=", 0.0},
+            {"com_z_rms_m", "<=", 0.015},
+            {"base_pitch_max_rad", "<=", 0.09},
+            {"wall_contact_fraction", ">=", 0.9}};
+  }
+  return {};
+}
 
 void ErrorSums::Add(const TickRecord& r) {
   ++n;
@@ -246,6 +306,11 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
     phases[setup_.phase_names[p]] = ph;
   }
   j["phases"] = phases;
+  if (setup_.judge_targets && !MissionTargets(setup_.mission).empty()) {
+    bool met = false;
+    j["targets"] = JudgeTargets(j, setup_.mission, &met);
+    j["targets_met"] = met;
+  }
   const std::string text = j.dump(2) + "\n";
   std::ofstream(dir_ + "/summary.json") << text;
   WritePlots();

@@ -32,7 +32,26 @@ struct ReportSetup {
   /// The band of normal force in which a wall contact counts [N] (mission wall).
   double wall_force_min_n = 0.0;
   double wall_force_max_n = 0.0;
+  /// Judge the run against its mission's targets (summary.json: `targets`, `targets_met`;
+  /// docs/simulation.md, "wbcd-sim"). wbcd-sim does; wbcd-log's replays of the daemon, whose
+  /// logs carry no door or contact data, do not.
+  bool judge_targets = false;
 };
+
+/// One target of a mission: `metric` (a summary.json key, `phases.NAME.KEY` for a phase's)
+/// compared with `limit` by `op` ("<=", ">=" or "==").
+struct MissionTarget {
+  const char* metric;
+  const char* op;
+  double limit;
+};
+
+/// The targets of the door and wall missions (docs/simulation.md, "wbcd-sim"; docs/results.md),
+/// in the order a failure is reported: the fall and the solver first, then the errors; `fell`
+/// is compared as 0/1. Empty for other missions. The real-time factor (>= 3 in docs/results.md)
+/// is not among them: it is the host's speed, not the run's, and a lockstep run is
+/// deterministic without it.
+std::vector<MissionTarget> MissionTargets(const std::string& mission);
 
 /// Sums for the RMS errors over a set of ticks.
 struct ErrorSums {

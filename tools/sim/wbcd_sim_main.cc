@@ -178,6 +178,7 @@ int Run(int argc, char** argv) {
   report_setup.wall_force_min_n = scenario.wall_force_min_n;
   report_setup.wall_force_max_n = scenario.wall_force_max_n;
   report_setup.mission = wbcd::sim::ToString(scenario.mission);
+  report_setup.judge_targets = true;
   report_setup.contact_object = static_cast<int>(
       scenario.mission == wbcd::sim::MissionKind::kDoor   ? wbcd::sim::ContactObject::kDoor
       : scenario.mission == wbcd::sim::MissionKind::kWall ? wbcd::sim::ContactObject::kWall

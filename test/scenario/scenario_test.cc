@@ -3,6 +3,9 @@
 // Full runs: 10 s and 16 s
 // of simulated time, a few seconds each in Release. The real-time factor is printed, not
 // asserted (a timing on a shared machine belongs in a benchmark: docs/benchmarks.md records it).
+// Then the robustness subset: five rows of scripts/robustness's table (docs/results.md,
+// "Robustness"), two passes under varied conditions and three documented failures; lockstep
+// runs are deterministic, so each verdict is exact (about 40 s of simulated time in all).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -56,6 +59,8 @@ TEST(Scenario, DoorMissionMeetsItsTargets) {
   EXPECT_GE(j["ee_contact_fraction"].get<double>(), 0.9) << j.dump(2);
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);
   EXPECT_EQ(j["torque_limit_violations"].get<int>(), 0) << j.dump(2);
+  // wbcd-sim's own verdict on the same targets (scripts/robustness reads it).
+  EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
 }
 
 TEST(Scenario, WallMissionMeetsItsTargets) {
@@ -67,6 +72,94 @@ TEST(Scenario, WallMissionMeetsItsTargets) {
   // Contact with the wall, the normal force in the configured band, over 9.6-14.6 s.
   EXPECT_GE(j["wall_contact_fraction"].get<double>(), 0.9) << j.dump(2);
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);
+  EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
+}
+
+// The robustness subset (docs/results.md, "Robustness"): rows of scripts/robustness's table,
+// judged as the script judges them, by wbcd-sim's own summary (`targets`, `targets_met`:
+// MissionTargets in tools/sim/sim_report.cc). Two varied conditions the missions meet, and
+// documented failures asserted as such beyond their measured limits.
+
+// The target named `metric` in the summary's list ({} when absent: the expectations then fail).
+nlohmann::json Target(const nlohmann::json& j, const std::string& metric) {
+  if (j.contains("targets")) {
+    for (const nlohmann::json& t : j["targets"]) {
+      if (t["metric"] == metric) return t;
+    }
+  }
+  ADD_FAILURE() << "no target " << metric << " in " << j.dump(2);
+  return nlohmann::json::object();
+}
+
+// The first target the run missed ("" when it met them all).
+std::string FirstMissed(const nlohmann::json& j) {
+  for (const nlohmann::json& t : j.value("targets", nlohmann::json::array())) {
+    if (!t["met"].get<bool>()) return t["metric"].get<std::string>();
+  }
+  return "";
+}
+
+// A door spring twice the file's (20 N m/rad; it passes up to 32, docs/results.md): the door opens
+// less, the hand stays on the push.
+TEST(Robustness, DoorWithASpringTwiceAsStiffMeetsItsTargets) {
+  const nlohmann::json j = RunScenario("door", " --set world.door.stiffness_nm_per_rad=20");
+  ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
+  EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
+  EXPECT_EQ(FirstMissed(j), "");
+  // The door opens less than with the file's 10 N m/rad (0.78 rad), still past the target.
+  EXPECT_LT(Target(j, "door_max_angle_rad")["value"].get<double>(), 0.76) << j.dump(2);
+}
+
+// Both bumps twice as high (8 cm) and under the left wheels only: the base rolls, the wash holds.
+TEST(Robustness, WallOverOneSidedBumpsTwiceAsHighMeetsItsTargets) {
+  std::string sets;
+  for (int i = 0; i < 2; ++i) {
+    const std::string b = " --set world.bumps[" + std::to_string(i) + "].";
+    sets += b + "height_m=0.08" + b + "y_center_m=0.25" + b + "half_width_m=0.15";
+  }
+  const nlohmann::json j = RunScenario("wall", sets);
+  ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
+  EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
+  // The roll the one-sided bumps give (the nominal's tilt is its pitch, 0.005 rad).
+  EXPECT_GT(j["base_tilt_max_rad"].get<double>(), 0.01) << j.dump(2);
+}
+
+// Documented failure: 0.5 kg at the hand that the controller does not know pulls the hand off
+// the push (measured 0.113 m RMS; the limit is near 0.1 kg). Stopped at 7.8 s, after the push.
+TEST(Robustness, DoorWithAnUnknownHalfKiloAtTheHandMissesThePush) {
+  const nlohmann::json j =
+      RunScenario("door", " --set plant.payload_mass_kg=0.5 --set duration_s=7.8");
+  ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
+  EXPECT_FALSE(j["targets_met"].get<bool>()) << j.dump(2);
+  EXPECT_EQ(FirstMissed(j), "phases.push.ee_pos_rms_m") << j.dump(2);
+  EXPECT_GT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.06) << j.dump(2);
+  EXPECT_FALSE(j["fell"].get<bool>());
+}
+
+// Documented failure: a 10 cm step up across the path at x = 3 m (the wheel's radius): the
+// robot falls as its front wheels meet it (measured at 4.23 s; the limit is between 5 and 10 cm).
+TEST(Robustness, DoorOverATenCentimetreStepFalls) {
+  const nlohmann::json j = RunScenario(
+      "door", " --set world.steps[0].x_m=3.0 --set world.steps[0].height_m=0.1 --set duration_s=6");
+  ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
+  EXPECT_FALSE(j["targets_met"].get<bool>());
+  EXPECT_EQ(FirstMissed(j), "fell") << j.dump(2);
+  EXPECT_TRUE(j["fell"].get<bool>());
+  EXPECT_LT(j["sim_time_s"].get<double>(), 5.0) << j.dump(2);  // stopped at the fall
+}
+
+// Documented failure: at 1.5 m/s the door plan's timing (the contact at 7 s) puts the reach
+// beyond the arm: wbcd-sim refuses the mission before the first tick and writes no summary.
+TEST(Robustness, DoorAtOneAndAHalfMetresPerSecondIsRefusedByTheReachCheck) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("wbcd_scenario_fast_" + std::to_string(getpid()));
+  const wbcd::test::ToolRun run = wbcd::test::RunCommand(
+      std::string(WBCD_SIM_TOOL) + " run " + WBCD_SOURCE_DIR +
+      "/config/scenarios/door.yaml --out " + out.string() + " --set drive.speed_m_s=1.5");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("the arm cannot reach"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+  std::filesystem::remove_all(out);
 }
 
 // A door 200 times stiffer than the mission's barely moves although the plan still turns the end

@@ -9,7 +9,7 @@ wbcd_add_gtest(sim_tool_test
 add_dependencies(sim_tool_test wbcd-sim)
 target_compile_definitions(sim_tool_test PRIVATE WBCD_SIM_TOOL="$<TARGET_FILE:wbcd-sim>")
 # The two missions against their targets (docs/simulation.md, "wbcd-sim"; label scenario: Release
-# only, scripts/test).
+# only, scripts/test), and the robustness subset of docs/results.md, "Robustness".
 wbcd_add_gtest(sim_scenario_test
   SOURCES scenario/scenario_test.cc
   LIBS wbcd_test_support nlohmann_json::nlohmann_json

@@ -1,6 +1,8 @@
 #include "planner/wall_plan.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -20,6 +22,28 @@ WallPlan::WallPlan(const Path& path, const Pose& ee0_rel, const WallPlanParams& 
         "contact_end_s > contact_start_s");
   }
   if (p_.face_y_m == 0.0) throw wbc::ConfigError("wall mission: the wall is on the path (y = 0)");
+  // The contact must be on the wall: the hand's x from contact_start_s to contact_end_s (every
+  // 10 ms and at the end; the drive only moves forwards) within the wall's extent. A window the
+  // run never reaches the wall in (the whole window before its start: the priority benchmark's
+  // strokes in the air, config/scenarios/priority_stroke.yaml) is left alone.
+  const double x_first = path_.BaseAt(p_.contact_start_s).x() + p_.x_rel_m;
+  const double x_last = path_.BaseAt(p_.contact_end_s).x() + p_.x_rel_m;
+  if (x_last < p_.wall_x_start_m) return;
+  for (double t = p_.contact_start_s;; t = std::min(t + 0.01, p_.contact_end_s)) {
+    const double x = path_.BaseAt(t).x() + p_.x_rel_m;
+    if (x < p_.wall_x_start_m || x > p_.wall_x_end_m) {
+      char text[320];
+      std::snprintf(text, sizeof text,
+                    "wall mission: the end effector's contact (x = %.3f m at t = %.2f s) is %s "
+                    "the wall (x %.2f to %.2f m) inside the contact window %.2f-%.2f s; at the "
+                    "drive's %.2f m/s the window needs the wall from x = %.2f to %.2f m",
+                    x, t, x < p_.wall_x_start_m ? "before" : "past", p_.wall_x_start_m,
+                    p_.wall_x_end_m, p_.contact_start_s, p_.contact_end_s, path_.drive.speed_m_s,
+                    x_first, x_last);
+      throw wbc::ConfigError(text);
+    }
+    if (t >= p_.contact_end_s) break;
+  }
 }
 
 Pose WallPlan::WashRel(double t) const {

@@ -17,6 +17,8 @@
 //   drive     after
 // lead_s makes the contact start before contact_start_s, where the metrics window begins.
 
+#include <limits>
+
 #include "planner/end_effector_plan.h"
 
 namespace wbcd::planner {
@@ -34,11 +36,18 @@ struct WallPlanParams {
   double stroke_amplitude_m = 0.08;  ///< [m]
   double stroke_period_s = 1.25;     ///< [s]
   double ee_radius_m = 0.04;         ///< radius of the end effector's sphere [m]
+  /// The wall's extent along x (from the world; unbounded when the world has no wall) [m]. The
+  /// hand's planned x over [contact_start_s, contact_end_s] must stay on it.
+  double wall_x_start_m = -std::numeric_limits<double>::infinity();
+  double wall_x_end_m = std::numeric_limits<double>::infinity();
 };
 
 class WallPlan final : public EndEffectorPlan {
  public:
-  /// Throws wbc::ConfigError if the phases do not fit in order after t = 0.
+  /// Throws wbc::ConfigError if the phases do not fit in order after t = 0, or if the hand's
+  /// planned x leaves the wall's extent during the contact window (the drive outruns the wall,
+  /// or meets it late: the first time, named). A window wholly before the wall's start is
+  /// accepted (the hand strokes in the air: the priority benchmark).
   WallPlan(const Path& path, const Pose& ee0_rel, const WallPlanParams& params);
 
   Pose At(double t) const noexcept override;

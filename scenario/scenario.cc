@@ -358,7 +358,11 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   }
   if (s.mission == MissionKind::kWall || r.Has("wall_mission")) {
     s.wall_plan = ReadWallMission(r.RequiredMap("wall_mission"), &s);
-    if (s.wall) s.wall_plan.face_y_m = s.wall->face_y_m;
+    if (s.wall) {
+      s.wall_plan.face_y_m = s.wall->face_y_m;
+      s.wall_plan.wall_x_start_m = s.wall->x_start_m;
+      s.wall_plan.wall_x_end_m = s.wall->x_end_m;
+    }
     s.wall_plan.ee_radius_m = s.ee_radius_m;
   }
   r.Finish();

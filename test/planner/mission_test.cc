@@ -141,6 +141,40 @@ TEST(WallPlan, SmoothAndPressingOnTheFaceDuringTheWash) {
   EXPECT_EQ(plan.PhaseNames()[static_cast<std::size_t>(plan.PhaseAt(12.0))], "wash");
 }
 
+// A drive that outruns the wall, or meets it late, is refused naming the first time the contact
+// is off it; the wall of config/scenarios/wall.yaml (x 7.5 to 17 m) holds the 1 m/s plan, and a
+// wall the window never reaches is no contact at all (the priority benchmark's strokes).
+TEST(WallPlan, RefusesAContactWindowTheWallDoesNotSpan) {
+  WallPlanParams p;
+  p.face_y_m = 0.65;
+  p.contact_start_s = 9.6;
+  p.contact_end_s = 14.6;
+  p.wall_x_start_m = 7.5;
+  p.wall_x_end_m = 17.0;
+  EXPECT_NO_THROW(WallPlan(DrivePath(), Ee0Rel(), p));
+  Path fast = DrivePath();
+  fast.drive.speed_m_s = 1.5;  // x(t) = 2.25 + 1.5 (t - 3) from 3 s: the hand at 17 m at 12.53 s
+  try {
+    WallPlan plan(fast, Ee0Rel(), p);
+    ADD_FAILURE() << "a contact past the wall's end was accepted";
+  } catch (const wbc::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("past the wall"), std::string::npos) << what;
+    EXPECT_NE(what.find("t = 12.54 s"), std::string::npos) << what;
+  }
+  p.wall_x_start_m = 9.5;  // the hand (8.6 m + 0.45 m at 9.6 s) before the wall's start
+  try {
+    WallPlan plan(DrivePath(), Ee0Rel(), p);
+    ADD_FAILURE() << "a contact before the wall's start was accepted";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("before the wall"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t = 9.60 s"), std::string::npos) << e.what();
+  }
+  p.wall_x_start_m = 50.0;  // never reached in the window: strokes in the air, accepted
+  p.wall_x_end_m = 51.0;
+  EXPECT_NO_THROW(WallPlan(DrivePath(), Ee0Rel(), p));
+}
+
 class MissionTest : public ::testing::Test {
  protected:
   MissionTest() : robot_(wbcd::LoadConfigAndModel(kConfig)), ws_(robot_.model) {

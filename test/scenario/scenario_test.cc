@@ -3,8 +3,8 @@
 // Full runs: 10 s and 16 s
 // of simulated time, a few seconds each in Release. The real-time factor is printed, not
 // asserted (a timing on a shared machine belongs in a benchmark: docs/benchmarks.md records it).
-// Then the robustness subset: five rows of scripts/robustness's table (docs/results.md,
-// "Robustness"), two passes under varied conditions and three documented failures; lockstep
+// Then the robustness subset: six rows of scripts/robustness's table (docs/results.md,
+// "Robustness"), two passes under varied conditions and four documented failures; lockstep
 // runs are deterministic, so each verdict is exact (about 40 s of simulated time in all).
 
 #include <gtest/gtest.h>
@@ -158,6 +158,21 @@ TEST(Robustness, DoorAtOneAndAHalfMetresPerSecondIsRefusedByTheReachCheck) {
       "/config/scenarios/door.yaml --out " + out.string() + " --set drive.speed_m_s=1.5");
   EXPECT_EQ(run.exit_code, 1) << run.output;
   EXPECT_NE(run.output.find("the arm cannot reach"), std::string::npos) << run.output;
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+  std::filesystem::remove_all(out);
+}
+
+// Documented failure: at 1.5 m/s the wall mission's window (9.6-14.6 s) runs past the wall's end
+// (x = 17 m, met at 12.54 s): refused before the first tick, not a silent drop of the contact.
+TEST(Robustness, WallAtOneAndAHalfMetresPerSecondIsRefusedAsItOutrunsTheWall) {
+  const std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                    ("wbcd_scenario_fast_wall_" + std::to_string(getpid()));
+  const wbcd::test::ToolRun run = wbcd::test::RunCommand(
+      std::string(WBCD_SIM_TOOL) + " run " + WBCD_SOURCE_DIR +
+      "/config/scenarios/wall.yaml --out " + out.string() + " --set drive.speed_m_s=1.5");
+  EXPECT_EQ(run.exit_code, 1) << run.output;
+  EXPECT_NE(run.output.find("past the wall"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("t = 12.54 s"), std::string::npos) << run.output;
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
   std::filesystem::remove_all(out);
 }

@@ -21,7 +21,7 @@ function(wbc_target_settings target)
 endfunction()
 
 # The libraries of the tick are built with -O3 in Release builds (the release and ci presets):
-# measured on the tick and the dynamics benchmarks, docs/benchmarks.md ("Compiler flags"). Still
+# measured on the tick and the dynamics benchmarks, docs/benchmarks.md ("The controller tick"). Still
 # no -march: the robot PC is not the build machine.
 function(wbc_tick_optimization target)
   target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -415,6 +415,9 @@ TEST(Controller, UpdateAllocatesNothing) {
     wbcd::test::SetEigenMallocAllowed(false);
     for (int i = 0; i < 50; ++i) {
       state.v(6 + i % 22) = 0.01 * i;
+      // Every other tick a wheel is up: other contact sets, and tasks below the three of the
+      // paper keep a rank (Algorithm 1's paths for a posture task with freedom left).
+      state.wheel_in_contact = {i % 2 == 0, true, i % 4 != 1, true};
       controller.Update(state, ref, &out);
     }
     state.q(0) = std::numeric_limits<double>::quiet_NaN();

@@ -106,14 +106,18 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   for (int i = 0; i < num_tasks; ++i) {
     const int row = task_rows[i];
     const int m = task_rows[i + 1] - row;
-    // Q_i|pre = P J_i|pre' L_i|pre = P (L_i|pre J_i|pre)'   (na x m), eq. (22)
-    BoundedMatrix<kMaxActuated, kMaxTaskDim> Qi(na, m);
-    Qi.noalias() = P_ * maps.L_Jpre().middleRows(row, m).transpose();
-    D_.noalias() += Qi * A_T.middleRows(row, m);
-    BoundedVector<kMaxTaskDim> e = xdd_ref.segment(row, m) - B.segment(row, m);
-    c_.noalias() += Qi * e;
-    // || c_i - D_i tau ||^2 w_i  ->  H += w D' D, g -= w D' c
-    H->noalias() += task_weight[i] * D_.transpose() * D_;
+    if (maps.rank(i) > 0) {
+      // Q_i|pre = P J_i|pre' L_i|pre = P (L_i|pre J_i|pre)'   (na x m), eq. (22); a rank-0 task
+      // has L_i|pre J_i|pre = 0 and adds nothing to D and c.
+      BoundedMatrix<kMaxActuated, kMaxTaskDim> Qi(na, m);
+      Qi.noalias() = P_ * maps.L_Jpre().middleRows(row, m).transpose();
+      D_.noalias() += Qi * A_T.middleRows(row, m);
+      BoundedVector<kMaxTaskDim> e = xdd_ref.segment(row, m) - B.segment(row, m);
+      c_.noalias() += Qi * e;
+    }
+    // || c_i - D_i tau ||^2 w_i  ->  H += w D' D (its upper triangle; Symmetrize mirrors it),
+    // g -= w D' c
+    H->selfadjointView<Eigen::Upper>().rankUpdate(D_.transpose(), task_weight[i]);
     g->noalias() -= task_weight[i] * D_.transpose() * c_;
   }
   Regularize(eps, H);

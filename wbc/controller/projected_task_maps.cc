@@ -61,6 +61,8 @@ bool ProjectedTaskMaps::Compute(const ContactElimination& contacts, const StackP
     YQ.noalias() = G_.block(row, 0, m, row) * C_.topLeftCorner(row, kept);
     TruncatedInverse::Matrix lambda_inv = G_ii;
     lambda_inv.noalias() -= YQ * YQ.transpose();
+    // Eq. (20) gives a non-finite task rank 0; here that is a dynamics error, as in the recursion.
+    if (!lambda_inv.allFinite()) return false;
     const int r = relative ? truncated_.ComputeProjectorRelative(lambda_inv, G_ii, threshold)
                            : truncated_.ComputeProjector(lambda_inv, threshold, G_ii.trace());
     ranks_[static_cast<std::size_t>(i)] = r;

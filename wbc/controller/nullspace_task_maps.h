@@ -85,7 +85,8 @@ class NullspaceTaskMaps {
   /// \return false if a result is not finite. A task left with no freedom by the tasks above it
   /// has rank 0 and a zero map: it asks for nothing (rank() reports it).
   /// With the contact-consistent metric the maps are computed as ProjectedTaskMaps does (the
-  /// same results within rounding, a fraction of the cost), with inv(M) by the recursion below.
+  /// same results within rounding, a fraction of the cost), with the inverse-inertia metric by
+  /// the recursion below.
   bool Compute(const MatrixN& M_inv, const VectorN& h, const ContactElimination& contacts,
                const MatrixSN& J, const VectorS& Jd_qd, const int* task_rows, int num_tasks,
                double threshold) noexcept;

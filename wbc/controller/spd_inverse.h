@@ -6,9 +6,10 @@
 //
 // X = L^-1 by forward substitution, column by column as axpys, then inv(M) = X' X, its lower
 // triangle as dot products of X's column tails (X is lower triangular), mirrored: n^3 / 3
-// multiply-adds. Eigen's LLT::solveInPlace on the identity does n^3 / 2 (it does not know the
-// right-hand side is triangular, nor the result symmetric) in general kernels, about 4x the
-// instructions at n = 28 (docs/benchmarks.md, "The controller tick").
+// multiply-adds. Eigen's LLT::solveInPlace on the identity does n^3 (two triangular solves on n
+// right-hand sides: it does not know the right-hand side is triangular, nor the result
+// symmetric), about twice the instructions at n = 28 (docs/benchmarks.md, "The controller
+// tick").
 
 #include <Eigen/Core>
 

@@ -2,7 +2,7 @@
 // Products with the stacked task Jacobian J (sum m_i x nv) that know its structure: the rows of
 // a joint-space task (wheels, posture) are unit rows e_k', so J X gathers rows of X and Y J'
 // gathers columns of Y, with no multiplication. With the door stack that is 22 of its 34 rows
-// (docs/controller.md, "The tick's cost").
+// (docs/benchmarks.md, "The controller tick").
 
 #include <array>
 

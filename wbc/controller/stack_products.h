@@ -1,7 +1,7 @@
 #pragma once
 // Products with the stacked task Jacobian J (sum m_i x nv) that know its structure: the rows of
-// a joint-space task (wheels, posture) are unit rows e_k', so J X gathers rows of X and Y J'
-// gathers columns of Y, with no multiplication. With the door stack that is 22 of its 34 rows
+// a joint-space task (wheels, posture) are unit rows e_k', so J X gathers rows of X, with no
+// multiplication. With the door stack that is 22 of its 34 rows
 // (docs/benchmarks.md, "The controller tick").
 
 #include <array>
@@ -62,23 +62,6 @@ class StackProducts {
         }
       } else {
         out->middleRows(row, m).noalias() = J.middleRows(row, m) * x;
-      }
-    }
-  }
-
-  /// out = Y J' (out is resized to Y's rows x J's rows).
-  template <typename Y, typename Stack, typename Out>
-  void Right(const Y& y, const Stack& J, Out* out) const noexcept {
-    out->resize(y.rows(), J.rows());
-    for (int i = 0; i < num_tasks_; ++i) {
-      const int row = rows_[static_cast<std::size_t>(i)];
-      const int m = rows_[static_cast<std::size_t>(i) + 1] - row;
-      if (selection_[static_cast<std::size_t>(i)]) {
-        for (int r = row; r < row + m; ++r) {
-          out->col(r) = y.col(columns_[static_cast<std::size_t>(r)]);
-        }
-      } else {
-        out->middleCols(row, m).noalias() = y * J.middleRows(row, m).transpose();
       }
     }
   }

@@ -13,6 +13,7 @@
 #include "wbc/dynamics/energy.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/mass_matrix_ltl.h"
 #include "wbc/dynamics/rnea.h"
 #include "wbc/dynamics/tick_dynamics.h"
 #include "wbc/dynamics/wheel_contact.h"
@@ -34,6 +35,8 @@ TEST(DynamicsNoAlloc, EveryAlgorithmAfterTheWorkspaceExists) {
   wbc::Matrix6Xd J(6, model.nv());
   Eigen::Matrix3Xd Jp(3, model.nv());
   const int wheel = model.FindBody("lf_wheel");
+  Eigen::MatrixXd L_inv(model.nv(), model.nv());
+  Eigen::MatrixXd M_inv(model.nv(), model.nv());
   double sink = 0.0;
 
   wbcd::test::NoAllocGuard guard;
@@ -43,6 +46,9 @@ TEST(DynamicsNoAlloc, EveryAlgorithmAfterTheWorkspaceExists) {
   wbc::CrbaAtPlacements(model, &ws);
   sink += wbc::Crba(model, s.q, &ws)(0, 0);
   sink += wbc::FactorizeMassMatrix(&ws) ? 1.0 : 0.0;
+  sink += wbc::FactorizeMassMatrixLtl(&ws) ? 1.0 : 0.0;
+  wbc::MassMatrixInverseLtl(ws, L_inv, M_inv);
+  sink += M_inv(0, 0);
   sink += wbc::Rnea(model, s.q, s.v, vd, &ws)(0);
   sink += wbc::NonlinearEffects(model, s.q, s.v, &ws)(0);
   sink += wbc::NonlinearEffectsAtKinematics(model, &ws)(0);

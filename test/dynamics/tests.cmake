@@ -5,6 +5,9 @@ wbcd_add_gtest(dynamics_bullet_crosscheck_test
 wbcd_add_gtest(dynamics_crba_rnea_test
   SOURCES dynamics/crba_rnea_test.cc
   LIBS wbcd::wbc_dynamics wbcd_test_support)
+wbcd_add_gtest(dynamics_mass_matrix_ltl_test
+  SOURCES dynamics/mass_matrix_ltl_test.cc
+  LIBS wbcd::wbc_dynamics wbcd_test_support)
 wbcd_add_gtest(dynamics_kinematics_fd_test
   SOURCES dynamics/kinematics_fd_test.cc
   LIBS wbcd::wbc_dynamics wbcd_test_support)

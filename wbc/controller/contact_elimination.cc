@@ -1,5 +1,6 @@
 #include "wbc/controller/contact_elimination.h"
 
+#include "wbc/controller/triangular_columns.h"
 #include "wbc/errors.h"
 
 namespace wbc {
@@ -28,27 +29,41 @@ bool ContactElimination::Compute(const MatrixN& M_inv, const VectorN& h, const M
     Lc_inv.noalias() = Jc * M_inv_Jc_T_;
     llt_.compute(Lc_inv);
     ok = llt_.info() == Eigen::Success;
-    Lc_.setIdentity(k, k);
-    llt_.solveInPlace(Lc_);
-    // Jcbar' = Lc Jc inv(M)   (3nc x nv); inv(M) is symmetric.
-    Jcbar_T_.noalias() = Lc_ * M_inv_Jc_T_.transpose();
-    // Ac' = -Jcbar' S': the actuated columns of Jcbar'.
-    Ac_T_ = -Jcbar_T_.rightCols(na);
-    Bc_.noalias() = Jcbar_T_ * h;
-    Bc_.noalias() -= Lc_ * Jcd_qd;
+    Lc_Jcd_qd_ = Jcd_qd;
+    llt_.solveInPlace(Lc_Jcd_qd_);
+    if (printed_form_) {
+      Lc_.setIdentity(k, k);
+      llt_.solveInPlace(Lc_);
+      Jcbar_.noalias() = M_inv_Jc_T_ * Lc_;  // Lc is symmetric
+    } else {
+      // With Jc inv(M) Jc' = R R' (its Cholesky factor), W = inv(M) Jc' R^-T gives
+      // Jcbar = W R^-1 and inv(M) Jc' Lc Jc inv(M) = W W': both by substitution on whole
+      // columns (3nc x 3nc triangular, nv-long columns), and Phi below as a rank-3nc update.
+      const auto& R = llt_.matrixLLT();  // R in the lower triangle
+      W_ = M_inv_Jc_T_;
+      SolveRightLowerTransposed(R, &W_);
+      Jcbar_ = W_;
+      SolveRightLower(R, &Jcbar_);
+    }
+    // Ac' = -Jcbar' S': the actuated rows of Jcbar, transposed.
+    Ac_T_ = -Jcbar_.bottomRows(na).transpose();
+    Bc_.noalias() = Jcbar_.transpose() * h;
+    Bc_ -= Lc_Jcd_qd_;
     if (compute_phi_) {
       Phi_ = M_inv;
-      Phi_.noalias() -= M_inv_Jc_T_ * Jcbar_T_;
-      VectorC Lc_Jcd_qd(k);
-      Lc_Jcd_qd.noalias() = Lc_ * Jcd_qd;
-      qdd_contact_.noalias() = -M_inv_Jc_T_ * Lc_Jcd_qd;
+      if (printed_form_) {
+        Phi_.noalias() -= Jcbar_ * M_inv_Jc_T_.transpose();
+      } else {
+        Phi_.selfadjointView<Eigen::Lower>().rankUpdate(W_, -1.0);
+        Phi_.triangularView<Eigen::StrictlyUpper>() = Phi_.transpose();
+      }
+      qdd_contact_.noalias() = -M_inv_Jc_T_ * Lc_Jcd_qd_;
     }
   } else {
     Phi_ = M_inv;
     qdd_contact_.setZero(n);
     M_inv_Jc_T_.resize(n, 0);
-    Lc_.resize(0, 0);
-    Jcbar_T_.resize(0, n);
+    Jcbar_.resize(n, 0);
     Ac_T_.resize(0, na);
     Bc_.resize(0);
   }
@@ -59,13 +74,21 @@ bool ContactElimination::Compute(const MatrixN& M_inv, const VectorN& h, const M
     force_A_.noalias() += Jc.transpose() * Ac_T_;
     force_B_.noalias() = Jc.transpose() * Bc_;
   }
-  // (11) without forming Jc' Ac' + S': Aq' = inv(M) S' + inv(M) Jc' Ac', whose first term is the
-  // actuated columns of inv(M); Bq = inv(M) Jc' Bc - inv(M) h.
-  Aq_T_ = M_inv.rightCols(na);
-  Bq_.noalias() = -M_inv * h;
-  if (k > 0) {
-    Aq_T_.noalias() += M_inv_Jc_T_ * Ac_T_;
-    Bq_.noalias() += M_inv_Jc_T_ * Bc_;
+  if (compute_phi_ && !printed_form_) {
+    // (11) through Phi: inv(M) (Jc' Ac' + S') = (inv(M) - inv(M) Jc' Lc Jc inv(M)) S' = Phi S',
+    // the actuated columns of Phi, and Bq = -Phi h - inv(M) Jc' Lc Jcd qd.
+    Aq_T_ = Phi_.rightCols(na);
+    Bq_ = qdd_contact_;
+    Bq_.noalias() -= Phi_ * h;
+  } else {
+    // (11) without forming Jc' Ac' + S': Aq' = inv(M) S' + inv(M) Jc' Ac', whose first term is
+    // the actuated columns of inv(M); Bq = inv(M) Jc' Bc - inv(M) h.
+    Aq_T_ = M_inv.rightCols(na);
+    Bq_.noalias() = -M_inv * h;
+    if (k > 0) {
+      Aq_T_.noalias() += M_inv_Jc_T_ * Ac_T_;
+      Bq_.noalias() += M_inv_Jc_T_ * Bc_;
+    }
   }
   return ok && Aq_T_.allFinite() && Bq_.allFinite();
 }

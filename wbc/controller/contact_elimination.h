@@ -47,12 +47,15 @@ class ContactElimination {
   /// Whether Compute forms GeneralizedForce_A and _B (on by default; only the printed recursion
   /// of Algorithm 1 reads them, NullspaceTaskMaps::ComputeRecursive).
   void set_compute_generalized_force(bool on) { compute_force_ = on; }
+  /// Whether Compute forms Jcbar, Phi, Aq' and Bq by the printed products of eq. (9)-(11)
+  /// (the reference tick, ControllerSetup::reference_tick) instead of through the Cholesky
+  /// factor of Jc inv(M) Jc' and Phi (Aq' = Phi S'): the same matrices within rounding.
+  void set_printed_form(bool on) { printed_form_ = on; }
 
   int nv() const { return nv_; }
   int na() const { return nv_ - 6; }
   int contact_rows() const { return static_cast<int>(Jc_.rows()); }
 
-  const MatrixC& Lc() const { return Lc_; }
   const MatrixCN& Jc() const { return Jc_; }
   /// Ac' (3 nc x na) and Bc (3 nc): Fc = Ac' tau + Bc [N].
   const MatrixCA& Ac_T() const { return Ac_T_; }
@@ -75,8 +78,10 @@ class ContactElimination {
   int nv_;
   MatrixCN Jc_;
   BoundedMatrix<kMaxDof, kMaxContactRows> M_inv_Jc_T_;  // inv(M) Jc' (nv x 3nc)
-  MatrixC Lc_;
-  MatrixCN Jcbar_T_;  // Jcbar' (3nc x nv)
+  MatrixC Lc_;                                          // the printed form only
+  VectorC Lc_Jcd_qd_;
+  BoundedMatrix<kMaxDof, kMaxContactRows> Jcbar_;  // inv(M) Jc' Lc (nv x 3nc)
+  BoundedMatrix<kMaxDof, kMaxContactRows> W_;      // inv(M) Jc' R^-T, Jc inv(M) Jc' = R R'
   MatrixCA Ac_T_;
   VectorC Bc_;
   MatrixNA force_A_;
@@ -87,6 +92,7 @@ class ContactElimination {
   VectorN qdd_contact_;
   bool compute_phi_ = true;
   bool compute_force_ = true;
+  bool printed_form_ = false;
   Eigen::LLT<MatrixC> llt_;
 };
 

@@ -6,9 +6,9 @@
 #include <iomanip>
 #include <sstream>
 
-#include "wbc/controller/spd_inverse.h"
 #include "wbc/dynamics/crba.h"
 #include "wbc/dynamics/kinematics.h"
+#include "wbc/dynamics/mass_matrix_ltl.h"
 #include "wbc/dynamics/rnea.h"
 #include "wbc/dynamics/wheel_contact.h"
 #include "wbc/errors.h"
@@ -97,6 +97,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   A_T_.setZero(rows, na_);
   B_.setZero(rows);
   M_inv_.setZero(nv_, nv_);
+  L_inv_.setZero(nv_, nv_);
   h_.setZero(nv_);
   H_.setZero(na_, na_);
   g_.setZero(na_);
@@ -126,6 +127,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
                                                              : NullspaceMetric::kInverseInertia);
   maps_.set_truncation(setup.config.truncation);
   maps_.set_always_recursive(setup.reference_tick);
+  contacts_.set_printed_form(setup.reference_tick);
   // Only the printed recursion reads the generalized-force maps (16a, 16b).
   contacts_.set_compute_generalized_force(
       nullspace && (setup.reference_tick || !setup.config.contact_consistent_nullspace));
@@ -206,12 +208,14 @@ bool Controller::ValidInput(const ControllerState& state,
 bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
   ForwardKinematics(model_, state.q, state.v, &ws_);
   CrbaAtPlacements(model_, &ws_);
-  if (!FactorizeMassMatrix(&ws_)) return false;
   if (setup_.reference_tick) {
+    if (!FactorizeMassMatrix(&ws_)) return false;
     M_inv_.setIdentity(nv_, nv_);
     ws_.M_llt.solveInPlace(M_inv_);
   } else {
-    InverseFromCholesky(ws_.M_llt.matrixLLT(), &L_inv_, &M_inv_);
+    // The branch-induced sparsity of M (docs/dynamics.md, "The sparse factorization of M").
+    if (!FactorizeMassMatrixLtl(&ws_)) return false;
+    MassMatrixInverseLtl(ws_, L_inv_, M_inv_);
   }
   h_ = NonlinearEffectsAtKinematics(model_, &ws_);
   ComputeCentroidal(model_, ws_, BodySubset::kQuadruped, &quadruped_);

@@ -131,7 +131,7 @@ class Controller {
   Workspace ws_;
   Centroidal quadruped_;
   NullspaceTaskMaps::MatrixN M_inv_;
-  NullspaceTaskMaps::MatrixN L_inv_;  // workspace of InverseFromCholesky
+  NullspaceTaskMaps::MatrixN L_inv_;  // workspace of MassMatrixInverseLtl
   NullspaceTaskMaps::VectorN h_;
   ContactElimination::MatrixCN Jc_;
   ContactElimination::VectorC Jcd_qd_;

@@ -14,8 +14,9 @@ bool ProjectedTaskMaps::Compute(const ContactElimination& contacts, const StackP
   if (num_tasks < 1 || num_tasks > kMaxTasks || task_rows[0] != 0 || task_rows[num_tasks] != T) {
     return false;
   }
-  // The exact maps of the constrained dynamics, xdd = J (Aq' tau + Bq) + Jd qd (eq. 11).
-  stack.Left(J, contacts.Aq_T(), &A_exact_);
+  // The exact maps of the constrained dynamics, xdd = J (Aq' tau + Bq) + Jd qd (eq. 11), with
+  // Aq' = Phi S' (ContactElimination): a task's J Aq' is the actuated columns of its J Phi,
+  // formed below for the tasks that keep a direction.
   stack.Left(J, contacts.Bq(), &B_exact_);
   B_exact_ += Jd_qd;
   // The directions Phi leaves: nv minus the independent contact rows (ContactElimination
@@ -69,7 +70,7 @@ bool ProjectedTaskMaps::Compute(const ContactElimination& contacts, const StackP
     if (r == 0) continue;
     if (kept + r > n) return false;  // more directions than the joint space: not finite input
     const auto& P = truncated_.projector();
-    A_T_.middleRows(row, m).noalias() = P * A_exact_.middleRows(row, m);
+    A_T_.middleRows(row, m).noalias() = P * J_Phi_.block(row, 6, m, n - 6);
     B_.segment(row, m).noalias() = P * B_exact_.segment(row, m);
     const bool last = i + 1 == num_tasks;
     if (last && !compute_L_Jpre_) break;

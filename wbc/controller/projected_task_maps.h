@@ -36,7 +36,8 @@ class ProjectedTaskMaps {
 
   explicit ProjectedTaskMaps(int nv);
 
-  /// \param contacts  the contact elimination of this state, with Phi (set_compute_phi)
+  /// \param contacts  the contact elimination of this state, with Phi (set_compute_phi); its
+  ///                  Aq' must be Phi S' (eq. 11), which the A maps are formed from
   /// \param stack     the structure of J (StackProducts::Analyze on J)
   /// \param J, Jd_qd  the task Jacobians stacked in priority order and their Jd qd
   /// \param task_rows the row offset of each task in J, and the end: K + 1 entries
@@ -58,7 +59,6 @@ class ProjectedTaskMaps {
   int nv_;
   MatrixSN J_Phi_;  // J Phi
   MatrixS G_;       // J Phi J'
-  MatrixSA A_exact_;
   VectorS B_exact_;
   BoundedMatrix<kMaxStackDim, kMaxDof> C_;  // coefficients of the kept directions on J's rows
   BoundedMatrix<kMaxDof, kMaxDof> R_;       // K_j' J_j|pre of the kept directions, stacked

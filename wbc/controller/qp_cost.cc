@@ -33,13 +33,16 @@ void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
                           VectorA* g, int rows) noexcept {
   const Eigen::Index r = rows < 0 ? A_T.rows() : rows;
   const auto A = A_T.topRows(r);
-  // W A' with W diagonal: scale the rows of A_T.
-  NullspaceTaskMaps::MatrixSA WA_T = w_diag.head(r).asDiagonal() * A;
-  H->noalias() = A.transpose() * WA_T;
+  // A' W A = (W^1/2 A)' (W^1/2 A) with W diagonal and positive (docs/configuration.md: task
+  // weights >= 1e-9): a symmetric rank-r update forms the lower triangle only.
+  NullspaceTaskMaps::MatrixSA sqrtW_A = w_diag.head(r).cwiseSqrt().asDiagonal() * A;
+  H->setZero(A.cols(), A.cols());
+  H->selfadjointView<Eigen::Lower>().rankUpdate(sqrtW_A.transpose());
+  H->triangularView<Eigen::StrictlyUpper>() = H->transpose();
   Regularize(eps, H);
-  Symmetrize(H);
-  NullspaceTaskMaps::VectorS residual = B.head(r) - xdd_ref.head(r);
-  g->noalias() = WA_T.transpose() * residual;
+  NullspaceTaskMaps::VectorS W_residual = B.head(r) - xdd_ref.head(r);
+  W_residual.array() *= w_diag.head(r).array();
+  g->noalias() = A.transpose() * W_residual;
 }
 
 JointSpaceCost::JointSpaceCost(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }

@@ -1,6 +1,5 @@
 # The whole-body controller (docs/controller.md). Paths relative to wbc/.
 list(APPEND WBC_CONTROLLER_SOURCES
-  controller/spd_inverse.cc
   controller/contact_elimination.cc
   controller/truncated_inverse.cc
   controller/projected_task_maps.cc

@@ -1,5 +1,12 @@
 #include "wbc/controller/truncated_inverse.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "wbc/controller/triangular_columns.h"
+
 namespace wbc {
 
 bool TruncatedInverse::Decompose(const Matrix& lambda_inv, double threshold,
@@ -35,15 +42,88 @@ int TruncatedInverse::Compute(const Matrix& lambda_inv, double threshold, double
   return rank_;
 }
 
+bool TruncatedInverse::LowRankProjector(const Matrix& lambda_inv, double threshold,
+                                        double scale) noexcept {
+  const Eigen::Index m = lambda_inv.rows();
+  rank_ = 0;
+  if (m == 0 || !lambda_inv.allFinite()) return false;
+  // Pivoted Cholesky, lambda_inv = F F' + E, the largest remaining diagonal first, stopped once
+  // it is below m eps of the matrix's size: E (positive semi-definite, trace <= m tol) is then
+  // within lambda_inv's own rounding (its entries are m-term sums), and every eigenvalue eq. (20)
+  // keeps is far above it (the thresholds accepted are >= 1e-12, docs/configuration.md).
+  const double size = std::max(scale, lambda_inv.diagonal().maxCoeff());
+  const double tol = static_cast<double>(m) * std::numeric_limits<double>::epsilon() * size;
+  diag_ = lambda_inv.diagonal();
+  F_.setZero(m, m);
+  std::array<bool, kMaxTaskDim> pivoted{};
+  Eigen::Index r = 0;
+  for (; r < m; ++r) {
+    Eigen::Index p = -1;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (!pivoted[static_cast<std::size_t>(i)] && (p < 0 || diag_(i) > diag_(p))) p = i;
+    }
+    if (!(diag_(p) > tol)) break;
+    pivoted[static_cast<std::size_t>(p)] = true;
+    const double root = std::sqrt(diag_(p));
+    auto f = F_.col(r);
+    f = lambda_inv.col(p);
+    f.noalias() -= F_.leftCols(r) * F_.row(p).head(r).transpose();
+    f /= root;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (pivoted[static_cast<std::size_t>(i)] && i != p) f(i) = 0.0;  // exactly factored rows
+    }
+    f(p) = root;
+    diag_ -= f.cwiseAbs2();
+  }
+  if (r == 0) return false;
+  const auto F = F_.leftCols(r);
+  C_.noalias() = F.transpose().lazyProduct(F);
+  // The floor of eq. (20); with scale <= 0 it is threshold x C's largest eigenvalue, which
+  // trace(C) bounds from above: C - threshold trace(C) I positive definite keeps everything too.
+  const double floor_bound = threshold * (scale > 0.0 ? scale : C_.trace());
+  Matrix shifted = C_;
+  shifted.diagonal().array() -= floor_bound;
+  llt_.compute(shifted);
+  if (llt_.info() == Eigen::Success) {
+    rank_ = static_cast<int>(r);
+    llt_.compute(C_);
+    if (llt_.info() != Eigen::Success) return false;
+    // U_r = F R^-T (C = R R') is an orthonormal basis of the range, and with lambda_inv = F F'
+    // its inverse there is U_r R^-1 R^-T U_r': K = U_r R^-1 = F inv(C), P = U_r U_r' = K F'.
+    K_ = F;
+    SolveRightLowerTransposed(llt_.matrixLLT(), &K_);
+    SolveRightLower(llt_.matrixLLT(), &K_);
+    P_.noalias() = K_.lazyProduct(F.transpose());
+    return true;
+  }
+  // Something below the floor: C = V D V' and U_r = F V_r D_r^-1/2.
+  eig_.compute(C_);
+  if (eig_.info() != Eigen::Success) return false;
+  const auto& sigma = eig_.eigenvalues();  // ascending
+  const double sigma_max = sigma(r - 1);
+  if (!(sigma_max > 0.0)) return false;
+  const double floor = threshold * (scale > 0.0 ? scale : sigma_max);
+  Eigen::Index first = r;
+  while (first > 0 && sigma(first - 1) > floor) --first;
+  rank_ = static_cast<int>(r - first);
+  if (rank_ == 0) return false;
+  WU_.noalias() = F.lazyProduct(eig_.eigenvectors().rightCols(rank_));  // U_r D_r^1/2
+  const auto kept = sigma.tail(rank_);
+  K_.noalias() = WU_ * kept.cwiseInverse().asDiagonal();  // U_r D_r^-1/2
+  P_.noalias() = K_ * WU_.transpose();                    // U_r U_r'
+  return true;
+}
+
 int TruncatedInverse::ComputeProjector(const Matrix& lambda_inv, double threshold,
                                        double scale) noexcept {
   const Eigen::Index m = lambda_inv.rows();
   P_.setZero(m, m);
   K_.resize(m, 0);
-  if (!Decompose(lambda_inv, threshold, scale)) return 0;
-  const auto U_r = eig_.eigenvectors().rightCols(rank_);
-  P_.noalias() = U_r * U_r.transpose();
-  K_.noalias() = U_r * eig_.eigenvalues().tail(rank_).cwiseSqrt().cwiseInverse().asDiagonal();
+  if (!LowRankProjector(lambda_inv, threshold, scale)) {
+    P_.setZero(m, m);
+    K_.resize(m, 0);
+    return 0;
+  }
   return rank_;
 }
 

@@ -11,6 +11,7 @@
 // When the robot lacks the DOF for a task (J rank-deficient), the infeasible directions drop out
 // instead of producing huge task forces.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "wbc/controller/fixed_size.h"
@@ -35,7 +36,7 @@ class TruncatedInverse {
 
   /// Only the projector P = U_r U_r' onto the kept directions and the root K (L and L_pinv are
   /// not formed): L_pinv L = P, so a task whose map is all that is needed can use P instead of
-  /// the two. Same rank rule as Compute.
+  /// the two. Same rank rule as Compute, through LowRankProjector.
   int ComputeProjector(const Matrix& lambda_inv, double threshold, double scale = 0.0) noexcept;
 
   /// The unit-consistent rule (docs/controller.md, "Eq. (20)'s truncation"): the projected
@@ -68,16 +69,27 @@ class TruncatedInverse {
  private:
   /// The eigen-decomposition and the rank; false if nothing is kept.
   bool Decompose(const Matrix& lambda_inv, double threshold, double scale) noexcept;
+  /// ComputeProjector's P and K, with the same rank rule, from a pivoted Cholesky factor F of
+  /// lambda_inv (lambda_inv = F F' to rounding, F m x r, r its numerical rank) and the r x r
+  /// Gram matrix C = F' F, whose eigenvalues are those of F F'. When C minus the floor is
+  /// positive definite nothing is truncated, and K = F inv(C), P = K F' need one more Cholesky
+  /// factor; otherwise C's eigen-decomposition V D V' gives U_r = F V_r D_r^-1/2. Either way no
+  /// m x m eigen-decomposition: a task whose projection leaves it few directions costs m^2 r.
+  /// False if nothing is kept.
+  bool LowRankProjector(const Matrix& lambda_inv, double threshold, double scale) noexcept;
   /// The whitening and the eigen-decomposition of C; false if nothing is kept.
   bool DecomposeRelative(const Matrix& lambda_inv, const Matrix& lambda0_inv,
                          double threshold) noexcept;
 
   Eigen::SelfAdjointEigenSolver<Matrix> eig_;
   Eigen::SelfAdjointEigenSolver<Matrix> eig0_;
-  Matrix W_;      // m x r0, V S^-1/2
-  Matrix Winv_;   // m x r0, V S^1/2
-  Matrix C_;      // r0 x r0
-  Matrix WU_;     // m x r, W U_r
+  Matrix W_;     // m x r0, V S^-1/2
+  Matrix Winv_;  // m x r0, V S^1/2
+  Matrix C_;     // r0 x r0 (LowRankProjector: F' F)
+  Matrix WU_;    // m x r, W U_r (LowRankProjector: U_r D_r^1/2)
+  Matrix F_;     // m x r, pivoted Cholesky factor (LowRankProjector)
+  Eigen::LLT<Matrix> llt_;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxTaskDim, 1> diag_;
   Matrix WinvU_;  // m x r, W^+' U_r
   Matrix L_;
   Matrix L_pinv_;

@@ -4,6 +4,7 @@ list(APPEND WBC_DYNAMICS_SOURCES
   dynamics/kinematics.cc
   dynamics/configuration.cc
   dynamics/crba.cc
+  dynamics/mass_matrix_ltl.cc
   dynamics/rnea.cc
   dynamics/jacobians.cc
   dynamics/wheel_contact.cc

@@ -8,6 +8,7 @@ Workspace::Workspace(const Model& model)
       nq(model.nq()),
       parent(static_cast<std::size_t>(model.num_bodies())),
       v_index(static_cast<std::size_t>(model.num_bodies())),
+      v_parent(static_cast<std::size_t>(model.nv()), -1),
       inertia(static_cast<std::size_t>(model.num_bodies())),
       S(static_cast<std::size_t>(model.num_bodies()), Vector6d::Zero()),
       in_quadruped(static_cast<std::size_t>(model.num_bodies()), 0),
@@ -23,6 +24,7 @@ Workspace::Workspace(const Model& model)
       M(Eigen::MatrixXd::Zero(model.nv(), model.nv())),
       M_quad(Eigen::MatrixXd::Zero(model.nv(), model.nv())),
       M_llt(model.nv()),
+      M_ltl(Eigen::MatrixXd::Zero(model.nv(), model.nv())),
       rnea_V(static_cast<std::size_t>(model.num_bodies()), Vector6d::Zero()),
       rnea_A(static_cast<std::size_t>(model.num_bodies()), Vector6d::Zero()),
       rnea_F(static_cast<std::size_t>(model.num_bodies()), Vector6d::Zero()),
@@ -45,6 +47,26 @@ Workspace::Workspace(const Model& model)
     }
     in_quadruped[k] = b.group == BodyGroup::kQuadruped ? 1 : 0;
     joint_frame_aligned[k] = b.X_PJ.rotation() == Eigen::Matrix3d::Identity() ? 1 : 0;
+  }
+  // The tree of velocity coordinates: the base's chain, then each joint below its parent body's
+  // last coordinate (a body's coordinates are consecutive, parents come first).
+  for (int d = 1; d < kBaseNv; ++d) v_parent[static_cast<std::size_t>(d)] = d - 1;
+  for (int i = 1; i < num_bodies; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int p = parent[k];
+    const int parent_last = p == 0 ? kBaseNv - 1 : v_index[static_cast<std::size_t>(p)];
+    v_parent[static_cast<std::size_t>(v_index[k])] = parent_last;
+  }
+  std::vector<std::vector<int>> subtree(static_cast<std::size_t>(nv));
+  for (int a = 0; a < nv; ++a) {
+    for (int k = a; k >= 0; k = v_parent[static_cast<std::size_t>(k)]) {
+      subtree[static_cast<std::size_t>(k)].push_back(a);
+    }
+  }
+  v_subtree_begin.assign(1, 0);
+  for (const auto& s : subtree) {
+    v_subtree.insert(v_subtree.end(), s.begin(), s.end());
+    v_subtree_begin.push_back(static_cast<int>(v_subtree.size()));
   }
   // A quadruped body with a non-quadruped descendant has a different quadruped composite.
   for (int i = num_bodies - 1; i > 0; --i) {

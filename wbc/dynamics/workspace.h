@@ -32,8 +32,15 @@ struct Workspace {
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};
 
   // --- Constants of the tree (copied from the Model in the constructor). ---
-  std::vector<int> parent;                  ///< parent body, -1 for the base
-  std::vector<int> v_index;                 ///< first velocity coordinate of each body
+  std::vector<int> parent;   ///< parent body, -1 for the base
+  std::vector<int> v_index;  ///< first velocity coordinate of each body
+  /// Parent of each velocity coordinate in the tree of coordinates, -1 for the first (the base's
+  /// six form a chain; a joint's parent is its parent body's last coordinate): mass_matrix_ltl.h.
+  std::vector<int> v_parent;
+  /// The subtree of each velocity coordinate (itself and its descendants, ascending), as
+  /// v_subtree[v_subtree_begin[k] .. v_subtree_begin[k + 1]).
+  std::vector<int> v_subtree_begin;
+  std::vector<int> v_subtree;
   std::vector<RigidBodyInertia> inertia;    ///< body inertia, body coordinates
   std::vector<Vector6d> S;                  ///< joint motion subspace, body coordinates (i >= 1)
   std::vector<unsigned char> in_quadruped;  ///< body belongs to the quadruped set of eq. (4)
@@ -55,6 +62,7 @@ struct Workspace {
   Eigen::MatrixXd M;                      ///< joint-space inertia (nv x nv)
   Eigen::MatrixXd M_quad;                 ///< eq. (4) Mquad (nv x nv)
   Eigen::LLT<Eigen::MatrixXd> M_llt;      ///< Cholesky factor of M (FactorizeMassMatrix)
+  Eigen::MatrixXd M_ltl;  ///< M = L' L, L in the lower triangle (FactorizeMassMatrixLtl)
 
   // --- RNEA (Rnea, NonlinearEffects, Gravity). ---
   std::vector<Vector6d> rnea_V;

@@ -1,6 +1,7 @@
 #include "planner/door_plan.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "planner/min_jerk.h"
@@ -8,14 +9,53 @@
 
 namespace wbcd::planner {
 
+namespace {
+
+// With times_at_speed_m_s > 0: the file's phase boundaries (written for that cruise speed) moved
+// to the times the drive is at the same places along the path, and the durations between them
+// (door_plan.h, "Timing").
+void PlaceAlongThePath(const DriveProfile& drive, DoorPlanParams* p) {
+  const double v_ref = p->times_at_speed_m_s;
+  // At the speed the times are written for, the file's times exactly (no sums and differences).
+  if (!(v_ref > 0.0) || v_ref == drive.speed_m_s) return;
+  const double tc = p->contact_time_s;
+  const double t_settle = drive.SamePlaceTime(v_ref, tc - p->settle_duration_s);
+  const double t_reach =
+      drive.SamePlaceTime(v_ref, tc - p->settle_duration_s - p->reach_duration_s);
+  const double t_contact = drive.SamePlaceTime(v_ref, tc);
+  const double t_push = drive.SamePlaceTime(v_ref, tc + p->push_duration_s);
+  const double t_slide = drive.SamePlaceTime(v_ref, tc + p->push_duration_s + p->slide_duration_s);
+  const double t_release = drive.SamePlaceTime(
+      v_ref, tc + p->push_duration_s + p->slide_duration_s + p->release_duration_s);
+  if (!std::isfinite(t_release)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "door mission: the drive (speed_m_s %.2f m/s) never reaches the place of the "
+                  "contact (%.2f m along the path, contact_time_s %.2f s at times_at_speed_m_s "
+                  "%.2f m/s): needs speed_m_s > 0",
+                  drive.speed_m_s, DriveProfile{v_ref, drive.accel_m_s2}.x(tc), tc, v_ref);
+    throw wbc::ConfigError(text);
+  }
+  p->contact_time_s = t_contact;
+  p->reach_duration_s = t_settle - t_reach;
+  p->settle_duration_s = t_contact - t_settle;
+  p->push_duration_s = t_push - t_contact;
+  p->slide_duration_s = t_slide - t_push;
+  p->release_duration_s = t_release - t_slide;
+}
+
+}  // namespace
+
 DoorPlan::DoorPlan(const Path& path, const Pose& ee0_rel, const DoorGeometry& door,
                    const DoorPlanParams& params)
     : path_(path), ee0_rel_(ee0_rel), door_(door), p_(params) {
+  PlaceAlongThePath(path_.drive, &p_);
   const double tc = p_.contact_time_s;
   t_settle_ = tc - p_.settle_duration_s;
   t_reach_ = t_settle_ - p_.reach_duration_s;
   t_push_end_ = tc + p_.push_duration_s;
-  t_release_end_ = t_push_end_ + p_.release_duration_s;
+  t_slide_end_ = t_push_end_ + p_.slide_duration_s;
+  t_release_end_ = t_slide_end_ + p_.release_duration_s;
   if (t_reach_ < 0.0) {
     throw wbc::ConfigError("door mission: contact_time_s must leave room for reach and settle (" +
                            std::to_string(t_reach_) + " s before the start)");
@@ -29,19 +69,36 @@ DoorPlan::DoorPlan(const Path& path, const Pose& ee0_rel, const DoorGeometry& do
   const double side = pre_contact_rel_.p.y() > 0.0 ? 1.0 : -1.0;
   retract_rel_.p = Eigen::Vector3d(p_.retract_x_rel_m, pre_contact_rel_.p.y() - side * p_.retract_m,
                                    pre_contact_rel_.p.z());
-  retract_rel_.R = OnDoor(p_.open_angle_rad, 0.0).R;  // keeps the hand's last orientation
+  if (!(p_.slide_end_angle_rad <= p_.open_angle_rad)) {
+    throw wbc::ConfigError(
+        "door mission: slide_end_angle_rad (" + std::to_string(p_.slide_end_angle_rad) +
+        " rad) must not exceed open_angle_rad (" + std::to_string(p_.open_angle_rad) +
+        " rad): the slide lets the door close");
+  }
+  beyond_edge_ = OnFace(p_.slide_end_angle_rad, EdgeRadius(), 0.0);
+  retract_rel_.R = beyond_edge_.R;  // keeps the hand's last orientation
 }
 
-Pose DoorPlan::OnDoor(double angle, double depth) const {
+Pose DoorPlan::OnFace(double angle, double radius, double depth) const {
   const double yaw = door_.closed_yaw_rad + angle;
   const Eigen::Vector3d x_D(std::cos(yaw), std::sin(yaw), 0.0);
   const Eigen::Vector3d y_D(-std::sin(yaw), std::cos(yaw), 0.0);
   const double off_face = 0.5 * door_.thickness_m + p_.ee_radius_m - depth;
   Pose pose;
-  pose.p = Eigen::Vector3d(door_.hinge_xy_m.x(), door_.hinge_xy_m.y(), p_.height_m) +
-           p_.contact_radius_m * x_D - off_face * y_D;
+  pose.p = Eigen::Vector3d(door_.hinge_xy_m.x(), door_.hinge_xy_m.y(), p_.height_m) + radius * x_D -
+           off_face * y_D;
   pose.R = ToolFacing(y_D);
   return pose;
+}
+
+double DoorPlan::EdgeRadius() const {
+  return door_.panel_length_m + p_.ee_radius_m + kEdgeClearanceM;
+}
+
+Pose DoorPlan::SlideAt(double s) const {
+  const double angle = p_.open_angle_rad + s * (p_.slide_end_angle_rad - p_.open_angle_rad);
+  const double radius = p_.contact_radius_m + s * (EdgeRadius() - p_.contact_radius_m);
+  return OnFace(angle, radius, (1.0 - s) * p_.push_depth_m);
 }
 
 double DoorPlan::PlannedAngle(double t) const {
@@ -49,7 +106,11 @@ double DoorPlan::PlannedAngle(double t) const {
   if (t < t_push_end_) {
     return p_.open_angle_rad * MinJerkAt(t, p_.contact_time_s, p_.push_duration_s);
   }
-  return p_.open_angle_rad;
+  if (t < t_slide_end_) {
+    return p_.open_angle_rad + MinJerkAt(t, t_push_end_, p_.slide_duration_s) *
+                                   (p_.slide_end_angle_rad - p_.open_angle_rad);
+  }
+  return p_.slide_end_angle_rad;
 }
 
 Pose DoorPlan::At(double t) const noexcept {
@@ -68,8 +129,16 @@ Pose DoorPlan::At(double t) const noexcept {
         p_.push_depth_m * MinJerkAt(t, p_.contact_time_s, 0.2 * p_.push_duration_s);
     return OnDoor(PlannedAngle(t), depth);
   }
-  const double s = MinJerkAt(t, t_push_end_, p_.release_duration_s);
-  return Interpolate(OnDoor(p_.open_angle_rad, p_.push_depth_m), path_.ToWorld(retract_rel_, t), s);
+  if (t < t_slide_end_) {
+    // Along the face of the door held open (a straight line in the world, the orientation
+    // constant), the depth going out with it: the hand leaves the panel over its free edge.
+    const double s = MinJerkAt(t, t_push_end_, p_.slide_duration_s);
+    return SlideAt(s);
+  }
+  // From beyond the free edge to the retract pose: away from the hinge, so never through the
+  // panel, which closes inside the hand's radius (docs/planner.md, "The door's release").
+  const double s = MinJerkAt(t, t_slide_end_, p_.release_duration_s);
+  return Interpolate(beyond_edge_, path_.ToWorld(retract_rel_, t), s);
 }
 
 int DoorPlan::PhaseAt(double t) const noexcept {
@@ -77,12 +146,13 @@ int DoorPlan::PhaseAt(double t) const noexcept {
   if (t < t_settle_) return 1;
   if (t < p_.contact_time_s) return 2;
   if (t < t_push_end_) return 3;
-  if (t < t_release_end_) return 4;
-  return 5;
+  if (t < t_slide_end_) return 4;
+  if (t < t_release_end_) return 5;
+  return 6;
 }
 
 std::vector<std::string> DoorPlan::PhaseNames() const {
-  return {"drive", "reach", "settle", "push", "release", "drive_after"};
+  return {"drive", "reach", "settle", "push", "slide", "release", "drive_after"};
 }
 
 TimeWindow DoorPlan::ContactWindow() const { return {p_.contact_time_s, t_push_end_}; }

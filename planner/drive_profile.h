@@ -15,6 +15,11 @@ struct DriveProfile {
   double x(double t) const;  ///< distance driven at t [m]
   /// The time at which the path reaches x [m] (x >= 0).
   double TimeAt(double x) const;
+  /// The time at which this drive has covered the distance a drive at `reference_speed_m_s` (the
+  /// same acceleration) covers by `t_reference_s`: a plan's phase boundary written for one cruise
+  /// speed, kept at its place along the path at this one (docs/planner.md, "Phases placed along
+  /// the path") [s]. Infinite when this drive never gets there (speed 0 beyond the start).
+  double SamePlaceTime(double reference_speed_m_s, double t_reference_s) const;
 };
 
 }  // namespace wbcd::planner

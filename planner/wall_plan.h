@@ -16,6 +16,12 @@
 //   retreat   [t_e, t_e + retreat)         blend back to the initial pose
 //   drive     after
 // lead_s makes the contact start before contact_start_s, where the metrics window begins.
+//
+// Timing: with times_at_speed_m_s > 0 the times above are those of a drive at that cruise speed,
+// and every phase boundary is moved to the time at which the actual drive is at the same place
+// along the path (DriveProfile::SamePlaceTime): the hand washes the same stretch of the wall at
+// any speed, in less time at a faster drive; the strokes keep their period (the arm's, not the
+// drive's). With 0 the times are the file's (docs/planner.md, "Phases placed along the path").
 
 #include <limits>
 
@@ -40,6 +46,8 @@ struct WallPlanParams {
   /// hand's planned x over [contact_start_s, contact_end_s] must stay on it.
   double wall_x_start_m = -std::numeric_limits<double>::infinity();
   double wall_x_end_m = std::numeric_limits<double>::infinity();
+  /// The cruise speed the times above are written for [m/s]; 0: the times as given (Timing).
+  double times_at_speed_m_s = 0.0;
 };
 
 class WallPlan final : public EndEffectorPlan {
@@ -54,6 +62,8 @@ class WallPlan final : public EndEffectorPlan {
   int PhaseAt(double t) const noexcept override;
   std::vector<std::string> PhaseNames() const override;
   TimeWindow ContactWindow() const override;
+  /// The phases' times as run: the file's, or placed along the path.
+  const WallPlanParams& params() const { return p_; }
 
  private:
   Pose WashRel(double t) const;  // the wash pose in the path frame

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "common/yaml_overrides.h"
@@ -151,6 +152,14 @@ WallParams ReadWall(YamlReader w) {
   return s;
 }
 
+// `times_at_speed_m_s` (optional): the cruise speed a mission section's times are written for,
+// its phases then placed along the path at the drive's speed (docs/planner.md, "Phases placed
+// along the path"); absent: the times as given (0). The drive's own range, from 0.1 m/s: at a
+// slower drive the run would not reach its contact in any file's duration.
+double ReadTimesAtSpeed(YamlReader& m) {
+  return m.OptionalDouble("times_at_speed_m_s", 0.0, 0.1, 3.0);
+}
+
 planner::DoorPlanParams ReadDoorMission(YamlReader m) {
   planner::DoorPlanParams p;
   p.contact_time_s = m.RequiredDouble("contact_time_s", 0.0, 3600.0);
@@ -161,9 +170,15 @@ planner::DoorPlanParams ReadDoorMission(YamlReader m) {
   p.reach_duration_s = m.RequiredDouble("reach_duration_s", 0.1, 60.0);
   p.settle_duration_s = m.RequiredDouble("settle_duration_s", 0.1, 60.0);
   p.push_duration_s = m.RequiredDouble("push_duration_s", 0.1, 60.0);
+  p.slide_duration_s = m.OptionalDouble("slide_duration_s", p.slide_duration_s, 0.1, 60.0);
+  p.slide_end_angle_rad = m.OptionalDouble("slide_end_angle_rad", p.open_angle_rad, 0.0, 1.6);
+  if (p.slide_end_angle_rad > p.open_angle_rad) {
+    m.Fail("slide_end_angle_rad", "must not exceed open_angle_rad (the slide lets the door close)");
+  }
   p.release_duration_s = m.RequiredDouble("release_duration_s", 0.1, 60.0);
   p.retract_m = m.RequiredDouble("retract_m", 0.0, 1.0);
   p.retract_x_rel_m = m.RequiredDouble("retract_x_rel_m", -1.0, 1.5);
+  p.times_at_speed_m_s = ReadTimesAtSpeed(m);
   m.Finish();
   return p;
 }
@@ -180,6 +195,7 @@ planner::WallPlanParams ReadWallMission(YamlReader m, Scenario* s) {
   p.push_depth_m = m.RequiredDouble("push_depth_m", 0.0, 0.1);
   p.stroke_amplitude_m = m.RequiredDouble("stroke_amplitude_m", 0.0, 0.5);
   p.stroke_period_s = m.RequiredDouble("stroke_period_s", 0.1, 60.0);
+  p.times_at_speed_m_s = ReadTimesAtSpeed(m);
   s->wall_force_min_n = m.RequiredDouble("normal_force_min_n", 0.0, 1e4);
   s->wall_force_max_n = m.RequiredDouble("normal_force_max_n", 0.0, 1e4);
   if (!(s->wall_force_max_n > s->wall_force_min_n)) {
@@ -245,8 +261,30 @@ void ApplyWorld(const Scenario& s, SimWorldParams* w) {
   w->wall = s.wall;
 }
 
-std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const planner::Path& path,
-                                                      const planner::Pose& ee0_rel) {
+namespace {
+
+// A plan whose phases were moved along the path (times_at_speed_m_s, written for another speed
+// than the drive's) must end its contact inside the run: a slower drive moves it later, past the
+// duration_s the file was written for. A file's own times are left alone: a run cut short on
+// purpose (before the contact, to look at the drive) is the user's choice.
+void CheckContactInsideTheRun(const Scenario& s, const planner::EndEffectorPlan& plan) {
+  const double v_ref = s.mission == MissionKind::kDoor   ? s.door_plan.times_at_speed_m_s
+                       : s.mission == MissionKind::kWall ? s.wall_plan.times_at_speed_m_s
+                                                         : 0.0;
+  if (!(v_ref > 0.0) || v_ref == s.drive.speed_m_s) return;
+  const planner::TimeWindow w = plan.ContactWindow();
+  if (w.empty() || w.end_s <= s.duration_s) return;
+  char text[320];
+  std::snprintf(text, sizeof text,
+                ": mission %s: at drive.speed_m_s %.2f m/s the plan's contact window is "
+                "%.2f-%.2f s, past duration_s %.2f s: the run needs duration_s >= %.2f s",
+                ToString(s.mission), s.drive.speed_m_s, w.begin_s, w.end_s, s.duration_s, w.end_s);
+  throw ConfigError(s.file + text);
+}
+
+std::unique_ptr<planner::EndEffectorPlan> MakeArmPlanUnchecked(const Scenario& s,
+                                                               const planner::Path& path,
+                                                               const planner::Pose& ee0_rel) {
   switch (s.mission) {
     case MissionKind::kDoor:
       if (!s.door) throw ConfigError(s.file + ": mission door needs world.door");
@@ -258,6 +296,15 @@ std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const p
       break;
   }
   return std::make_unique<planner::HoldPlan>(path, ee0_rel);
+}
+
+}  // namespace
+
+std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& s, const planner::Path& path,
+                                                      const planner::Pose& ee0_rel) {
+  std::unique_ptr<planner::EndEffectorPlan> plan = MakeArmPlanUnchecked(s, path, ee0_rel);
+  CheckContactInsideTheRun(s, *plan);
+  return plan;
 }
 
 Eigen::VectorXd ActuatorBandwidths(const Scenario& s, const wbc::Model& model,

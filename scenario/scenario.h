@@ -90,7 +90,9 @@ void ApplyWorld(const Scenario& scenario, SimWorldParams* world);
 
 /// The arm's plan of the scenario's mission (DoorPlan, WallPlan, or HoldPlan for the drive) on
 /// the planned path, from the initial end-effector pose relative to the initial base position:
-/// the one plan wbcd-sim, wbcd-planner and wbcd-log build. Throws wbc::ConfigError.
+/// the one plan wbcd-sim, wbcd-planner and wbcd-log build. Throws wbc::ConfigError, also for a
+/// plan whose phases were moved along the path (times_at_speed_m_s other than the drive's speed)
+/// and whose contact window then ends after duration_s, naming the duration the run needs.
 std::unique_ptr<planner::EndEffectorPlan> MakeArmPlan(const Scenario& scenario,
                                                       const planner::Path& path,
                                                       const planner::Pose& ee0_rel);

@@ -12,6 +12,7 @@
 #include "daemon/config/config.h"
 #include "planner/door_plan.h"
 #include "planner/wall_plan.h"
+#include "test/planner/plan_fixture.h"
 #include "test/support/no_alloc_guard.h"
 #include "wbc/controller/controller.h"
 #include "wbc/dynamics/centroidal.h"
@@ -22,53 +23,18 @@
 
 namespace {
 
-using wbcd::planner::DoorGeometry;
 using wbcd::planner::DoorPlan;
 using wbcd::planner::DoorPlanParams;
 using wbcd::planner::Path;
 using wbcd::planner::Pose;
 using wbcd::planner::WallPlan;
 using wbcd::planner::WallPlanParams;
+using wbcd::test::Door;
+using wbcd::test::DoorParams;
+using wbcd::test::DrivePath;
+using wbcd::test::Ee0Rel;
 
-const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
-
-// Where the standing start puts the base [m].
-double BaseHeight() {
-  static const double h = [] {
-    const wbcd::LoadedRobot r = wbcd::LoadConfigAndModel(kConfig);
-    return wbc::StandingStartHeightM(r.model, r.config.robot.nominal_posture,
-                                     r.config.robot.wheel_radius_m);
-  }();
-  return h;
-}
-
-Path DrivePath() {
-  Path path;
-  path.drive.speed_m_s = 1.0;
-  path.drive.accel_m_s2 = 0.5;
-  path.p_WB0 = Eigen::Vector3d(0.0, 0.0, BaseHeight());
-  return path;
-}
-
-// The initial pose of the nominal posture: 0.99 m ahead, 0.126 m above the base.
-Pose Ee0Rel() { return Pose{Eigen::Vector3d(0.9925, 0.0, 0.1259), Eigen::Quaterniond::Identity()}; }
-
-DoorGeometry Door() {
-  DoorGeometry d;
-  d.hinge_xy_m = Eigen::Vector2d(6.61, 0.95);
-  d.panel_length_m = 0.55;
-  d.thickness_m = 0.04;
-  return d;
-}
-
-DoorPlanParams DoorParams() {
-  DoorPlanParams p;
-  p.push_duration_s = 0.6;
-  p.release_duration_s = 1.4;
-  p.retract_m = 0.2;
-  p.retract_x_rel_m = 0.6;
-  return p;
-}
+const std::string kConfig = wbcd::test::kPlanConfig;
 
 // Largest jump of the pose, and of its finite-difference velocity, between samples 1 ms apart:
 // a smooth plan moves at most v * dt per sample and its velocity changes at most a * dt.
@@ -220,6 +186,29 @@ TEST_F(MissionTest, DoorReferencesAreConsistentAndAllocationFree) {
   wbcd::test::NoAllocGuard guard;
   mission.Reference(7.25, &ref);
   EXPECT_EQ(guard.count(), 0);
+}
+
+// door.yaml's plan, its phases placed along the path (docs/planner.md), passes the reach check
+// from 0.5 to 2 m/s; with its times as given (the contact at 7 s) it is refused at 1.5 m/s in
+// the reach, the base already 2.25 m past where the file meant it to be.
+TEST_F(MissionTest, DoorPlanIsReachableAtEveryDriveSpeed) {
+  for (double v : {0.5, 1.0, 1.5, 2.0}) {
+    const Path path = wbcd::test::DrivePath(v);
+    wbcd::planner::Mission mission(robot_.model, path, start_,
+                                   std::make_unique<DoorPlan>(path, Ee0(), Door(), DoorParams()));
+    EXPECT_NO_THROW(mission.CheckReach(v < 1.0 ? 16.0 : 10.0)) << v;
+  }
+  DoorPlanParams as_given = DoorParams();
+  as_given.times_at_speed_m_s = 0.0;
+  const Path fast = wbcd::test::DrivePath(1.5);
+  wbcd::planner::Mission mission(robot_.model, fast, start_,
+                                 std::make_unique<DoorPlan>(fast, Ee0(), Door(), as_given));
+  const wbcd::planner::ReachCheck c = mission.SampleReach(10.0, 0.01);
+  EXPECT_TRUE(c.failed);
+  EXPECT_EQ(
+      mission.plan()
+          .PhaseNames()[static_cast<std::size_t>(mission.plan().PhaseAt(c.first_failure_time_s))],
+      "reach");
 }
 
 TEST_F(MissionTest, UnreachablePlanIsRefusedNamingTheTime) {

@@ -149,6 +149,52 @@ TEST(ScenarioLoaderTest, BadValuesAreRefusedNamingFileLineAndKey) {
   ExpectError(pushes, {}, {"pushes[0].force_n: required key is missing"});
 }
 
+// The missions' timing and release keys (docs/simulation.md, "Scenario files"; docs/planner.md):
+// read from the shipped files, refused by name when bad, and a drive too slow for the run's
+// duration refused before the first tick naming the duration it needs.
+TEST(ScenarioLoaderTest, MissionTimingAndReleaseKeys) {
+  const std::string dir = std::string(WBCD_SOURCE_DIR) + "/config/scenarios/";
+  const std::string door = dir + "door.yaml", wall = dir + "wall.yaml";
+  const Scenario d = LoadScenario(door, {});
+  EXPECT_EQ(d.door_plan.times_at_speed_m_s, 1.0);
+  EXPECT_EQ(d.door_plan.slide_duration_s, 0.2);
+  EXPECT_EQ(d.door_plan.slide_end_angle_rad, 0.5);
+  EXPECT_EQ(LoadScenario(wall, {}).wall_plan.times_at_speed_m_s, 1.0);
+  // Absent: the times as given (0), the door held through the slide (open_angle_rad).
+  const Scenario given = LoadScenario(dir + "priority_wrench.yaml", {});
+  EXPECT_EQ(given.door_plan.times_at_speed_m_s, 0.0);
+  EXPECT_EQ(given.door_plan.slide_end_angle_rad, given.door_plan.open_angle_rad);
+  ExpectError(door, {"door_mission.times_at_speed_m_s=0"},
+              {"door.yaml:", "door_mission.times_at_speed_m_s: 0 is out of range"});
+  ExpectError(door, {"door_mission.times_at_speed_m_s=fast"}, {"door_mission.times_at_speed_m_s"});
+  ExpectError(wall, {"wall_mission.times_at_speed_m_s=5"},
+              {"wall.yaml:", "wall_mission.times_at_speed_m_s: 5 is out of range"});
+  ExpectError(door, {"door_mission.slide_duration_s=0"},
+              {"door_mission.slide_duration_s: 0 is out of range"});
+  ExpectError(door, {"door_mission.slide_end_angle_rad=0.9"},
+              {"door_mission.slide_end_angle_rad: must not exceed open_angle_rad"});
+  ExpectError(door, {"door_mission.slide_end_angle_rad=-0.1"},
+              {"door_mission.slide_end_angle_rad: -0.1 is out of range"});
+  // At 0.5 m/s the door is met at 12.5 s, after door.yaml's 10 s: refused, naming what is needed.
+  const Scenario slow = LoadScenario(door, {"drive.speed_m_s=0.5"});
+  wbcd::planner::Path path;
+  path.drive = slow.drive;
+  const wbcd::planner::Pose ee0{Eigen::Vector3d(0.99, 0.0, 0.13), Eigen::Quaterniond::Identity()};
+  try {
+    (void)wbcd::sim::MakeArmPlan(slow, path, ee0);
+    ADD_FAILURE() << "a contact after the run's end was accepted";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("door.yaml: mission door: at drive.speed_m_s 0.50 m/s "
+                                         "the plan's contact window is 12.50-13.70 s, past "
+                                         "duration_s 10.00 s: the run needs duration_s >= "
+                                         "13.70 s"),
+              std::string::npos)
+        << e.what();
+  }
+  const Scenario longer = LoadScenario(door, {"drive.speed_m_s=0.5", "duration_s=14"});
+  EXPECT_NO_THROW((void)wbcd::sim::MakeArmPlan(longer, path, ee0));
+}
+
 TEST(ScenarioLoaderTest, SetReachesListEntriesAndKeysTheFileLeavesOut) {
   const std::string f = WriteScenario("set", "", "");
   Scenario s = LoadScenario(

@@ -3,9 +3,10 @@
 // Full runs: 10 s and 16 s
 // of simulated time, a few seconds each in Release. The real-time factor is printed, not
 // asserted (a timing on a shared machine belongs in a benchmark: docs/benchmarks.md records it).
-// Then the robustness subset: six rows of scripts/robustness's table (docs/results.md,
-// "Robustness"), two passes under varied conditions and four documented failures; lockstep
-// runs are deterministic, so each verdict is exact (about 40 s of simulated time in all).
+// Then the robustness subset: rows of scripts/robustness's table (docs/results.md,
+// "Robustness"), passes under varied conditions (a stiffer door, one-sided bumps, both missions
+// at 2 m/s) and documented failures; lockstep runs are deterministic, so each verdict is exact
+// (about 60 s of simulated time in all).
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -51,10 +52,13 @@ TEST(Scenario, DoorMissionMeetsItsTargets) {
   // The target is over the push (docs/simulation.md, "wbcd-sim"): the push phase's own RMS.
   EXPECT_LE(j["phases"]["push"]["ee_pos_rms_m"].get<double>(), 0.03) << j.dump(2);
   // The top-level end-effector metrics are over the measured contact, which outlasts the push
-  // (7.0-7.6 s): the hand leaves the panel during the release (docs/results.md).
+  // (7.0-7.6 s): the hand leaves the panel during the slide to its free edge, and the hand
+  // keeps its orientation over the whole contact (docs/planner.md, "The door's release").
   EXPECT_EQ(j["ee_rms_window_source"], "contact") << j.dump(2);
   EXPECT_GT(j["ee_rms_window_s"][1].get<double>(), 7.6) << j.dump(2);
-  EXPECT_GT(j["phases"]["release"]["contact_ticks"].get<int>(), 0) << j.dump(2);
+  EXPECT_GT(j["phases"]["slide"]["contact_ticks"].get<int>(), 0) << j.dump(2);
+  EXPECT_EQ(j["phases"]["release"]["contact_ticks"].get<int>(), 0) << j.dump(2);
+  EXPECT_LE(j["ee_rot_rms_rad"].get<double>(), 0.1) << j.dump(2);
   EXPECT_GE(j["door_max_angle_rad"].get<double>(), 0.6) << j.dump(2);
   EXPECT_GE(j["ee_contact_fraction"].get<double>(), 0.9) << j.dump(2);
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);
@@ -148,31 +152,35 @@ TEST(Robustness, DoorOverATenCentimetreStepFalls) {
   EXPECT_LT(j["sim_time_s"].get<double>(), 5.0) << j.dump(2);  // stopped at the fall
 }
 
-// Documented failure: at 1.5 m/s the door plan's timing (the contact at 7 s) puts the reach
-// beyond the arm: wbcd-sim refuses the mission before the first tick and writes no summary.
-TEST(Robustness, DoorAtOneAndAHalfMetresPerSecondIsRefusedByTheReachCheck) {
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / ("wbcd_scenario_fast_" + std::to_string(getpid()));
-  const wbcd::test::ToolRun run = wbcd::test::RunCommand(
-      std::string(WBCD_SIM_TOOL) + " run " + WBCD_SOURCE_DIR +
-      "/config/scenarios/door.yaml --out " + out.string() + " --set drive.speed_m_s=1.5");
-  EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find("the arm cannot reach"), std::string::npos) << run.output;
-  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
-  std::filesystem::remove_all(out);
+// The same files at 2 m/s: their phases are placed along the path (times_at_speed_m_s, docs/
+// planner.md), so the door is met with the base where it is at 1 m/s and the wall is washed over
+// the same stretch; both meet their targets (docs/results.md, "Robustness": until 2026-12-25
+// both were refused at 1.5 m/s, the door by the reach check, the wall past its end).
+TEST(Robustness, DoorAndWallAtTwoMetresPerSecondMeetTheirTargets) {
+  const nlohmann::json door = RunScenario("door", " --set drive.speed_m_s=2");
+  ASSERT_TRUE(door.contains("targets_met")) << door.dump(2);
+  EXPECT_TRUE(door["targets_met"].get<bool>()) << door.dump(2);
+  EXPECT_LE(door["ee_rot_rms_rad"].get<double>(), 0.1) << door.dump(2);
+  // The contact begins at 4.96 s: 6.0 m down the path, as at 7 s at 1 m/s.
+  EXPECT_NEAR(door["ee_rms_window_s"][0].get<double>(), 4.96, 0.05) << door.dump(2);
+  const nlohmann::json wall = RunScenario("wall", " --set drive.speed_m_s=2");
+  ASSERT_TRUE(wall.contains("targets_met")) << wall.dump(2);
+  EXPECT_TRUE(wall["targets_met"].get<bool>()) << wall.dump(2);
 }
 
-// Documented failure: at 1.5 m/s the wall mission's window (9.6-14.6 s) runs past the wall's end
-// (x = 17 m, met at 12.54 s): refused before the first tick, not a silent drop of the contact.
-TEST(Robustness, WallAtOneAndAHalfMetresPerSecondIsRefusedAsItOutrunsTheWall) {
-  const std::filesystem::path out = std::filesystem::temp_directory_path() /
-                                    ("wbcd_scenario_fast_wall_" + std::to_string(getpid()));
+// Documented refusal: at 0.5 m/s door.yaml's contact (6.0 m down the path) comes at 12.5 s,
+// after the file's 10 s: refused before the first tick, naming the duration the run needs.
+TEST(Robustness, DoorAtHalfAMetrePerSecondIsRefusedNamingTheDurationItNeeds) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("wbcd_scenario_slow_" + std::to_string(getpid()));
   const wbcd::test::ToolRun run = wbcd::test::RunCommand(
       std::string(WBCD_SIM_TOOL) + " run " + WBCD_SOURCE_DIR +
-      "/config/scenarios/wall.yaml --out " + out.string() + " --set drive.speed_m_s=1.5");
+      "/config/scenarios/door.yaml --out " + out.string() + " --set drive.speed_m_s=0.5");
   EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_NE(run.output.find("past the wall"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("t = 12.54 s"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("contact window is 12.50-13.70 s, past duration_s 10.00 s: the run "
+                            "needs duration_s >= 13.70 s"),
+            std::string::npos)
+      << run.output;
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
   std::filesystem::remove_all(out);
 }

@@ -1,10 +1,10 @@
 #include "planner/door_plan.h"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "planner/min_jerk.h"
+#include "planner/path_timing.h"
 #include "wbc/errors.h"
 
 namespace wbcd::planner {
@@ -19,6 +19,7 @@ void PlaceAlongThePath(const DriveProfile& drive, DoorPlanParams* p) {
   // At the speed the times are written for, the file's times exactly (no sums and differences).
   if (!(v_ref > 0.0) || v_ref == drive.speed_m_s) return;
   const double tc = p->contact_time_s;
+  RequireDriveReachesContact(drive, v_ref, "door mission", "contact_time_s", tc);
   const double t_settle = drive.SamePlaceTime(v_ref, tc - p->settle_duration_s);
   const double t_reach =
       drive.SamePlaceTime(v_ref, tc - p->settle_duration_s - p->reach_duration_s);
@@ -27,15 +28,6 @@ void PlaceAlongThePath(const DriveProfile& drive, DoorPlanParams* p) {
   const double t_slide = drive.SamePlaceTime(v_ref, tc + p->push_duration_s + p->slide_duration_s);
   const double t_release = drive.SamePlaceTime(
       v_ref, tc + p->push_duration_s + p->slide_duration_s + p->release_duration_s);
-  if (!std::isfinite(t_release)) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "door mission: the drive (speed_m_s %.2f m/s) never reaches the place of the "
-                  "contact (%.2f m along the path, contact_time_s %.2f s at times_at_speed_m_s "
-                  "%.2f m/s): needs speed_m_s > 0",
-                  drive.speed_m_s, DriveProfile{v_ref, drive.accel_m_s2}.x(tc), tc, v_ref);
-    throw wbc::ConfigError(text);
-  }
   p->contact_time_s = t_contact;
   p->reach_duration_s = t_settle - t_reach;
   p->settle_duration_s = t_contact - t_settle;

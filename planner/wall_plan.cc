@@ -7,6 +7,7 @@
 #include <string>
 
 #include "planner/min_jerk.h"
+#include "planner/path_timing.h"
 #include "wbc/errors.h"
 
 namespace wbcd::planner {
@@ -18,22 +19,13 @@ void PlaceAlongThePath(const DriveProfile& drive, WallPlanParams* p) {
   const double v_ref = p->times_at_speed_m_s;
   // At the speed the times are written for, the file's times exactly (no sums and differences).
   if (!(v_ref > 0.0) || v_ref == drive.speed_m_s) return;
+  RequireDriveReachesContact(drive, v_ref, "wall mission", "contact_start_s", p->contact_start_s);
   const double t_wash = drive.SamePlaceTime(v_ref, p->contact_start_s - p->lead_s);
   const double t_approach =
       drive.SamePlaceTime(v_ref, p->contact_start_s - p->lead_s - p->approach_duration_s);
   const double t_start = drive.SamePlaceTime(v_ref, p->contact_start_s);
   const double t_end = drive.SamePlaceTime(v_ref, p->contact_end_s);
   const double t_retreat = drive.SamePlaceTime(v_ref, p->contact_end_s + p->retreat_duration_s);
-  if (!std::isfinite(t_retreat)) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "wall mission: the drive (speed_m_s %.2f m/s) never reaches the place of the "
-                  "contact (%.2f m along the path, contact_start_s %.2f s at times_at_speed_m_s "
-                  "%.2f m/s): needs speed_m_s > 0",
-                  drive.speed_m_s, DriveProfile{v_ref, drive.accel_m_s2}.x(p->contact_start_s),
-                  p->contact_start_s, v_ref);
-    throw wbc::ConfigError(text);
-  }
   p->contact_start_s = t_start;
   p->contact_end_s = t_end;
   p->lead_s = t_start - t_wash;

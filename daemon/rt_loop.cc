@@ -202,7 +202,7 @@ void RtLoop::MakeHoldReference() noexcept {
       Eigen::AngleAxisd(Yaw(R_WB.normalized().toRotationMatrix()), Eigen::Vector3d::UnitZ()));
   hold_.w_WB_W.setZero();
   for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
-    hold_.q_wheel(static_cast<Eigen::Index>(i)) = q(wbc::kBaseNq + wheel_joint_[i]);
+    hold_.q_wheel(static_cast<Eigen::Index>(i)) = HereInReference(i);
   }
   hold_.qd_wheel.setZero();
   hold_.qdd_wheel.setZero();
@@ -242,7 +242,7 @@ void RtLoop::Measure() noexcept {
   m.p_W_hubs.setZero();
   for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    m.q_wheel(k) = q(wbc::kBaseNq + wheel_joint_[i]);
+    m.q_wheel(k) = HereInReference(i);  // the governor compares it with the planner's
     m.qd_wheel(k) = state_.v(6 + wheel_joint_[i]);
     const auto b = static_cast<std::size_t>(wheel_body_[i]);
     z += ws_.X_WB[b].translation().z();
@@ -270,6 +270,14 @@ void RtLoop::Measure() noexcept {
   m.v_WE = R_WBody * v_b;
 }
 
+double RtLoop::HereInReference(std::size_t i) const noexcept {
+  // The wheel task tracks the reference plus the angle the terrain took beyond it
+  // (docs/controller.md, "Terrain under the wheels"): "where the wheel is" in the reference's
+  // terms is the measured angle less that offset, or a held wheel would be pulled on by it.
+  return state_.q(wbc::kBaseNq + wheel_joint_[i]) -
+         controller_.terrain().angle_offset()(static_cast<Eigen::Index>(i));
+}
+
 void RtLoop::RunController() noexcept {
   if (fresh_) {
     holding_ = false;
@@ -279,7 +287,7 @@ void RtLoop::RunController() noexcept {
     // A driven wheel tracks its rate only: its angle reference is where it is.
     for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
       if (ref_.wheel_modes[i] == reference_t::WHEEL_DRIVE) {
-        in_use_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(wbc::kBaseNq + wheel_joint_[i]);
+        in_use_.q_wheel(static_cast<Eigen::Index>(i)) = HereInReference(i);
       }
     }
   } else {
@@ -290,7 +298,7 @@ void RtLoop::RunController() noexcept {
     }
     for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
       // Braking: rate 0, and the angle held where the wheel is (kp of the wheels task).
-      hold_.q_wheel(static_cast<Eigen::Index>(i)) = state_.q(wbc::kBaseNq + wheel_joint_[i]);
+      hold_.q_wheel(static_cast<Eigen::Index>(i)) = HereInReference(i);
     }
     in_use_ = hold_;
   }

@@ -100,6 +100,8 @@ class RtLoop {
   static constexpr double kEnableMaxTiltRad = 0.2;
   static constexpr double kEnableHeightMarginM = 0.05;
   void RunController() noexcept;
+  /// Wheel i's measured angle as a wheel reference: less the terrain's offset [rad].
+  double HereInReference(std::size_t i) const noexcept;
   void FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) noexcept;
 
   const wbc::Model& model_;

@@ -125,7 +125,9 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->rpy = RollPitchYaw(R);
   rec->base_z_m = p_WB.z();
   rec->tilt_rad = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
-  rec->q_wheel_ref = ref_.q_wheel;
+  // The angles the wheel task tracked: the planner's flat-ground ones plus the terrain's arc
+  // length beyond them (wbc/controller/wheel_terrain.h): what the wheels can roll.
+  rec->q_wheel_ref = ref_.q_wheel + controller_.terrain().angle_offset();
   rec->wheels_in_contact = 0;
   for (int i = 0; i < kNumWheels; ++i) {
     const std::size_t w = static_cast<std::size_t>(i);

@@ -115,6 +115,21 @@ Eigen::VectorXd ContactJdotV(const wbc::Model& model, const Eigen::VectorXd& q,
   }
   return out;
 }
+// v projected onto the flat-ground rolling constraint of the four wheels (Jc v = 0).
+Eigen::VectorXd OnFlatContacts(const wbc::Model& model, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& v) {
+  wbc::Workspace ws(model);
+  wbc::ForwardKinematics(model, q, &ws);
+  Eigen::MatrixXd Jc(12, model.nv());
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, model.nv());
+  const char* wheels[4] = {"lf_wheel", "rf_wheel", "lh_wheel", "rh_wheel"};
+  for (int k = 0; k < 4; ++k) {
+    wbc::WheelContactJacobian(model, ws, model.FindJoint(wheels[k]), 0.1, J);
+    Jc.middleRows<3>(3 * k) = J;
+  }
+  const Eigen::VectorXd out = v - Jc.transpose() * (Jc * Jc.transpose()).ldlt().solve(Jc * v);
+  return out;
+}
 }  // namespace wbcd::test
 
 namespace {
@@ -136,6 +151,9 @@ TEST_P(FormulationTest, TorqueReproducesCompatibleTaskAccelerations) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.2, 0.2);
   for (int i = 0; i < model.nv(); ++i) state.v(i) = u(rng);
+  // Velocities that keep the wheels rolling on the ground (Jc v = 0): the flat ground of the
+  // true dynamics below is then also the controller's estimate (wheel_terrain.h).
+  state.v = wbcd::test::OnFlatContacts(model, state.q, state.v);
   wbc::ControllerReference ref = controller.MakeReference();
   ref.a_WG = Eigen::Vector3d(0.3, -0.1, 0.2);
   ref.qdd_wheel = Eigen::Vector4d(2.0, 2.5, 1.5, 3.0);
@@ -355,6 +373,7 @@ TEST(Controller, TorqueLimitsAndFrictionPyramidHoldOnRandomStates) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int ok = 0;
   int failed = 0;
+  int tilted = 0;
   for (int trial = 0; trial < 1000; ++trial) {
     state.q = robot.NominalQ();
     for (int j = 0; j < model.num_joints(); ++j) {
@@ -385,16 +404,23 @@ TEST(Controller, TorqueLimitsAndFrictionPyramidHoldOnRandomStates) {
     }
     ++ok;
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d F = out.contact_force.segment<3>(3 * k);
+      // In the wheel's contact frame (t, b, u): the random base velocities tilt the estimated
+      // normals (wheel_terrain.h), and the pyramid and band follow them.
+      const Eigen::Matrix3d& R_WC = controller.contact_frame(k);
+      ASSERT_LT((R_WC.transpose() * R_WC - Eigen::Matrix3d::Identity()).norm(), 1e-9);
+      ASSERT_LE(std::acos(R_WC(2, 2)), wbc::WheelTerrain::kMaxTilt + 1e-9);
+      const Eigen::Vector3d F = R_WC.transpose() * out.contact_force.segment<3>(3 * k);
       const double fz = F.z();
       ASSERT_GE(fz, robot.loaded.config.controller.normal_force_min_n - 1e-6) << trial;
       ASSERT_LE(fz, robot.loaded.config.controller.normal_force_max_n + 1e-6) << trial;
-      // Flat ground: the contact frame's normal is world z; t and b span the plane.
       ASSERT_LE(F.head<2>().lpNorm<1>(), 2.0 * mu * fz + 1e-6) << trial << " wheel " << k;
+      if (std::acos(R_WC(2, 2)) > 0.05) ++tilted;
     }
   }
-  std::printf("random states: %d solved, %d fell back\n", ok, failed);
+  std::printf("random states: %d solved, %d fell back, %d tilted contact frames\n", ok, failed,
+              tilted);
   EXPECT_GT(ok, 900);
+  EXPECT_GT(tilted, 100);  // the test reaches the estimated normals
 }
 
 TEST(Controller, UpdateAllocatesNothing) {
@@ -415,6 +441,8 @@ TEST(Controller, UpdateAllocatesNothing) {
     wbcd::test::SetEigenMallocAllowed(false);
     for (int i = 0; i < 50; ++i) {
       state.v(6 + i % 22) = 0.01 * i;
+      // Driving over a bump: the wheels' terrain estimate runs (wheel_terrain.h).
+      state.v.segment<3>(3) = Eigen::Vector3d(1.0, 0.0, 0.2 * std::sin(0.3 * i));
       // Every other tick a wheel is up: other contact sets, and tasks below the three of the
       // paper keep a rank (Algorithm 1's paths for a posture task with freedom left).
       state.wheel_in_contact = {i % 2 == 0, true, i % 4 != 1, true};

@@ -15,3 +15,5 @@ wbcd_add_gtest(motion_generator_test SOURCES controller/motion_generator_test.cc
                LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)
 wbcd_add_gtest(hierarchy_test SOURCES controller/hierarchy_test.cc
                LIBS wbcd::wbc_controller wbcd::config)
+wbcd_add_gtest(wheel_terrain_test SOURCES controller/wheel_terrain_test.cc
+               LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)

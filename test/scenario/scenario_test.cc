@@ -120,8 +120,11 @@ TEST(Robustness, WallOverOneSidedBumpsTwiceAsHighMeetsItsTargets) {
   const nlohmann::json j = RunScenario("wall", sets);
   ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
   EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
-  // The roll the one-sided bumps give (the nominal's tilt is its pitch, 0.005 rad).
-  EXPECT_GT(j["base_tilt_max_rad"].get<double>(), 0.01) << j.dump(2);
+  // The roll the one-sided bumps give: the tilt beyond the nominal's 0.0034 rad (its pitch is
+  // 0.0025 rad in both), but below 0.01 rad, which it passed while the controller took every
+  // contact on flat ground (docs/controller.md, "Terrain under the wheels": 0.0047 rad).
+  EXPECT_GT(j["base_tilt_max_rad"].get<double>(), 0.004) << j.dump(2);
+  EXPECT_LT(j["base_tilt_max_rad"].get<double>(), 0.01) << j.dump(2);
 }
 
 // Documented failure: 0.5 kg at the hand that the controller does not know pulls the hand off

@@ -119,6 +119,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   last_good_tau_ = Eigen::VectorXd::Zero(na_);
   damping_tau_ = Eigen::VectorXd::Zero(na_);
   scale_ = Eigen::VectorXd::Ones(na_);
+  reference_ = MakeReference();
   const bool nullspace = setup.config.formulation == Formulation::kNullspaceOpspace ||
                          setup.config.formulation == Formulation::kNullspaceJointspace;
   contacts_.set_compute_phi(nullspace && setup.config.contact_consistent_nullspace);
@@ -139,6 +140,7 @@ void Controller::Reset() noexcept {
   if (hierarchy_) hierarchy_->Reset();
   last_good_tau_.setZero();
   consecutive_failures_ = 0;
+  terrain_.Reset();
 }
 
 ControllerState Controller::MakeState() const {
@@ -226,12 +228,14 @@ void Controller::ComputeContacts(const ControllerState& state) noexcept {
   }
   Jc_.resize(3 * count, nv_);
   Jcd_qd_.resize(3 * count);
-  const Eigen::Vector3d n = state.ground_normal_W.normalized();
+  terrain_.Update(model_, ws_, wheel_bodies_, in_contact_, state.ground_normal_W,
+                  setup_.wheel_radius_m, setup_.control_period_s);
   int row = 0;
   for (int k = 0; k < kNumWheels; ++k) {
     const int body = wheel_bodies_[static_cast<std::size_t>(k)];
-    // Contact frame (t, b, u): u the ground normal, t the rolling direction (spin axis x n),
-    // b = u x t; it does not spin with the wheel.
+    // Contact frame (t, b, u): u the estimated normal of the terrain under this wheel, t the
+    // rolling direction (spin axis x n), b = u x t; it does not spin with the wheel.
+    const Eigen::Vector3d& n = terrain_.normal(k);
     const Eigen::Vector3d axis =
         ws_.X_WB[static_cast<std::size_t>(body)].rotation() * model_.body(body).axis_B;
     Eigen::Vector3d t = axis.cross(n);
@@ -369,7 +373,11 @@ ControllerStatus Controller::Update(const ControllerState& state,
     return out->status;
   }
   ComputeContacts(state);
-  ComputeTasks(state, reference);
+  // The wheel task rolls the terrain's arc length, not its horizontal projection.
+  reference_ = reference;
+  reference_.q_wheel += terrain_.angle_offset();
+  reference_.qd_wheel += terrain_.rate_offset();
+  ComputeTasks(state, reference_);
   const double t1 = Now();
   out->times.dynamics = t1 - t0;
   if (!contacts_.Compute(M_inv_, h_, Jc_, Jcd_qd_)) {

@@ -23,6 +23,7 @@
 #include "wbc/controller/qp_cost.h"
 #include "wbc/controller/stack_products.h"
 #include "wbc/controller/tasks.h"
+#include "wbc/controller/wheel_terrain.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/workspace.h"
 #include "wbc/model.h"
@@ -105,6 +106,12 @@ class Controller {
   const ContactElimination& contacts() const { return contacts_; }
   /// The lexicographic QP of the `hierarchical` formulation; nullptr for the others.
   const HierarchicalQp* hierarchy() const { return hierarchy_.get(); }
+  /// The terrain under the wheels as the last Update estimated it: contact normals, and the
+  /// wheel angles beyond the reference's (the wheel task tracks reference.q_wheel +
+  /// terrain().angle_offset(); docs/controller.md, "Terrain under the wheels").
+  const WheelTerrain& terrain() const { return terrain_; }
+  /// Contact frame of wheel k, world (columns t, b, u: rolling direction, lateral, normal).
+  const Eigen::Matrix3d& contact_frame(int k) const { return R_WC_[static_cast<std::size_t>(k)]; }
 
  private:
   bool ValidInput(const ControllerState& state,
@@ -137,6 +144,8 @@ class Controller {
   ContactElimination::VectorC Jcd_qd_;
   std::array<Eigen::Matrix3d, kNumWheels> R_WC_{};
   std::array<bool, kNumWheels> in_contact_{};
+  WheelTerrain terrain_;
+  ControllerReference reference_;  // the caller's with the terrain's wheel offsets added
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jc_wheel_;
   ContactElimination contacts_;
   NullspaceTaskMaps maps_;

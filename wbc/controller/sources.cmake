@@ -10,6 +10,7 @@ list(APPEND WBC_CONTROLLER_SOURCES
   controller/hierarchical_qp.cc
   controller/controller_params.cc
   controller/tasks.cc
+  controller/wheel_terrain.cc
   controller/controller.cc
   controller/motion_generator.cc
 )

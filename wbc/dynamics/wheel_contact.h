@@ -1,6 +1,7 @@
 #pragma once
-// Rolling wheel contacts on flat ground (Belhadj et al., eq. (6)-(8); docs/dynamics.md,
-// "Rolling contact").
+// Rolling wheel contacts on the plane of a ground normal n (Belhadj et al., eq. (6)-(8); world z:
+// flat ground, as the paper; the controller passes its estimate, docs/controller.md, "Terrain
+// under the wheels"; docs/dynamics.md, "Rolling contact").
 //
 // The contact point P is the lowest point of the wheel rim: P = C + d, d = -r s, where C is the
 // wheel centre (the wheel body's origin), r the radius, a the spin axis in world and

@@ -41,7 +41,7 @@ controller:
     # the weights": with these the default formulation is within 2 % of the strict hierarchy).
     - {name: com, type: com, priority: 0, weight: 1.0e4, angular: base_orientation,
        kp: [100, 100, 100, 400, 400, 400], kd: [20, 20, 20, 40, 40, 40]}
-    - {name: wheels, type: wheels, priority: 1, weight: 100.0, kp: 0.0, kd: 50.0}
+    - {name: wheels, type: wheels, priority: 1, weight: 100.0, kp: 625.0, kd: 50.0}
     - {name: end_effector, type: end_effector, priority: 2, weight: 1.0,
        kp: [200, 200, 200, 400, 400, 400], kd: [28, 28, 28, 40, 40, 40]}
     - {name: posture, type: posture, priority: 3, weight: 0.01, kp: 100.0, kd: 20.0}

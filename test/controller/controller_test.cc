@@ -249,8 +249,10 @@ TEST(Controller, WheelImpedanceIsTheWheelTaskInsideTheQp) {
   const TrueDynamics truth = SolveConstrained(model, state.q, state.v, out.tau);
   for (int k = 0; k < 4; ++k) {
     const int v = model.body(model.FindJoint(wheels[k])).v_index;
-    const double want = ref.qdd_wheel(k) + 20.0 * (ref.q_wheel(k) - q_wheel(k)) +
-                        2.0 * (ref.qd_wheel(k) - qd_wheel(k));
+    // The P term's error is clamped (tasks.h): 0.2 and 0.3 rad act as 0.1.
+    const double e = std::clamp(ref.q_wheel(k) - q_wheel(k), -wbc::kWheelMaxAngleErrorRad,
+                                wbc::kWheelMaxAngleErrorRad);
+    const double want = ref.qdd_wheel(k) + 20.0 * e + 2.0 * (ref.qd_wheel(k) - qd_wheel(k));
     EXPECT_NEAR(truth.qdd(v), want, 1e-6) << wheels[k];
   }
   EXPECT_LT((out.contact_force - truth.Fc).norm(), 1e-8 * truth.Fc.norm());

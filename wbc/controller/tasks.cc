@@ -1,5 +1,7 @@
 #include "wbc/controller/tasks.h"
 
+#include <algorithm>
+
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/errors.h"
 #include "wbc/spatial/spatial_inertia.h"
@@ -76,7 +78,8 @@ class ComTask final : public Task {
   }
 };
 
-// Eq. (27) in joint space: the wheel joints' accelerations.
+// Eq. (27) in joint space: the wheel joints' accelerations, the P term's angle error bounded
+// (kWheelMaxAngleErrorRad, tasks.h).
 class WheelTask final : public Task {
  public:
   WheelTask(const Model& model, const TaskRobotInfo& robot, const TaskConfig& config)
@@ -93,14 +96,15 @@ class WheelTask final : public Task {
                Eigen::Ref<Eigen::VectorXd> xdd_ref) noexcept override {
     J.setZero();
     Jd_qd.setZero();
-    Eigen::Vector4d ed;
+    Eigen::Vector4d e, ed;
     for (int k = 0; k < kNumWheels; ++k) {
       const int v = v_index_[static_cast<std::size_t>(k)];
       J(k, v) = 1.0;
       error_(k) = ctx.reference.q_wheel(k) - ctx.state.q(q_index_[static_cast<std::size_t>(k)]);
+      e(k) = std::clamp(error_(k), -kWheelMaxAngleErrorRad, kWheelMaxAngleErrorRad);
       ed(k) = ctx.reference.qd_wheel(k) - ctx.state.v(v);
     }
-    Impedance(ctx.reference.qdd_wheel, error_, ed, xdd_ref);
+    Impedance(ctx.reference.qdd_wheel, e, ed, xdd_ref);
   }
 
  private:

@@ -77,6 +77,14 @@ class Task {
   Eigen::VectorXd error_;
 };
 
+/// The wheels task's P term acts on the angle error clamped to this [rad] (its reported error
+/// is not clamped). With the shipped kp of 625 1/s^2 (kd 50 1/s: critically damped, time
+/// constant 2 / kd = 40 ms) that is at most 62.5 rad/s^2 (6 m/s^2 at the rim), below the
+/// reference governor's wheel_max_demand_rad_s2 of 100: an angle lost by slipping, which the
+/// wheel can only win back by moving the robot against the CoM task, asks for a bounded
+/// acceleration (docs/controller.md, "Terrain under the wheels").
+inline constexpr double kWheelMaxAngleErrorRad = 0.1;
+
 /// What the tasks need to know of the robot beyond the model.
 struct TaskRobotInfo {
   std::array<int, kNumWheels> wheel_bodies{};  ///< body index of each wheel, LF RF LH RH

@@ -17,3 +17,5 @@ wbcd_add_gtest(hierarchy_test SOURCES controller/hierarchy_test.cc
                LIBS wbcd::wbc_controller wbcd::config)
 wbcd_add_gtest(truncated_inverse_test SOURCES controller/truncated_inverse_test.cc
                LIBS wbcd::wbc_controller wbcd_test_support)
+wbcd_add_gtest(wheel_terrain_test SOURCES controller/wheel_terrain_test.cc
+               LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)

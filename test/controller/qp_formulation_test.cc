@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/QR>
 #include <cmath>
 
 #include "test/controller/random_dynamics.h"
@@ -80,6 +81,41 @@ TEST(JointSpaceCost, ProjectorRemovesContactForces) {
   ASSERT_TRUE(cost.Compute(f.elim, f.maps, f.xdd_ref, f.rows, 3, weights, 1e-9, &H, &g));
   const Eigen::MatrixXd P = cost.projector();
   EXPECT_LT((P * Eigen::MatrixXd(f.d.Jc).transpose()).norm(), 1e-9);
+}
+
+TEST(JointSpaceCost, ProjectorIsThePseudoInverseOfPqrSTimesPqrForAnyContactCount) {
+  // P = pinv(Pqr S') Pqr by its definition (QR of Jc', a complete orthogonal decomposition for
+  // the pseudo-inverse) against the cost's: the null-space form for 2-4 wheels, the QR path
+  // for 0-1.
+  for (int wheels = 0; wheels <= 4; ++wheels) {
+    SCOPED_TRACE(wheels);
+    std::mt19937 rng(40 + static_cast<unsigned>(wheels));
+    const wbcd::test::RandomDynamics d = wbcd::test::MakeRandomDynamics(kNv, 3 * wheels, &rng);
+    wbc::ContactElimination elim(kNv);
+    ASSERT_TRUE(elim.Compute(d.M_inv, d.h, d.Jc, d.Jcd_qd));
+    wbc::NullspaceTaskMaps maps(kNv);
+    maps.set_compute_projected_forces(true);
+    const wbc::NullspaceTaskMaps::MatrixSN J = wbcd::test::RandomMatrix(6, kNv, &rng);
+    const wbc::NullspaceTaskMaps::VectorS zero = wbc::NullspaceTaskMaps::VectorS::Zero(6);
+    const int rows[2] = {0, 6};
+    ASSERT_TRUE(maps.Compute(d.M_inv, d.h, elim, J, zero, rows, 1, 1e-9));
+    wbc::JointSpaceCost cost(kNv);
+    const double weight = 1.0;
+    wbc::MatrixAA H;
+    wbc::VectorA g;
+    ASSERT_TRUE(cost.Compute(elim, maps, zero, rows, 1, &weight, 1e-9, &H, &g));
+    const int k = 3 * wheels;
+    Eigen::MatrixXd Pqr = Eigen::MatrixXd::Identity(kNv, kNv);
+    if (k > 0) {
+      const Eigen::MatrixXd Jc_T = Eigen::MatrixXd(d.Jc).transpose();
+      const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(Jc_T).householderQ();
+      Pqr = Q.rightCols(kNv - k).transpose();
+    }
+    const Eigen::MatrixXd A = Pqr.rightCols(kNa);
+    const Eigen::MatrixXd P_ref = A.completeOrthogonalDecomposition().pseudoInverse() * Pqr;
+    const Eigen::MatrixXd P = cost.projector();
+    EXPECT_LT((P - P_ref).norm(), 1e-9 * P_ref.norm());
+  }
 }
 
 wbc::ConstraintSettings Settings() {

@@ -1,6 +1,8 @@
 #include "wbc/controller/qp_cost.h"
 
+#include "wbc/controller/triangular_columns.h"
 #include "wbc/errors.h"
+#include "wbc/model.h"
 
 namespace wbc {
 namespace {
@@ -47,6 +49,42 @@ void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
 
 JointSpaceCost::JointSpaceCost(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
 
+bool JointSpaceCost::ProjectorFromContactNullspace(
+    const BoundedMatrix<kMaxContactRows, kMaxDof>& Jc) noexcept {
+  // With Q = [Q1 Q2] the QR basis of Jc' and Pqr = Q2', Pqr S' has full row rank for nc >= 2 and
+  //   P = S Q2 inv(Q2' S'S Q2) Q2',   S'S = I - E'E  (E: the base's six rows),
+  // so inv(I - U'U) = I + U' inv(I - U U') U with U = E Q2 (push-through) gives, with
+  // N = Q2 Q2' = I - Jc' inv(Jc Jc') Jc the projector onto Jc's null space and
+  // I - N_bb = Z_b Z_b' (Z = Jc' R^-T, Jc Jc' = R R'):
+  //   P = S [N + N_:b inv(Z_b Z_b') N_b:]
+  // the same matrix without the nv x nv Q or the (nv - 3nc) x (nv - 3nc) Gram matrix.
+  const int n = nv_;
+  const int na = n - kBaseNv;
+  const int k = static_cast<int>(Jc.rows());
+  BoundedMatrix<kMaxContactRows, kMaxContactRows> JcJcT(k, k);
+  JcJcT.noalias() = Jc * Jc.transpose();
+  llt_c_.compute(JcJcT);
+  if (llt_c_.info() != Eigen::Success) return false;
+  Z_ = Jc.transpose();
+  SolveRightLowerTransposed(llt_c_.matrixLLT(), &Z_);
+  N_.setIdentity(n, n);
+  N_.selfadjointView<Eigen::Lower>().rankUpdate(Z_, -1.0);
+  N_.triangularView<Eigen::StrictlyUpper>() = N_.transpose();
+  const Eigen::Matrix<double, 6, 6> base_gram =
+      Z_.topRows<kBaseNv>() * Z_.topRows<kBaseNv>().transpose();
+  llt_b_.compute(base_gram);
+  // Not positive definite, or so ill-conditioned that its inverse would amplify round-off: the
+  // QR path, which damps such a Gram matrix.
+  if (llt_b_.info() != Eigen::Success) return false;
+  const double min_pivot = llt_b_.matrixLLT().diagonal().minCoeff();
+  if (!(min_pivot * min_pivot > 1e-10 * base_gram.trace() / kBaseNv)) return false;
+  BoundedMatrix<kBaseNv, kMaxDof> T = N_.topRows<kBaseNv>();
+  llt_b_.solveInPlace(T);
+  P_ = N_.bottomRows(na);
+  P_.noalias() += N_.block(kBaseNv, 0, na, kBaseNv) * T;
+  return true;
+}
+
 bool JointSpaceCost::Compute(const ContactElimination& contacts, const NullspaceTaskMaps& maps,
                              const NullspaceTaskMaps::VectorS& xdd_ref, const int* task_rows,
                              int num_tasks, const double* task_weight, double eps, MatrixAA* H,
@@ -54,50 +92,52 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   const int n = nv_;
   const int na = n - 6;
   const int k = contacts.contact_rows();
-  // Pqr: the rows of Q' orthogonal to the range of Jc' (Mistry and Righetti's decomposition):
-  // Pqr (Jc' Fc) = 0 removes the contact forces from eq. (2).
-  if (k > 0) {
-    BoundedMatrix<kMaxDof, kMaxContactRows> Jc_T = contacts.Jc().transpose();
-    qr_.compute(Jc_T);
-    Q_ = qr_.householderQ();
-    Pqr_ = Q_.rightCols(n - k).transpose();
-  } else {
-    Pqr_.setIdentity(n, n);
-  }
-  // Pqr S' = the actuated columns of Pqr ((n - k) x na); P = pinv(Pqr S') Pqr. Pqr S' has full
-  // rank for any contact set the elimination accepts, but not always full row rank: with fewer
-  // than two wheels in contact it has n - k > na rows (28 - 3 nc > 22) and its row Gram matrix
-  // is singular. So the pseudo-inverse is taken through the smaller Gram matrix:
-  //   n - k <= na:  pinv(A) = A' inv(A A')   (full row rank, nc >= 2)
-  //   n - k >  na:  pinv(A) = inv(A' A) A'   (full column rank, nc <= 1)
-  // and if that Gram matrix is still not positive definite (a degenerate contact geometry), it
-  // is damped by kGramDamping of its mean diagonal entry (Tikhonov; the damped inverse then
-  // differs from the pseudo-inverse only in directions with singular values below
-  // sqrt(kGramDamping) of the typical one).
-  constexpr double kGramDamping = 1e-10;
-  Pqr_S_T_ = Pqr_.rightCols(na);
-  const bool right_inverse = n - k <= na;
-  const int gram_dim = right_inverse ? n - k : na;
-  BoundedMatrix<kMaxDof, kMaxDof> gram(gram_dim, gram_dim);
-  if (right_inverse) {
-    gram.noalias() = Pqr_S_T_ * Pqr_S_T_.transpose();
-  } else {
-    gram.noalias() = Pqr_S_T_.transpose() * Pqr_S_T_;
-  }
-  llt_.compute(gram);
-  if (llt_.info() != Eigen::Success) {
-    const double damping = kGramDamping * (gram.trace() / gram_dim + 1e-300);
-    gram.diagonal().array() += damping;
+  if (k < kBaseNv || !ProjectorFromContactNullspace(contacts.Jc())) {
+    // Pqr: the rows of Q' orthogonal to the range of Jc' (Mistry and Righetti's decomposition):
+    // Pqr (Jc' Fc) = 0 removes the contact forces from eq. (2).
+    if (k > 0) {
+      BoundedMatrix<kMaxDof, kMaxContactRows> Jc_T = contacts.Jc().transpose();
+      qr_.compute(Jc_T);
+      Q_ = qr_.householderQ();
+      Pqr_ = Q_.rightCols(n - k).transpose();
+    } else {
+      Pqr_.setIdentity(n, n);
+    }
+    // Pqr S' = the actuated columns of Pqr ((n - k) x na); P = pinv(Pqr S') Pqr. Pqr S' has full
+    // rank for any contact set the elimination accepts, but not always full row rank: with fewer
+    // than two wheels in contact it has n - k > na rows (28 - 3 nc > 22) and its row Gram matrix
+    // is singular. So the pseudo-inverse is taken through the smaller Gram matrix:
+    //   n - k <= na:  pinv(A) = A' inv(A A')   (full row rank, nc >= 2)
+    //   n - k >  na:  pinv(A) = inv(A' A) A'   (full column rank, nc <= 1)
+    // and if that Gram matrix is still not positive definite (a degenerate contact geometry), it
+    // is damped by kGramDamping of its mean diagonal entry (Tikhonov; the damped inverse then
+    // differs from the pseudo-inverse only in directions with singular values below
+    // sqrt(kGramDamping) of the typical one).
+    constexpr double kGramDamping = 1e-10;
+    Pqr_S_T_ = Pqr_.rightCols(na);
+    const bool right_inverse = n - k <= na;
+    const int gram_dim = right_inverse ? n - k : na;
+    BoundedMatrix<kMaxDof, kMaxDof> gram(gram_dim, gram_dim);
+    if (right_inverse) {
+      gram.noalias() = Pqr_S_T_ * Pqr_S_T_.transpose();
+    } else {
+      gram.noalias() = Pqr_S_T_.transpose() * Pqr_S_T_;
+    }
     llt_.compute(gram);
-    if (llt_.info() != Eigen::Success) return false;
-  }
-  if (right_inverse) {
-    BoundedMatrix<kMaxDof, kMaxDof> gram_inv_Pqr = Pqr_;
-    llt_.solveInPlace(gram_inv_Pqr);
-    P_.noalias() = Pqr_S_T_.transpose() * gram_inv_Pqr;
-  } else {
-    P_.noalias() = Pqr_S_T_.transpose() * Pqr_;
-    llt_.solveInPlace(P_);
+    if (llt_.info() != Eigen::Success) {
+      const double damping = kGramDamping * (gram.trace() / gram_dim + 1e-300);
+      gram.diagonal().array() += damping;
+      llt_.compute(gram);
+      if (llt_.info() != Eigen::Success) return false;
+    }
+    if (right_inverse) {
+      BoundedMatrix<kMaxDof, kMaxDof> gram_inv_Pqr = Pqr_;
+      llt_.solveInPlace(gram_inv_Pqr);
+      P_.noalias() = Pqr_S_T_.transpose() * gram_inv_Pqr;
+    } else {
+      P_.noalias() = Pqr_S_T_.transpose() * Pqr_;
+      llt_.solveInPlace(P_);
+    }
   }
 
   H->setZero(na, na);
@@ -106,10 +146,21 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   c_.setZero(na);
   const auto& A_T = maps.A_T();
   const auto& B = maps.B();
+  // || c_i - D_i tau ||^2 w_i  ->  H += w D' D (its upper triangle; Symmetrize mirrors it),
+  // g -= w D' c. D and c change only at a task of rank > 0, so the tasks between two changes
+  // add their weights to one update (the posture task after a full stack adds no product).
+  double pending_weight = 0.0;
+  auto add_pending = [&]() noexcept {
+    if (pending_weight == 0.0) return;
+    H->selfadjointView<Eigen::Upper>().rankUpdate(D_.transpose(), pending_weight);
+    g->noalias() -= pending_weight * D_.transpose() * c_;
+    pending_weight = 0.0;
+  };
   for (int i = 0; i < num_tasks; ++i) {
     const int row = task_rows[i];
     const int m = task_rows[i + 1] - row;
     if (maps.rank(i) > 0) {
+      add_pending();
       // Q_i|pre = P J_i|pre' L_i|pre = P (L_i|pre J_i|pre)'   (na x m), eq. (22); a rank-0 task
       // has L_i|pre J_i|pre = 0 and adds nothing to D and c.
       BoundedMatrix<kMaxActuated, kMaxTaskDim> Qi(na, m);
@@ -118,11 +169,9 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
       BoundedVector<kMaxTaskDim> e = xdd_ref.segment(row, m) - B.segment(row, m);
       c_.noalias() += Qi * e;
     }
-    // || c_i - D_i tau ||^2 w_i  ->  H += w D' D (its upper triangle; Symmetrize mirrors it),
-    // g -= w D' c
-    H->selfadjointView<Eigen::Upper>().rankUpdate(D_.transpose(), task_weight[i]);
-    g->noalias() -= task_weight[i] * D_.transpose() * c_;
+    pending_weight += task_weight[i];
   }
+  add_pending();
   Regularize(eps, H);
   Symmetrize(H);
   return H->allFinite() && g->allFinite();

@@ -56,7 +56,15 @@ class JointSpaceCost {
 
  private:
   int nv_;
+  /// P without the QR of Jc' when Pqr S' has full row rank (nc >= 2), false if the base rows of
+  /// the contact null space's complement are singular (then the QR path, which damps).
+  bool ProjectorFromContactNullspace(const BoundedMatrix<kMaxContactRows, kMaxDof>& Jc) noexcept;
+
   Eigen::HouseholderQR<BoundedMatrix<kMaxDof, kMaxContactRows>> qr_;
+  Eigen::LLT<BoundedMatrix<kMaxContactRows, kMaxContactRows>> llt_c_;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt_b_;
+  BoundedMatrix<kMaxDof, kMaxContactRows> Z_;  // Jc' R^-T, Jc Jc' = R R'
+  BoundedMatrix<kMaxDof, kMaxDof> N_;          // I - Z Z', the projector onto Jc's null space
   BoundedMatrix<kMaxDof, kMaxDof> Q_;
   BoundedMatrix<kMaxDof, kMaxDof> Pqr_;
   BoundedMatrix<kMaxDof, kMaxActuated> Pqr_S_T_;

@@ -14,9 +14,15 @@ bool TruncatedInverse::Decompose(const Matrix& lambda_inv, double threshold,
   const Eigen::Index m = lambda_inv.rows();
   rank_ = 0;
   if (m == 0 || !lambda_inv.allFinite()) return false;
-  eig_.compute(lambda_inv);
+  return EigenRank(lambda_inv, threshold, scale);
+}
+
+bool TruncatedInverse::EigenRank(const Matrix& A, double threshold, double scale) noexcept {
+  rank_ = 0;
+  eig_.compute(A);
   if (eig_.info() != Eigen::Success) return false;
   const auto& sigma = eig_.eigenvalues();  // ascending
+  const Eigen::Index m = A.rows();
   const double sigma_max = sigma(m - 1);
   if (!(sigma_max > 0.0)) return false;
   const double floor = threshold * (scale > 0.0 ? scale : sigma_max);
@@ -97,16 +103,8 @@ bool TruncatedInverse::LowRankProjector(const Matrix& lambda_inv, double thresho
     return true;
   }
   // Something below the floor: C = V D V' and U_r = F V_r D_r^-1/2.
-  eig_.compute(C_);
-  if (eig_.info() != Eigen::Success) return false;
-  const auto& sigma = eig_.eigenvalues();  // ascending
-  const double sigma_max = sigma(r - 1);
-  if (!(sigma_max > 0.0)) return false;
-  const double floor = threshold * (scale > 0.0 ? scale : sigma_max);
-  Eigen::Index first = r;
-  while (first > 0 && sigma(first - 1) > floor) --first;
-  rank_ = static_cast<int>(r - first);
-  if (rank_ == 0) return false;
+  if (!EigenRank(C_, threshold, scale)) return false;
+  const auto& sigma = eig_.eigenvalues();
   WU_.noalias() = F.lazyProduct(eig_.eigenvectors().rightCols(rank_));  // U_r D_r^1/2
   const auto kept = sigma.tail(rank_);
   K_.noalias() = WU_ * kept.cwiseInverse().asDiagonal();  // U_r D_r^-1/2

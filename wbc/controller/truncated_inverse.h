@@ -67,6 +67,9 @@ class TruncatedInverse {
   int rank() const { return rank_; }
 
  private:
+  /// The eigen-decomposition of A into eig_ and eq. (20)'s rank: the eigenvalues above
+  /// threshold x scale (scale <= 0: x the largest) are kept; false if nothing is kept.
+  bool EigenRank(const Matrix& A, double threshold, double scale) noexcept;
   /// The eigen-decomposition and the rank; false if nothing is kept.
   bool Decompose(const Matrix& lambda_inv, double threshold, double scale) noexcept;
   /// ComputeProjector's P and K, with the same rank rule, from a pivoted Cholesky factor F of

@@ -2,8 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace wbc {
+namespace {
+
+// A(dst, a) -= c A(src, a) for a on j's path to the root, j included: the one row operation of
+// the factor and of its inverse. The base's six (a chain, ancestors of every coordinate) go as a
+// short row segment, the joints by the tree.
+template <typename MatrixT>
+void SubtractOnPath(const std::vector<int>& parent, int j, int dst, int src, double c,
+                    MatrixT& A) noexcept {
+  if (j >= kBaseNv) {
+    for (int a = j; a >= kBaseNv; a = parent[static_cast<std::size_t>(a)])
+      A(dst, a) -= c * A(src, a);
+    A.row(dst).template head<kBaseNv>() -= c * A.row(src).template head<kBaseNv>();
+  } else {
+    A.row(dst).head(j + 1) -= c * A.row(src).head(j + 1);  // the base chain: 0 .. j
+  }
+}
+
+}  // namespace
 
 bool FactorizeMassMatrixLtl(Workspace* ws) noexcept {
   Eigen::MatrixXd& H = ws->M_ltl;
@@ -11,8 +30,7 @@ bool FactorizeMassMatrixLtl(Workspace* ws) noexcept {
   const auto& lambda = ws->v_parent;
   auto up = [&lambda](int i) { return lambda[static_cast<std::size_t>(i)]; };
   // RBDA Table 6.3 on the lower triangle, from the last coordinate up: row k ends as L(k, .),
-  // non-zero at k's ancestors. The base's six (a chain, ancestors of every coordinate) go as
-  // short row operations, the joints by the tree.
+  // non-zero at k's ancestors.
   for (int k = ws->nv - 1; k >= 0; --k) {
     if (!(H(k, k) > 0.0)) return false;  // also false for NaN
     const double d = std::sqrt(H(k, k));
@@ -20,15 +38,7 @@ bool FactorizeMassMatrixLtl(Workspace* ws) noexcept {
     const int base_cols = std::min(k, kBaseNv);  // k's base ancestors: 0 .. base_cols - 1
     for (int i = up(k); i >= kBaseNv; i = up(i)) H(k, i) /= d;
     H.row(k).head(base_cols) /= d;
-    for (int i = up(k); i >= 0; i = up(i)) {
-      const double hki = H(k, i);
-      if (i >= kBaseNv) {
-        for (int j = i; j >= kBaseNv; j = up(j)) H(i, j) -= hki * H(k, j);
-        H.row(i).head<kBaseNv>() -= hki * H.row(k).head<kBaseNv>();
-      } else {
-        H.row(i).head(i + 1) -= hki * H.row(k).head(i + 1);  // the base chain: 0 .. i
-      }
-    }
+    for (int i = up(k); i >= 0; i = up(i)) SubtractOnPath(lambda, i, i, k, H(k, i), H);
   }
   return true;
 }
@@ -41,20 +51,10 @@ void MassMatrixInverseLtl(const Workspace& ws, Eigen::Ref<Eigen::MatrixXd> L_inv
   auto up = [&lambda](int i) { return lambda[static_cast<std::size_t>(i)]; };
   // X = L^-1 row by row, ancestors first: L X = I gives, for k an ancestor of i,
   //   X(i, k) = -(1 / L(i, i)) sum over j on the path from k up to i's parent of L(i, j) X(j, k).
-  // Every coordinate descends from the base's six, whose chain makes X's first six columns dense
-  // below the base block: those go as short row operations, the joints' columns by the tree.
   auto& X = L_inv;
   X.setZero();
   for (int i = 0; i < n; ++i) {
-    for (int j = up(i); j >= 0; j = up(j)) {
-      const double lij = L(i, j);
-      if (j >= kBaseNv) {
-        for (int k = j; k >= kBaseNv; k = up(k)) X(i, k) -= lij * X(j, k);
-        X.row(i).head<kBaseNv>() -= lij * X.row(j).head<kBaseNv>();
-      } else {
-        X.row(i).head(j + 1) -= lij * X.row(j).head(j + 1);  // the base chain: 0 .. j
-      }
-    }
+    for (int j = up(i); j >= 0; j = up(j)) SubtractOnPath(lambda, j, i, j, L(i, j), X);
     const double d = 1.0 / L(i, i);
     X(i, i) = d;
     for (int k = up(i); k >= 0; k = up(k)) X(i, k) *= d;

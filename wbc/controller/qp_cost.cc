@@ -1,5 +1,7 @@
 #include "wbc/controller/qp_cost.h"
 
+#include <cmath>
+
 #include "wbc/controller/triangular_columns.h"
 #include "wbc/errors.h"
 #include "wbc/model.h"
@@ -62,7 +64,7 @@ bool JointSpaceCost::ProjectorFromContactNullspace(
   const int na = n - kBaseNv;
   const int k = static_cast<int>(Jc.rows());
   BoundedMatrix<kMaxContactRows, kMaxContactRows> JcJcT(k, k);
-  JcJcT.noalias() = Jc * Jc.transpose();
+  JcJcT.noalias() = Jc.lazyProduct(Jc.transpose());
   llt_c_.compute(JcJcT);
   if (llt_c_.info() != Eigen::Success) return false;
   Z_ = Jc.transpose();
@@ -71,17 +73,19 @@ bool JointSpaceCost::ProjectorFromContactNullspace(
   N_.selfadjointView<Eigen::Lower>().rankUpdate(Z_, -1.0);
   N_.triangularView<Eigen::StrictlyUpper>() = N_.transpose();
   const Eigen::Matrix<double, 6, 6> base_gram =
-      Z_.topRows<kBaseNv>() * Z_.topRows<kBaseNv>().transpose();
+      Z_.topRows<kBaseNv>().lazyProduct(Z_.topRows<kBaseNv>().transpose());
   llt_b_.compute(base_gram);
   // Not positive definite, or so ill-conditioned that its inverse would amplify round-off: the
   // QR path, which damps such a Gram matrix.
   if (llt_b_.info() != Eigen::Success) return false;
   const double min_pivot = llt_b_.matrixLLT().diagonal().minCoeff();
   if (!(min_pivot * min_pivot > 1e-10 * base_gram.trace() / kBaseNv)) return false;
-  BoundedMatrix<kBaseNv, kMaxDof> T = N_.topRows<kBaseNv>();
-  llt_b_.solveInPlace(T);
+  // N_:b inv(Z_b Z_b') N_b: = Y Y' with Y = N_:b R_b^-T (Z_b Z_b' = R_b R_b'): a rank-6 update.
+  Y_ = N_.leftCols<kBaseNv>();
+  SolveRightLowerTransposed(llt_b_.matrixLLT(), &Y_);
+  N_.selfadjointView<Eigen::Lower>().rankUpdate(Y_, 1.0);
+  N_.triangularView<Eigen::StrictlyUpper>() = N_.transpose();
   P_ = N_.bottomRows(na);
-  P_.noalias() += N_.block(kBaseNv, 0, na, kBaseNv) * T;
   return true;
 }
 
@@ -92,6 +96,7 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   const int n = nv_;
   const int na = n - 6;
   const int k = contacts.contact_rows();
+  if (num_tasks < 1 || num_tasks > NullspaceTaskMaps::kMaxTasks) return false;
   if (k < kBaseNv || !ProjectorFromContactNullspace(contacts.Jc())) {
     // Pqr: the rows of Q' orthogonal to the range of Jc' (Mistry and Righetti's decomposition):
     // Pqr (Jc' Fc) = 0 removes the contact forces from eq. (2).
@@ -144,15 +149,20 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   g->setZero(na);
   D_.setZero(na, na);
   c_.setZero(na);
+  sqrtW_D_.resize(num_tasks * na, na);
   const auto& A_T = maps.A_T();
   const auto& B = maps.B();
   // || c_i - D_i tau ||^2 w_i  ->  H += w D' D (its upper triangle; Symmetrize mirrors it),
   // g -= w D' c. D and c change only at a task of rank > 0, so the tasks between two changes
   // add their weights to one update (the posture task after a full stack adds no product).
+  // The updates are stacked as rows sqrt(w) D of one matrix and applied at the end as one
+  // rank update (the same sum, one product instead of one per change of D).
   double pending_weight = 0.0;
+  int stacked = 0;
   auto add_pending = [&]() noexcept {
     if (pending_weight == 0.0) return;
-    H->selfadjointView<Eigen::Upper>().rankUpdate(D_.transpose(), pending_weight);
+    sqrtW_D_.middleRows(stacked, na) = std::sqrt(pending_weight) * D_;
+    stacked += na;
     g->noalias() -= pending_weight * D_.transpose() * c_;
     pending_weight = 0.0;
   };
@@ -172,6 +182,7 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
     pending_weight += task_weight[i];
   }
   add_pending();
+  H->selfadjointView<Eigen::Upper>().rankUpdate(sqrtW_D_.topRows(stacked).transpose());
   Regularize(eps, H);
   Symmetrize(H);
   return H->allFinite() && g->allFinite();

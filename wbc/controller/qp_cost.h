@@ -64,12 +64,17 @@ class JointSpaceCost {
   Eigen::LLT<BoundedMatrix<kMaxContactRows, kMaxContactRows>> llt_c_;
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt_b_;
   BoundedMatrix<kMaxDof, kMaxContactRows> Z_;  // Jc' R^-T, Jc Jc' = R R'
-  BoundedMatrix<kMaxDof, kMaxDof> N_;          // I - Z Z', the projector onto Jc's null space
+  BoundedMatrix<kMaxDof, kMaxDof> N_;          // I - Z Z', Jc's null-space projector (then + Y Y')
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::ColMajor, kMaxDof, 6> Y_;  // N_:b R_b^-T
   BoundedMatrix<kMaxDof, kMaxDof> Q_;
   BoundedMatrix<kMaxDof, kMaxDof> Pqr_;
   BoundedMatrix<kMaxDof, kMaxActuated> Pqr_S_T_;
   Eigen::LLT<BoundedMatrix<kMaxDof, kMaxDof>> llt_;
   BoundedMatrix<kMaxActuated, kMaxDof> P_;
+  /// sqrt(w_i) D_i of every change of D, stacked (at most one block of na rows per task).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
+                NullspaceTaskMaps::kMaxTasks * kMaxActuated, kMaxActuated>
+      sqrtW_D_;
   MatrixAA D_;  // sum_{j<=i} Q_j A_j'
   VectorA c_;   // sum_{j<=i} Q_j (xdd*_j - B_j)
 };

@@ -167,6 +167,53 @@ TEST(StrictHierarchy, LowerTasksCannotChangeAHigherTasksOptimum) {
   }
 }
 
+// The nested null-space basis and the unconstrained step of HierarchicalQp against its reference
+// form (the basis of all stacked rows at every level, every level through the solver) on the
+// conflicting cases, where friction is active: the same torques within rounding.
+TEST(StrictHierarchy, NestedBasisGivesTheReferenceFormsTorques) {
+  const int K = static_cast<int>(Robot().config.controller.tasks.size());
+  wbc::ControllerSetup reference_setup = StackSetup(wbc::Formulation::kHierarchical, K);
+  reference_setup.reference_tick = true;
+  wbc::Controller fast(Robot().model, StackSetup(wbc::Formulation::kHierarchical, K));
+  wbc::Controller reference(Robot().model, reference_setup);
+  wbc::ControllerOutput out = fast.MakeOutput();
+  wbc::ControllerOutput out_ref = reference.MakeOutput();
+  int constrained = 0;
+  int levels_differ = 0;
+  double worst = 0.0;               // ticks with the same levels solved
+  double worst_other_levels = 0.0;  // the others
+  for (const Conflict& conflict : kConflicts) {
+    std::mt19937 rng(3);
+    for (int k = 0; k < 5; ++k) {
+      const Case c = MakeCase(fast, &rng, conflict.elbow, conflict.reach, conflict.com_accel);
+      // Twice: the second tick starts from each level's warm start.
+      for (int tick = 0; tick < 2; ++tick) {
+        ASSERT_EQ(fast.Update(c.state, c.ref, &out), wbc::ControllerStatus::kOk);
+        ASSERT_EQ(reference.Update(c.state, c.ref, &out_ref), wbc::ControllerStatus::kOk);
+        // A lower level whose feasible set is (numerically) the point x* left by the levels
+        // above may end as "infeasible" in either form, on round-off: the torques are x* then.
+        const bool same_levels =
+            fast.hierarchy()->levels_solved() == reference.hierarchy()->levels_solved();
+        if (!same_levels) ++levels_differ;
+        if (out_ref.qp_active_constraints > 0) ++constrained;
+        double& w = same_levels ? worst : worst_other_levels;
+        w = std::max(w, (out.tau - out_ref.tau).lpNorm<Eigen::Infinity>() /
+                            (1.0 + out_ref.tau.lpNorm<Eigen::Infinity>()));
+      }
+    }
+  }
+  std::printf(
+      "nested basis vs reference form: %d of 30 ticks constrained, %d with other levels solved, "
+      "tau %.2e relative (%.2e where the levels differ)\n",
+      constrained, levels_differ, worst, worst_other_levels);
+  EXPECT_GT(constrained, 10);  // the comparison covers the solver path, not only the fast one
+  // At these saturated vertices (friction on several wheels, torque bounds) the optimum moves
+  // with round-off within the solver's feasibility tolerance, 1e-10 (1 + |b|) on rows of size
+  // 1e2-1e3: measured 2.9e-8 (7.4e-8 where the levels differ). A wrong basis gives 1e-1 and more.
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst_other_levels, 1e-6);
+}
+
 // Wheels LF RF LH RH in contact: 0, 1, 2, 3 and 4 of them.
 constexpr std::array<bool, 4> kContactSets[] = {{false, false, false, false},
                                                 {true, false, false, false},

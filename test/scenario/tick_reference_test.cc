@@ -90,9 +90,10 @@ TEST_P(TickReference, SameTorquesOnTheDoorMissionsTicks) {
   EXPECT_LT(m.error, 1e-6);  // the posture rows of the joint-space cost: 7e-8 measured
 }
 
-INSTANTIATE_TEST_SUITE_P(NullspaceFormulations, TickReference,
+INSTANTIATE_TEST_SUITE_P(FasterFormulations, TickReference,
                          ::testing::Values(wbc::Formulation::kNullspaceOpspace,
-                                           wbc::Formulation::kNullspaceJointspace),
+                                           wbc::Formulation::kNullspaceJointspace,
+                                           wbc::Formulation::kHierarchical),
                          [](const auto& info) { return std::string(wbc::ToString(info.param)); });
 
 }  // namespace

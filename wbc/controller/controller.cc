@@ -114,6 +114,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   if (setup.config.formulation == Formulation::kHierarchical) {
     hierarchy_ =
         std::make_unique<HierarchicalQp>(qp_dims_, static_cast<int>(tasks_.size()), qp_settings);
+    hierarchy_->set_reference_form(setup.reference_tick);
   }
   result_ = qp::QpResult(qp_dims_);
   warm_ = qp::ActiveSet(qp_dims_);

@@ -15,23 +15,33 @@
 // The last condition is exact for least-squares levels: ||A_p' D x - b||^2 is strictly convex in
 // A_p' D x, so over a convex feasible set the optimal task acceleration is unique and the set of
 // optimal torques is {x feasible : A_p' D x = A_p' D x*_p}. It is implemented as a null-space
-// parametrization x = x*_{j-1} + Z_j u, with Z_j an orthonormal basis of the null space of the
-// stacked higher rows, from a column-pivoted Householder QR of their transpose, the rows
-// normalized to unit length first (so that the rank does not depend on the tasks' units) and a
-// pivot counted as non-zero above kRankTolerance of the largest. Why not equality rows in the
-// solver: near a singularity the stacked rows are nearly dependent, and equality rows then
-// give the dual method a badly conditioned working set and huge multipliers; the basis removes
-// those directions once, and x*_{j-1} (feasible) makes u = 0 a feasible start of every level.
-// After the last task, a regularization level min ||x||^2 fixes what is left (the internal
-// contact forces); that is the eps ||tau||^2 of the other formulations.
+// parametrization x = x*_{j-1} + Z_j u, with Z_j (na x k_j) an orthonormal basis of the null
+// space of the stacked higher rows. The basis is nested: Z_{j+1} = Z_j N_j, with N_j an
+// orthonormal basis of the null space of level j's rows seen from the directions still free
+// (its unit-normalized rows times Z_j, m_j x k_j), from a column-pivoted Householder QR of their
+// transpose; a pivot counts as non-zero above kRankTolerance (the rows have unit length, so
+// the rank does not depend on the tasks' units). Level j then costs a k_j x m_j QR and products
+// with k_j columns, not a QR of every row above it in all na directions (docs/controller.md,
+// "The strict hierarchy"). Why not equality rows in the solver: near a singularity the stacked
+// rows are nearly dependent, and equality rows then give the dual method a badly conditioned
+// working set and huge multipliers; the basis removes those directions once, and x*_{j-1}
+// (feasible) makes u = 0 a feasible start of every level. After the last task, a regularization
+// level min ||x||^2 fixes what is left (the internal contact forces); that is the eps ||tau||^2
+// of the other formulations.
 //
-// Every level is solved by one wbc::qp::ActiveSetSolver (the tick's real-time solver), sized
-// once: n = na variables u (directions of Z that do not exist are padded with zero columns and
-// regularized to u = 0), no equality, the constraint rows and the torque bounds as m + na rows.
-// Each level keeps its own warm-start active set. Everything is sized in the constructor; Solve
-// allocates nothing and throws nothing.
+// Every level is solved by a wbc::qp::ActiveSetSolver (the tick's real-time solver) of its own
+// size: one solver per null-space dimension k = 1 .. na, each sized once (k variables u, no
+// equality, the constraint rows and the torque bounds as m + na rows). Each level keeps its own
+// warm-start active set (rows only: a level has no bounds on u). The reference form
+// (set_reference_form, the reference tick of ControllerSetup::reference_tick) is the
+// implementation before the nested basis: the basis from a QR of all stacked rows at every level,
+// padded with zero columns to na, every level solved in na variables; it gives the same solution
+// within rounding. Everything is sized in the constructor; Solve allocates nothing and throws
+// nothing.
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <memory>
 #include <vector>
 
 #include "wbc/controller/fixed_size.h"
@@ -70,38 +80,65 @@ class HierarchicalQp {
   /// Forgets the warm starts of every level.
   void Reset() noexcept;
 
+  /// The reference form (the implementation before the nested basis, see above), for the
+  /// reference tick. Off by default.
+  void set_reference_form(bool on) noexcept { reference_form_ = on; }
+
   /// The solution in the scaled torques x (tau = scale .* x).
   const Eigen::VectorXd& x() const { return x_; }
   int levels_solved() const { return levels_solved_; }
   /// Solver iterations summed over the levels of the last Solve.
   int iterations() const { return iterations_; }
-  /// Active rows and bounds at the last level solved (its rows are the m + na of the base QP).
+  /// Active rows at the last level solved (its rows are the m + na of the base QP).
   int active_constraints() const { return active_; }
   /// Free directions left below level j (na at j = 0) by the last Solve.
   int free_directions(int level) const { return free_[static_cast<std::size_t>(level)]; }
 
  private:
-  // Rebuilds Z_ from the first `rows` rows of stacked_ (unit rows). Returns the null dimension.
-  int UpdateNullSpace(int rows) noexcept;
+  // The level's rows of Aj_ (`rows` of them) are kept by every lower level: their unit scale
+  // for NestBasis, in the reference form the unit rows appended to stacked_.
+  void KeepLevelRows(int rows, int* stacked_rows) noexcept;
+  // Shrinks Z_ to the null space, within the current basis, of the level's rows Y_ (Aj Z, each
+  // scaled by row_scale_). Returns the new dimension.
+  int NestBasis(int rows) noexcept;
+  // The reference form: Z_ from the first `rows` rows of stacked_ (unit rows), padded to na
+  // columns. Returns the null dimension.
+  int ReferenceBasis(int rows) noexcept;
+  // Takes the level's unconstrained minimum into x_ when it is feasible; false (x_ unchanged)
+  // when it is not, or H is not positive definite: the solver then decides.
+  bool UnconstrainedStep(const qp::QpProblem& problem, const qp::QpProblem& level) noexcept;
   double Now() const noexcept;
 
   int na_;
   int m_;  // rows of the base QP
   qp::ActiveSetSettings settings_;
-  qp::QpDimensions dims_;  // na variables, m + na rows
-  qp::QpProblem level_;
-  qp::ActiveSetSolver solver_;
-  qp::QpResult result_;
+  bool reference_form_ = false;
+  // Per null-space dimension k = 1 .. na (index k - 1): the level's QP, solver, result and the
+  // warm-start guess handed to the solver.
+  std::vector<qp::QpProblem> level_;
+  std::vector<std::unique_ptr<qp::ActiveSetSolver>> solver_;
+  std::vector<qp::QpResult> result_;
+  std::vector<qp::ActiveSet> guess_;
+  // Per level: the active rows of its last solve (the m + na rows; the bounds are unused).
   std::vector<qp::ActiveSet> warm_;
   std::vector<char> have_warm_;
   std::vector<int> free_;
   Eigen::VectorXd x_;
-  Eigen::VectorXd cx_;  // the base rows at x*: [A x; x]
+  Eigen::VectorXd cx_;                           // the base rows at x*: [A x; x]
+  Eigen::VectorXd dx_;                           // Z u of the unconstrained step
+  Eigen::VectorXd adx_;                          // A Z u
+  BoundedMatrix<kMaxActuated, kMaxActuated> Z_;  // na x k
+  BoundedMatrix<kMaxActuated, kMaxActuated> Z_next_;
+  BoundedMatrix<kMaxActuated, kMaxTaskDim> Yn_T_;  // the level's unit rows in the basis, transposed
+  BoundedVector<kMaxTaskDim> row_scale_;           // 1 / ||row of Aj||, 0 for a skipped row
+  Eigen::ColPivHouseholderQR<BoundedMatrix<kMaxActuated, kMaxTaskDim>> qr_;
+  BoundedMatrix<kMaxActuated, kMaxActuated> Q_;  // the reference form's Q
+  Eigen::LLT<BoundedMatrix<kMaxActuated, kMaxActuated>> llt_;
+  BoundedVector<kMaxActuated> u_;
+  // The reference form's stack of unit rows and its QR.
   BoundedMatrix<kMaxStackDim, kMaxActuated> stacked_;
   BoundedMatrix<kMaxActuated, kMaxStackDim> stacked_T_;
-  Eigen::ColPivHouseholderQR<BoundedMatrix<kMaxActuated, kMaxStackDim>> qr_;
-  BoundedMatrix<kMaxActuated, kMaxActuated> Q_;
-  BoundedMatrix<kMaxActuated, kMaxActuated> Z_;  // na x na, the first columns zero (padding)
+  Eigen::ColPivHouseholderQR<BoundedMatrix<kMaxActuated, kMaxStackDim>> stacked_qr_;
   BoundedMatrix<kMaxTaskDim, kMaxActuated> Aj_;  // W^1/2 A_j' D
   BoundedMatrix<kMaxTaskDim, kMaxActuated> Y_;   // Aj Z
   BoundedVector<kMaxTaskDim> e_;

@@ -45,6 +45,17 @@ controller:
     - {name: end_effector, type: end_effector, priority: 2, weight: 1.0,
        kp: [200, 200, 200, 400, 400, 400], kd: [28, 28, 28, 40, 40, 40]}
     - {name: posture, type: posture, priority: 3, weight: 0.01, kp: 100.0, kd: 20.0}
+  # The end-effector task's force row, when the planner asks for one (docs/controller.md,
+  # "Force-regulated hand contact"): a_n = force_gain (f_d - f_m) + force_integral_gain
+  # int (f_d - f_m) dt - normal_damping v_n.
+  hand_force:
+    force_gain: 0.1               # [m/s^2 per N]
+    force_integral_gain: 1.0      # [m/s^3 per N]
+    normal_damping: 20.0          # [1/s]
+    filter_time_s: 0.005          # low-pass of the measured force [s]
+    max_force_n: 50.0             # largest command and fed-forward force [N]
+    max_normal_accel_m_s2: 5.0    # bound of |a_n| [m/s^2]
+    contact_offset_m: 0.04        # contact point from the end-effector frame along the axis [m]
 
 safety:
   qp_failure_ticks: 10            # consecutive QP failures before FAULT

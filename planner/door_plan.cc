@@ -52,6 +52,9 @@ DoorPlan::DoorPlan(const Path& path, const Pose& ee0_rel, const DoorGeometry& do
     throw wbc::ConfigError("door mission: contact_time_s must leave room for reach and settle (" +
                            std::to_string(t_reach_) + " s before the start)");
   }
+  if (!(p_.max_push_force_n >= 0.0)) {
+    throw wbc::ConfigError("door mission: max_push_force_n must be >= 0 (0: no bound)");
+  }
   if (!(p_.contact_radius_m > 0.0) || p_.contact_radius_m > door_.panel_length_m) {
     throw wbc::ConfigError("door mission: contact_radius_m must be on the panel (0, " +
                            std::to_string(door_.panel_length_m) + "] m");
@@ -131,6 +134,16 @@ Pose DoorPlan::At(double t) const noexcept {
   // panel, which closes inside the hand's radius (docs/planner.md, "The door's release").
   const double s = MinJerkAt(t, t_slide_end_, p_.release_duration_s);
   return Interpolate(beyond_edge_, path_.ToWorld(retract_rel_, t), s);
+}
+
+HandForceCommand DoorPlan::ForceAt(double t) const noexcept {
+  HandForceCommand c;
+  if (!(p_.max_push_force_n > 0.0) || t < p_.contact_time_s || t >= t_push_end_) return c;
+  const double yaw = door_.closed_yaw_rad + PlannedAngle(t);
+  c.mode = wbc::HandForceMode::kLimit;
+  c.axis_W = Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0.0);  // y_D: into the panel
+  c.force_n = p_.max_push_force_n;
+  return c;
 }
 
 int DoorPlan::PhaseAt(double t) const noexcept {

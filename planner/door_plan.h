@@ -30,6 +30,10 @@
 //                                          last one over slide and release
 //   drive    after                         the retract pose carried along the path
 //
+// Force (max_push_force_n > 0; docs/planner.md, "Force in the contact directions"): over the
+// push the hand's force row bounds the push along the panel's normal (+y_D at the planned
+// angle) to max_push_force_n, motion control in every direction below the bound.
+//
 // Timing: with times_at_speed_m_s = 0 the times above are the file's. With times_at_speed_m_s
 // > 0 they are those of a drive at that cruise speed, and every phase boundary is moved to the
 // time at which the actual drive is at the same place along the path
@@ -66,6 +70,7 @@ struct DoorPlanParams {
   double retract_m = 0.3;             ///< retract pose: this much nearer the path [m] ...
   double retract_x_rel_m = 0.2;       ///< ... and this far ahead of the planned base [m]
   double ee_radius_m = 0.04;          ///< radius of the end effector's sphere [m]
+  double max_push_force_n = 0.0;      ///< bound of the push over the push phase; 0: none [N]
   /// The cruise speed the times above are written for [m/s]; 0: the times as given (Timing).
   double times_at_speed_m_s = 0.0;
 };
@@ -81,6 +86,7 @@ class DoorPlan final : public EndEffectorPlan {
   int PhaseAt(double t) const noexcept override;
   std::vector<std::string> PhaseNames() const override;
   TimeWindow ContactWindow() const override;
+  HandForceCommand ForceAt(double t) const noexcept override;
 
   /// The end-effector pose on the door at door angle `angle_rad` with the reference `depth_m`
   /// inside the face (world).

@@ -14,6 +14,7 @@
 
 #include "planner/drive_profile.h"
 #include "planner/pose.h"
+#include "wbc/controller/controller_io.h"
 
 namespace wbcd::planner {
 
@@ -36,6 +37,15 @@ struct TimeWindow {
   bool empty() const { return begin_s >= end_s; }
 };
 
+/// What the hand's force row is asked for at a time (wbc::ControllerReference's hand_force_*
+/// fields; docs/planner.md, "Force in the contact directions"): the direction the hand pushes
+/// along (world, unit) and the push [N]. kNone: motion control in every direction.
+struct HandForceCommand {
+  wbc::HandForceMode mode = wbc::HandForceMode::kNone;
+  Eigen::Vector3d axis_W = Eigen::Vector3d::Zero();
+  double force_n = 0.0;
+};
+
 class EndEffectorPlan {
  public:
   virtual ~EndEffectorPlan() = default;
@@ -47,6 +57,8 @@ class EndEffectorPlan {
   /// The phase in which the end effector should touch the environment (for the metrics);
   /// empty for a plan without contact.
   virtual TimeWindow ContactWindow() const = 0;
+  /// The force row at t (none by default: a plan of poses only).
+  virtual HandForceCommand ForceAt(double) const noexcept { return {}; }
 };
 
 /// The drive mission's arm: the initial pose carried along the path.

@@ -63,6 +63,11 @@ void Mission::Reference(double t, wbc::ControllerReference* ref) noexcept {
   ref->w_WE = wbc::RotationError(R2, R0) / (2.0 * h);
   ref->dw_WE = (wbc::RotationError(R2, R1) - wbc::RotationError(R1, R0)) / (h * h);
 
+  const HandForceCommand force = plan_->ForceAt(t);
+  ref->hand_force_mode = force.mode;
+  ref->hand_force_axis_W = force.axis_W;
+  ref->hand_force_n = force.force_n;
+
   // Posture: the nominal one with the arm where the IK puts it for this target.
   ref->posture = start_.posture;
   last_ik_ = ik_.Solve(TargetInBase(t), q_arm_);

@@ -46,6 +46,9 @@ WallPlan::WallPlan(const Path& path, const Pose& ee0_rel, const WallPlanParams& 
         "wall mission: need 0 <= contact_start_s - lead_s - approach_duration_s and "
         "contact_end_s > contact_start_s");
   }
+  if (!(p_.normal_force_n >= 0.0) || !(p_.force_ramp_s > 0.0)) {
+    throw wbc::ConfigError("wall mission: need normal_force_n >= 0 and force_ramp_s > 0");
+  }
   if (p_.face_y_m == 0.0) throw wbc::ConfigError("wall mission: the wall is on the path (y = 0)");
   // The contact must be on the wall: the hand's x from contact_start_s to contact_end_s (every
   // 10 ms and at the end; the drive only moves forwards) within the wall's extent. A window the
@@ -77,7 +80,10 @@ Pose WallPlan::WashRel(double t) const {
   const double phase = 2.0 * std::numbers::pi * (t - t_wash_) / p_.stroke_period_s;
   Pose pose;
   // The planned base is at y = 0 (the path), so the face is at face_y_m in the path frame too.
-  pose.p = Eigen::Vector3d(p_.x_rel_m, p_.face_y_m - side * (p_.ee_radius_m - p_.push_depth_m),
+  // With the force row the pose touches the face (the row does the pressing): the approach
+  // does not press by position before the row starts.
+  const double depth = p_.normal_force_n > 0.0 ? 0.0 : p_.push_depth_m;
+  pose.p = Eigen::Vector3d(p_.x_rel_m, p_.face_y_m - side * (p_.ee_radius_m - depth),
                            p_.height_m - path_.p_WB0.z() + amplitude * std::sin(phase));
   pose.R = ToolFacing(Eigen::Vector3d(0.0, side, 0.0));
   return pose;
@@ -104,6 +110,15 @@ int WallPlan::PhaseAt(double t) const noexcept {
 
 std::vector<std::string> WallPlan::PhaseNames() const {
   return {"drive", "approach", "wash", "retreat", "drive_after"};
+}
+
+HandForceCommand WallPlan::ForceAt(double t) const noexcept {
+  HandForceCommand c;
+  if (!(p_.normal_force_n > 0.0) || t < t_wash_ || t >= p_.contact_end_s) return c;
+  c.mode = wbc::HandForceMode::kRegulate;
+  c.axis_W = Eigen::Vector3d(0.0, p_.face_y_m > 0.0 ? 1.0 : -1.0, 0.0);
+  c.force_n = p_.normal_force_n * MinJerkAt(t, t_wash_, p_.force_ramp_s);
+  return c;
 }
 
 TimeWindow WallPlan::ContactWindow() const { return {p_.contact_start_s, p_.contact_end_s}; }

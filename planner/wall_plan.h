@@ -17,6 +17,12 @@
 //   drive     after
 // lead_s makes the contact start before contact_start_s, where the metrics window begins.
 //
+// Force (normal_force_n > 0; docs/planner.md, "Force in the contact directions"): over the wash
+// the hand's force row regulates the push into the wall (axis: the wall's inward normal, world
+// y towards the wall), ramped from 0 to normal_force_n by a minimum-jerk blend over
+// force_ramp_s from the wash's start; the pose's normal component is then not tracked. With 0
+// the wash presses by push_depth_m alone (motion control in every direction).
+//
 // Timing: with times_at_speed_m_s > 0 the times above are those of a drive at that cruise speed,
 // and every phase boundary is moved to the time at which the actual drive is at the same place
 // along the path (DriveProfile::SamePlaceTime): the hand washes the same stretch of the wall at
@@ -42,6 +48,8 @@ struct WallPlanParams {
   double stroke_amplitude_m = 0.08;  ///< [m]
   double stroke_period_s = 1.25;     ///< [s]
   double ee_radius_m = 0.04;         ///< radius of the end effector's sphere [m]
+  double normal_force_n = 0.0;       ///< push regulated over the wash; 0: by position [N]
+  double force_ramp_s = 0.3;         ///< the push's ramp from the wash's start [s]
   /// The wall's extent along x (from the world; unbounded when the world has no wall) [m]. The
   /// hand's planned x over [contact_start_s, contact_end_s] must stay on it.
   double wall_x_start_m = -std::numeric_limits<double>::infinity();
@@ -62,6 +70,7 @@ class WallPlan final : public EndEffectorPlan {
   int PhaseAt(double t) const noexcept override;
   std::vector<std::string> PhaseNames() const override;
   TimeWindow ContactWindow() const override;
+  HandForceCommand ForceAt(double t) const noexcept override;
   /// The phases' times as run: the file's, or placed along the path.
   const WallPlanParams& params() const { return p_; }
 

@@ -97,6 +97,10 @@ bool ClosedLoop::Step(TickRecord* rec) {
   if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
   estimation::StateFromSensors(sensors_, &state_.q, &state_.v);
   state_.wheel_in_contact = sensors_.wheel_contact;
+  // The hand's contact force as a wrist sensor would give it: the last physics step's.
+  state_.hand_force_measured = setup_.hand_force_sensor;
+  state_.hand_force_W =
+      setup_.hand_force_sensor ? backend_.world().ee_contact().force_W : Eigen::Vector3d::Zero();
   mission_->Reference(t, &ref_);
   const double t_update = HostSeconds();
   rec->status = controller_.Update(state_, ref_, &out_);
@@ -140,6 +144,11 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->ee_in_contact = world.ee_contact().in_contact;
   rec->ee_normal_force_n = world.ee_contact().normal_force_n;
   rec->ee_contact_object = static_cast<int>(world.ee_contact().object);
+  rec->hand_force_mode = static_cast<int>(ref_.hand_force_mode);
+  rec->hand_force_cmd_n = ref_.hand_force_n;
+  rec->hand_push_n = ref_.hand_force_mode == wbc::HandForceMode::kNone
+                         ? 0.0
+                         : -ref_.hand_force_axis_W.normalized().dot(world.ee_contact().force_W);
   rec->torque_clamped = false;
   rec->torque_at_limit = false;
   for (Eigen::Index j = 0; j < out_.tau.size(); ++j) {

@@ -39,6 +39,9 @@ struct ClosedLoopSetup {
   /// Time the controller on the host clock (QP budget, stage times, qp_time_s): the run then
   /// depends on the machine's load. Off: deterministic, every stage time 0.
   bool host_timing = false;
+  /// Give the controller the hand's contact force (ControllerState::hand_force_W), as a wrist
+  /// force sensor would; off: the controller has none (wbc/controller/hand_force.h).
+  bool hand_force_sensor = true;
 };
 
 /// What one tick did, for logs and summaries. Truth from the simulator.
@@ -67,6 +70,11 @@ struct TickRecord {
   bool ee_in_contact = false;      ///< the end effector's sphere touches something
   double ee_normal_force_n = 0.0;  ///< its contact normal force [N]
   int ee_contact_object = 0;       ///< what it touches (world_objects.h ContactObject)
+  /// The hand's force row (wbc::HandForceMode as int; 0 none), its commanded force [N] and the
+  /// push measured along its axis (-axis . contact force on the hand; 0 without a row) [N].
+  int hand_force_mode = 0;
+  double hand_force_cmd_n = 0.0;
+  double hand_push_n = 0.0;
   /// The QP's torque exceeded an effort limit (beyond the solver's tolerance) and was clamped.
   bool torque_clamped = false;
   /// Some commanded joint torque is at its effort limit (clamped, or the QP's bound active).

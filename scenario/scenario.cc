@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -179,6 +180,8 @@ planner::DoorPlanParams ReadDoorMission(YamlReader m) {
   p.retract_m = m.RequiredDouble("retract_m", 0.0, 1.0);
   p.retract_x_rel_m = m.RequiredDouble("retract_x_rel_m", -1.0, 1.5);
   p.times_at_speed_m_s = ReadTimesAtSpeed(m);
+  // The hand's force row over the push (docs/planner.md, "Force in the contact directions").
+  p.max_push_force_n = m.OptionalDouble("max_push_force_n", 0.0, 0.0, 1000.0);
   m.Finish();
   return p;
 }
@@ -196,6 +199,11 @@ planner::WallPlanParams ReadWallMission(YamlReader m, Scenario* s) {
   p.stroke_amplitude_m = m.RequiredDouble("stroke_amplitude_m", 0.0, 0.5);
   p.stroke_period_s = m.RequiredDouble("stroke_period_s", 0.1, 60.0);
   p.times_at_speed_m_s = ReadTimesAtSpeed(m);
+  // The hand's force row over the wash (docs/planner.md, "Force in the contact directions"),
+  // and how much farther from the path the world's wall is than the plan's (negative: nearer).
+  p.normal_force_n = m.OptionalDouble("normal_force_n", 0.0, 0.0, 1000.0);
+  p.force_ramp_s = m.OptionalDouble("force_ramp_s", p.force_ramp_s, 0.01, 10.0);
+  s->wall_face_error_m = m.OptionalDouble("face_error_m", 0.0, -0.1, 0.1);
   s->wall_force_min_n = m.RequiredDouble("normal_force_min_n", 0.0, 1e4);
   s->wall_force_max_n = m.RequiredDouble("normal_force_max_n", 0.0, 1e4);
   if (!(s->wall_force_max_n > s->wall_force_min_n)) {
@@ -406,7 +414,8 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   if (s.mission == MissionKind::kWall || r.Has("wall_mission")) {
     s.wall_plan = ReadWallMission(r.RequiredMap("wall_mission"), &s);
     if (s.wall) {
-      s.wall_plan.face_y_m = s.wall->face_y_m;
+      s.wall_plan.face_y_m =
+          s.wall->face_y_m - std::copysign(s.wall_face_error_m, s.wall->face_y_m);
       s.wall_plan.wall_x_start_m = s.wall->x_start_m;
       s.wall_plan.wall_x_end_m = s.wall->x_end_m;
     }

@@ -79,6 +79,9 @@ struct Scenario {
   planner::WallPlanParams wall_plan;  ///< mission: wall
   double wall_force_min_n = 0.0;      ///< contact counts when the normal force is in this band
   double wall_force_max_n = 0.0;      ///< [N]
+  /// wall_mission.face_error_m: the world's wall is this much farther from the path than the
+  /// plan's (negative: nearer) [m]; the plan is built for the wall it believes in.
+  double wall_face_error_m = 0.0;
 };
 
 /// Loads `path` with the `overrides` ("a.b=value") applied. Throws wbc::ConfigError.

@@ -35,6 +35,8 @@ wall_mission:
   push_depth_m: 0.01             # reference beyond the face [m]
   stroke_amplitude_m: 0.08       # [m]
   stroke_period_s: 1.25          # [s]
+  normal_force_n: 5.0            # the push into the wall over the wash, regulated [N]
+  force_ramp_s: 0.3              # ... ramped in over this from the wash's start [s]
   times_at_speed_m_s: 1.0        # the times above are for 1 m/s; at another drive.speed_m_s
                                  # the phases keep their places along the path [m/s]
   normal_force_min_n: 2.0        # contact counts with the normal force in this band [N]

@@ -79,6 +79,22 @@ TaskConfig ReadTask(YamlReader r, int num_joints) {
   return task;
 }
 
+// controller.hand_force (docs/configuration.md; wbc/controller/hand_force.h).
+wbc::HandForceParams ReadHandForce(YamlReader r) {
+  wbc::HandForceParams p;
+  p.force_gain = r.OptionalDouble("force_gain", p.force_gain, 0.0, 10.0);
+  p.force_integral_gain =
+      r.OptionalDouble("force_integral_gain", p.force_integral_gain, 0.0, 1000.0);
+  p.normal_damping = r.OptionalDouble("normal_damping", p.normal_damping, 0.0, 1000.0);
+  p.filter_time_s = r.OptionalDouble("filter_time_s", p.filter_time_s, 0.0, 1.0);
+  p.max_force_n = r.OptionalDouble("max_force_n", p.max_force_n, 0.0, 1000.0);
+  p.max_normal_accel_m_s2 =
+      r.OptionalDouble("max_normal_accel_m_s2", p.max_normal_accel_m_s2, 0.0, 100.0);
+  p.contact_offset_m = r.OptionalDouble("contact_offset_m", p.contact_offset_m, 0.0, 0.5);
+  r.Finish();
+  return p;
+}
+
 ControllerConfig ReadController(YamlReader r, int num_joints) {
   ControllerConfig c;
   const std::string formulation =
@@ -132,6 +148,7 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
     c.tasks.push_back(std::move(task));
   }
   if (c.tasks.empty()) r.Fail("tasks", "the task stack is empty");
+  if (r.Has("hand_force")) c.hand_force = ReadHandForce(r.RequiredMap("hand_force"));
   std::sort(c.tasks.begin(), c.tasks.end(),
             [](const TaskConfig& a, const TaskConfig& b) { return a.priority < b.priority; });
   r.Finish();

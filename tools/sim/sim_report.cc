@@ -98,7 +98,10 @@ std::vector<MissionTarget> MissionTargets(const std::string& mission) {
             {"qp_failures", "<=", 0.0},
             {"com_z_rms_m", "<=", 0.015},
             {"base_pitch_max_rad", "<=", 0.09},
-            {"wall_contact_fraction", ">=", 0.9}};
+            {"wall_contact_fraction", ">=", 0.9},
+            // The force-regulated wash (docs/controller.md, "Force-regulated hand contact").
+            {"hand_force_rms_err_n", "<=", 2.0},
+            {"phases.wash.ee_rot_rms_rad", "<=", 0.05}};
   }
   return {};
 }
@@ -132,7 +135,7 @@ SimReport::SimReport(const std::string& dir, const ReportSetup& setup)
       "ee_bx_des,ee_by_des,ee_bz_des,ee_bx,ee_by,ee_bz,"
       "ee_broll_des,ee_bpitch_des,ee_byaw_des,ee_broll,ee_bpitch,ee_byaw,"
       "fn_lf,fn_rf,fn_lh,fn_rh,ee_contact,ee_object,ee_fn,door_angle,"
-      "controller_status,qp_status,qp_iterations,qp_time_us\n",
+      "controller_status,qp_status,qp_iterations,qp_time_us,hand_force_cmd,hand_push\n",
       csv_);
 }
 
@@ -163,8 +166,19 @@ void SimReport::Add(const TickRecord& r) {
   for (double f : r.normal_force_n) std::fprintf(csv_, ",%.6g", f);
   std::fprintf(csv_, ",%d,%d,%.6g,%.6g", r.ee_in_contact ? 1 : 0, r.ee_contact_object,
                r.ee_normal_force_n, r.door_angle_rad);
-  std::fprintf(csv_, ",%s,%s,%d,%.3f\n", wbc::ToString(r.status), wbc::qp::ToString(r.qp_status),
-               r.qp_iterations, r.qp_time_s * 1e6);
+  std::fprintf(csv_, ",%s,%s,%d,%.3f,%.6g,%.6g\n", wbc::ToString(r.status),
+               wbc::qp::ToString(r.qp_status), r.qp_iterations, r.qp_time_s * 1e6,
+               r.hand_force_cmd_n, r.hand_push_n);
+  // The hand's force row: the regulated push's error, the largest push under any row.
+  if (r.hand_force_mode == static_cast<int>(wbc::HandForceMode::kRegulate)) {
+    const double e = r.hand_push_n - r.hand_force_cmd_n;
+    hand_force_err2_ += e * e;
+    ++hand_force_ticks_;
+  }
+  if (r.hand_force_mode != 0) {
+    hand_push_max_ = std::max(hand_push_max_, r.hand_push_n);
+    hand_row_ticks_ += 1;
+  }
 
   all_.Add(r);
   if (r.phase >= 0 && r.phase < static_cast<int>(phases_.size())) {
@@ -270,6 +284,14 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   } else {
     j["wall_contact_fraction"] = nullptr;  // no wall in this mission
   }
+  // Over the ticks with a regulating force row (null without one): measured push minus command.
+  j["hand_force_rms_err_n"] = hand_force_ticks_ > 0
+                                  ? nlohmann::json(Rms(hand_force_err2_, hand_force_ticks_))
+                                  : nlohmann::json(nullptr);
+  j["hand_force_ticks"] = hand_force_ticks_;
+  // The largest push along the row's axis on any tick with a force row (null without one).
+  j["hand_push_max_n"] =
+      hand_row_ticks_ > 0 ? nlohmann::json(hand_push_max_) : nlohmann::json(nullptr);
   j["qp_failures"] = qp_failures_;
   j["controller_failures"] = controller_failures_;
   j["contact_lost_ticks"] = contact_lost_ticks_;

@@ -106,6 +106,8 @@ class SimReport {
   std::vector<double> tick_us_, controller_us_;
   double tick_sum_s_ = 0.0;
   std::vector<EeTick> ee_ticks_;
+  double hand_force_err2_ = 0.0, hand_push_max_ = 0.0;
+  std::int64_t hand_force_ticks_ = 0, hand_row_ticks_ = 0;
 };
 
 }  // namespace wbcd::sim

@@ -71,6 +71,10 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
     robot.wheel_bodies[static_cast<std::size_t>(k)] = body;
   }
   robot.end_effector_frame = model.FindFrame(setup.end_effector_frame);
+  if (robot.end_effector_frame >= 0) {
+    hand_force_ = std::make_unique<HandForce>(model, robot.end_effector_frame,
+                                              setup.config.hand_force, setup.control_period_s);
+  }
   if (setup.config.tasks.empty()) throw ConfigError("controller: the task stack is empty");
   if (static_cast<int>(setup.config.tasks.size()) > NullspaceTaskMaps::kMaxTasks) {
     throw ConfigError("controller: at most " + std::to_string(NullspaceTaskMaps::kMaxTasks) +
@@ -143,6 +147,7 @@ void Controller::Reset() noexcept {
   last_good_tau_.setZero();
   consecutive_failures_ = 0;
   terrain_.Reset();
+  if (hand_force_) hand_force_->Reset();
 }
 
 ControllerState Controller::MakeState() const {
@@ -204,7 +209,29 @@ bool Controller::ValidInput(const ControllerState& state,
                       r.posture.allFinite();
   if (!finite) return false;
   if (std::abs(r.R_WB.norm() - 1.0) > 0.1 || std::abs(r.R_WE.norm() - 1.0) > 0.1) return false;
-  return true;
+  return ValidHandForce(state, reference);
+}
+
+// The hand's force row (docs/controller.md, "Force-regulated hand contact"): a finite measurement
+// when there is one; a unit axis and a force in [0, max_force_n] when the row is on.
+bool Controller::ValidHandForce(const ControllerState& state,
+                                const ControllerReference& r) const noexcept {
+  if (state.hand_force_measured && !state.hand_force_W.allFinite()) return false;
+  switch (r.hand_force_mode) {
+    case HandForceMode::kNone:
+      return true;
+    case HandForceMode::kRegulate:
+    case HandForceMode::kLimit:
+      break;
+    default:
+      return false;
+  }
+  if (!hand_force_) return false;
+  if (!r.hand_force_axis_W.allFinite() || std::abs(r.hand_force_axis_W.norm() - 1.0) > 0.1) {
+    return false;
+  }
+  return std::isfinite(r.hand_force_n) && r.hand_force_n >= 0.0 &&
+         r.hand_force_n <= setup_.config.hand_force.max_force_n;
 }
 
 bool Controller::ComputeDynamics(const ControllerState& state) noexcept {
@@ -258,7 +285,9 @@ void Controller::ComputeContacts(const ControllerState& state) noexcept {
 
 void Controller::ComputeTasks(const ControllerState& state,
                               const ControllerReference& reference) noexcept {
-  const TaskContext ctx{model_, ws_, quadruped_, state, reference};
+  // The hand's force row first: the end-effector task reads it (tasks.h, TaskContext).
+  if (hand_force_) hand_force_->Update(model_, ws_, state, reference);
+  const TaskContext ctx{model_, ws_, quadruped_, state, reference, hand_force_.get()};
   for (std::size_t i = 0; i < tasks_.size(); ++i) {
     const int row = task_rows_[i];
     const int m = tasks_[i]->dim();
@@ -382,6 +411,8 @@ ControllerStatus Controller::Update(const ControllerState& state,
   reference_.q_wheel += terrain_.angle_offset();
   reference_.qd_wheel += terrain_.rate_offset();
   ComputeTasks(state, reference_);
+  // The hand's contact force as a known generalized force: h - J_E' F_ff (eq. 28).
+  if (hand_force_ && hand_force_->active()) h_ -= hand_force_->generalized_force();
   const double t1 = Now();
   out->times.dynamics = t1 - t0;
   if (!contacts_.Compute(M_inv_, h_, Jc_, Jcd_qd_)) {

@@ -116,6 +116,8 @@ class Controller {
  private:
   bool ValidInput(const ControllerState& state,
                   const ControllerReference& reference) const noexcept;
+  bool ValidHandForce(const ControllerState& state,
+                      const ControllerReference& reference) const noexcept;
   bool ComputeDynamics(const ControllerState& state) noexcept;
   void ComputeContacts(const ControllerState& state) noexcept;
   void ComputeTasks(const ControllerState& state, const ControllerReference& reference) noexcept;
@@ -145,7 +147,8 @@ class Controller {
   std::array<Eigen::Matrix3d, kNumWheels> R_WC_{};
   std::array<bool, kNumWheels> in_contact_{};
   WheelTerrain terrain_;
-  ControllerReference reference_;  // the caller's with the terrain's wheel offsets added
+  std::unique_ptr<HandForce> hand_force_;  // the end-effector task's force row (hand_force.h)
+  ControllerReference reference_;          // the caller's with the terrain's wheel offsets added
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jc_wheel_;
   ContactElimination contacts_;
   NullspaceTaskMaps maps_;

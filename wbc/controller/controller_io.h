@@ -21,6 +21,18 @@ struct ControllerState {
   Eigen::VectorXd v;  ///< velocity (nv): [w_WB_B; v_WBo_B; joint rates] [rad/s, m/s, rad/s]
   std::array<bool, kNumWheels> wheel_in_contact = {true, true, true, true};  ///< LF RF LH RH
   Eigen::Vector3d ground_normal_W = Eigen::Vector3d::UnitZ();  ///< unit normal of the ground
+  /// The force the environment applies on the hand at the end-effector frame's origin, world
+  /// axes [N]: a wrist force sensor's (in simulation the contact's). Read only if
+  /// hand_force_measured (docs/controller.md, "Force-regulated hand contact").
+  Eigen::Vector3d hand_force_W = Eigen::Vector3d::Zero();
+  bool hand_force_measured = false;
+};
+
+/// What the hand's force row does (hand_force.h).
+enum class HandForceMode : std::uint8_t {
+  kNone = 0,  ///< motion control in every direction (eq. 29)
+  kRegulate,  ///< the push along the axis is held at hand_force_n; motion in the others
+  kLimit,     ///< motion in every direction, the push along the axis at most hand_force_n
 };
 
 /// What the planner asks for. Everything in world coordinates unless stated.
@@ -48,6 +60,12 @@ struct ControllerReference {
   Eigen::Vector3d dw_WE = Eigen::Vector3d::Zero();
   /// Wheel-centre x positions relative to the base, base frame (eq. 31) [m].
   Eigen::Vector4d suspension_x_B = Eigen::Vector4d::Zero();
+  /// Hand contact force (hand_force.h): the mode, the unit direction the hand pushes along
+  /// (the contact's inward normal, world axes; unit within 0.1 when the mode is not kNone) and
+  /// the force [N], in [0, controller.hand_force.max_force_n].
+  HandForceMode hand_force_mode = HandForceMode::kNone;
+  Eigen::Vector3d hand_force_axis_W = Eigen::Vector3d::Zero();
+  double hand_force_n = 0.0;
   /// Joint posture (na) [rad], for the lowest-priority posture task.
   Eigen::VectorXd posture;
 };

@@ -44,6 +44,20 @@ struct TaskConfig {
   ComAngular com_angular = ComAngular::kBaseOrientation;  ///< type com only
 };
 
+/// The force row of the end-effector task (hand_force.h; docs/controller.md, "Force-regulated
+/// hand contact"): config/wbcd.yaml's controller.hand_force.
+struct HandForceParams {
+  double force_gain = 0.1;             ///< kf: normal acceleration per N of force error [m/s^2/N]
+  double force_integral_gain = 1.0;    ///< ki: of the integrated force error [m/s^3/N]
+  double normal_damping = 20.0;        ///< kv: along the axis [1/s]
+  double filter_time_s = 0.005;        ///< time constant of the measurement's low-pass [s]
+  double max_force_n = 50.0;           ///< largest commanded force and fed-forward force [N]
+  double max_normal_accel_m_s2 = 5.0;  ///< bound of |a_n| [m/s^2]
+  /// The contact point's distance from the end-effector frame's origin along the axis (the
+  /// hand's sphere radius) [m]: where the fed-forward force acts.
+  double contact_offset_m = 0.04;
+};
+
 struct ControllerConfig {
   Formulation formulation = Formulation::kNullspaceOpspace;
   /// Metric of Algorithm 1's projections: true = contact-consistent Phi = Nc inv(M) (default),
@@ -62,6 +76,7 @@ struct ControllerConfig {
   int qp_max_iterations = 200;
   double qp_time_budget_s = 4e-4;  ///< wall-time budget of one QP solve [s]
   std::vector<TaskConfig> tasks;   ///< in priority order after loading
+  HandForceParams hand_force;
 };
 
 }  // namespace wbc

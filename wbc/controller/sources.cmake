@@ -8,6 +8,7 @@ list(APPEND WBC_CONTROLLER_SOURCES
   controller/qp_constraints.cc
   controller/hierarchical_qp.cc
   controller/controller_params.cc
+  controller/hand_force.cc
   controller/tasks.cc
   controller/wheel_terrain.cc
   controller/controller.cc

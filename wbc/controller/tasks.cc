@@ -137,6 +137,10 @@ class EndEffectorTask final : public Task {
     ff << r.dw_WE, r.a_WE;
     ed << r.w_WE - V.head<3>(), r.v_WE - V.tail<3>();
     Impedance(ff, error_, ed, xdd_ref);
+    if (ctx.hand_force != nullptr && ctx.hand_force->active()) {
+      const Eigen::Vector3d a_pd = xdd_ref.tail<3>();
+      xdd_ref.tail<3>() = ctx.hand_force->ShapeLinearDemand(a_pd);
+    }
   }
 
  private:

@@ -11,7 +11,9 @@
 //                       with the planner's velocity and acceleration
 //   wheels           4  wheel joint accelerations, LF RF LH RH          eq. (27), joint space
 //   end_effector     6  [angular; linear] of the end-effector frame,    eq. (29), as a
-//                       world axes                                      Cartesian impedance
+//                       world axes                                      Cartesian impedance;
+//                       with a force row (hand_force.h) the linear demand along its axis
+//                       is the force loop's
 //   base_orientation 3  angular acceleration of the base, world axes    eq. (30)
 //   suspension       4  x of each wheel centre relative to the base,    eq. (31)
 //                       base axes
@@ -29,6 +31,7 @@
 
 #include "wbc/controller/controller_io.h"
 #include "wbc/controller/controller_params.h"
+#include "wbc/controller/hand_force.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/workspace.h"
 #include "wbc/model.h"
@@ -42,6 +45,8 @@ struct TaskContext {
   const Centroidal& quadruped;
   const ControllerState& state;
   const ControllerReference& reference;
+  /// The hand's force row (hand_force.h), current for this tick; nullptr: none.
+  const HandForce* hand_force = nullptr;
 };
 
 class Task {

@@ -1,0 +1,87 @@
+#include "wbc/controller/hand_force.h"
+
+#include <algorithm>
+
+#include "wbc/dynamics/jacobians.h"
+
+namespace wbc {
+
+HandForce::HandForce(const Model& model, int frame, const HandForceParams& params, double dt)
+    : p_(params), J6_(6, model.nv()) {
+  const Frame& f = model.frames().at(static_cast<std::size_t>(frame));
+  body_ = f.body;
+  X_BF_ = f.X_BF;
+  alpha_ = dt / (std::max(params.filter_time_s, 0.0) + dt);
+  dt_ = dt;
+  tau_ext_.setZero(model.nv());
+}
+
+void HandForce::Reset() noexcept {
+  have_filter_ = false;
+  F_filt_.setZero();
+  integral_ = 0.0;
+}
+
+void HandForce::Update(const Model& model, const Workspace& ws, const ControllerState& state,
+                       const ControllerReference& reference) noexcept {
+  // The filter runs in every mode, so that it is settled when a force row starts.
+  if (state.hand_force_measured) {
+    F_filt_ = have_filter_ ? F_filt_ + alpha_ * (state.hand_force_W - F_filt_) : state.hand_force_W;
+    have_filter_ = true;
+  } else {
+    have_filter_ = false;
+    F_filt_.setZero();
+  }
+  if (reference.hand_force_mode != HandForceMode::kRegulate) integral_ = 0.0;
+  mode_ = reference.hand_force_mode;
+  tau_ext_.setZero();
+  f_m_ = 0.0;
+  a_n_ = 0.0;
+  kv_term_ = 0.0;
+  if (mode_ == HandForceMode::kNone) {
+    n_.setZero();
+    return;
+  }
+  n_ = reference.hand_force_axis_W.normalized();  // the validator checked |axis| ~ 1
+  f_cmd_ = std::clamp(reference.hand_force_n, 0.0, p_.max_force_n);
+  FrameJacobian(model, ws, body_, X_BF_, JacobianFrame::kMixed, J6_);
+  // Linear rows of the mixed frame: the origin's velocity, world axes.
+  kv_term_ = p_.normal_damping * n_.dot(J6_.bottomRows<3>() * state.v);
+  Eigen::Vector3d F_ff = Eigen::Vector3d::Zero();
+  if (state.hand_force_measured) {
+    f_m_ = -n_.dot(F_filt_);
+    F_ff = F_filt_;
+    const double norm = F_ff.norm();
+    if (norm > p_.max_force_n) F_ff *= p_.max_force_n / norm;
+    // The integral takes out what the model misses (the steady force error of the P row is
+    // that miss over Lambda_n kf); kept within half the a_n bound, and only while regulating.
+    const double e = f_cmd_ - f_m_;
+    if (mode_ == HandForceMode::kRegulate) {
+      const double bound = 0.5 * p_.max_normal_accel_m_s2;
+      integral_ = std::clamp(integral_ + p_.force_integral_gain * e * dt_, -bound, bound);
+    }
+    a_n_ = p_.force_gain * e + integral_ - kv_term_;
+  } else if (mode_ == HandForceMode::kRegulate) {
+    // No measurement: the commanded force is the model's, the row only damps (open loop).
+    F_ff = -f_cmd_ * n_;
+    a_n_ = -kv_term_;
+  } else {
+    // kLimit without a measurement cannot bound anything: plain motion control.
+    a_n_ = p_.max_normal_accel_m_s2;
+  }
+  a_n_ = std::clamp(a_n_, -p_.max_normal_accel_m_s2, p_.max_normal_accel_m_s2);
+  // F_ff acts at the contact point E + rho n (rho = contact_offset_m): the force at E's origin and
+  // its moment (rho n) x F_ff about it (mixed frame: angular rows first, world axes).
+  const Eigen::Vector3d moment = (p_.contact_offset_m * n_).cross(F_ff);
+  tau_ext_.noalias() = J6_.bottomRows<3>().transpose() * F_ff;
+  tau_ext_.noalias() += J6_.topRows<3>().transpose() * moment;
+}
+
+Eigen::Vector3d HandForce::ShapeLinearDemand(const Eigen::Vector3d& a_pd) const noexcept {
+  if (mode_ == HandForceMode::kNone) return a_pd;
+  const double along = n_.dot(a_pd);
+  const double a_n = mode_ == HandForceMode::kLimit ? std::min(along, a_n_) : a_n_;
+  return a_pd + (a_n - along) * n_;
+}
+
+}  // namespace wbc

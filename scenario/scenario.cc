@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -384,6 +383,9 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   YamlReader ee = world.RequiredMap("end_effector");
   s.ee_radius_m = ee.RequiredDouble("radius_m", 0.005, 0.2);
   s.ee_friction = ee.RequiredDouble("friction", 0.0, 2.0);
+  // A wrist force sensor for the controller's force row (docs/controller.md, "Force-regulated
+  // hand contact"); without one the row feeds the commanded force forward, open loop.
+  s.ee_force_sensor = ee.OptionalBool("force_sensor", true);
   ee.Finish();
   s.wheel_collider =
       world.OptionalChoice("wheel_collider", "cylinder", {"cylinder", "sphere"}) == "sphere"
@@ -415,7 +417,7 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
     s.wall_plan = ReadWallMission(r.RequiredMap("wall_mission"), &s);
     if (s.wall) {
       s.wall_plan.face_y_m =
-          s.wall->face_y_m - std::copysign(s.wall_face_error_m, s.wall->face_y_m);
+          s.wall->face_y_m - (s.wall->face_y_m > 0.0 ? 1.0 : -1.0) * s.wall_face_error_m;
       s.wall_plan.wall_x_start_m = s.wall->x_start_m;
       s.wall_plan.wall_x_end_m = s.wall->x_end_m;
     }

@@ -59,8 +59,9 @@ struct Scenario {
   std::vector<FrictionPatchParams> friction_patches;  ///< world.friction_patches (optional)
   std::optional<DoorParams> door;
   std::optional<WallParams> wall;
-  double ee_radius_m = 0.04;  ///< the end effector's sphere collider [m]
-  double ee_friction = 0.3;   ///< its Coulomb coefficient [-]
+  double ee_radius_m = 0.04;    ///< the end effector's sphere collider [m]
+  double ee_friction = 0.3;     ///< its Coulomb coefficient [-]
+  bool ee_force_sensor = true;  ///< world.end_effector.force_sensor: the hand's force measured
   WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< world.wheel_collider
   /// `sensors` (optional): noise, bias and latency per group; absent = the paper's ideal sensors.
   SensorModelParams sensors;

@@ -28,6 +28,7 @@ ClosedLoopSetup ScenarioLoopSetup(const Scenario& scenario, const wbc::Model& mo
   setup.reach_check_s = scenario.reach_check ? scenario.duration_s : 0.0;
   // Lockstep runs read no host clock (deterministic); a real-time run is timed like the daemon.
   setup.host_timing = scenario.realtime;
+  setup.hand_force_sensor = scenario.ee_force_sensor;
   return setup;
 }
 

@@ -153,6 +153,47 @@ TEST(ControllerKeys, ComAngularAndTheRemovedWheelImpedanceNameTheKey) {
   }
 }
 
+// controller.hand_force (docs/configuration.md; wbc/controller/hand_force.h): the shipped values,
+// every key reaching its field, bad values and unknown keys refused naming the key.
+TEST(ControllerKeys, HandForce) {
+  const wbc::HandForceParams shipped = wbcd::LoadConfig(kConfig).controller.hand_force;
+  EXPECT_EQ(shipped.force_gain, 0.1);
+  EXPECT_EQ(shipped.force_integral_gain, 1.0);
+  EXPECT_EQ(shipped.normal_damping, 20.0);
+  EXPECT_EQ(shipped.filter_time_s, 0.005);
+  EXPECT_EQ(shipped.max_force_n, 50.0);
+  EXPECT_EQ(shipped.max_normal_accel_m_s2, 5.0);
+  EXPECT_EQ(shipped.contact_offset_m, 0.04);
+  const wbc::HandForceParams set =
+      wbcd::LoadConfig(
+          kConfig, nullptr,
+          {"controller.hand_force.force_gain=0.2", "controller.hand_force.force_integral_gain=3",
+           "controller.hand_force.normal_damping=10", "controller.hand_force.filter_time_s=0.01",
+           "controller.hand_force.max_force_n=80", "controller.hand_force.max_normal_accel_m_s2=2",
+           "controller.hand_force.contact_offset_m=0"})
+          .controller.hand_force;
+  EXPECT_EQ(set.force_gain, 0.2);
+  EXPECT_EQ(set.force_integral_gain, 3.0);
+  EXPECT_EQ(set.normal_damping, 10.0);
+  EXPECT_EQ(set.filter_time_s, 0.01);
+  EXPECT_EQ(set.max_force_n, 80.0);
+  EXPECT_EQ(set.max_normal_accel_m_s2, 2.0);
+  EXPECT_EQ(set.contact_offset_m, 0.0);
+  for (const auto& [override_text, part] : std::vector<std::pair<std::string, std::string>>{
+           {"controller.hand_force.force_gain=-0.1", "controller.hand_force.force_gain: -0.1"},
+           {"controller.hand_force.max_force_n=1e6", "controller.hand_force.max_force_n"},
+           {"controller.hand_force.filter_time_s=.nan", "controller.hand_force.filter_time_s"},
+           {"controller.hand_force.contact_offset_m=2", "controller.hand_force.contact_offset_m"},
+           {"controller.hand_force.gain=1", "controller.hand_force.gain"}}) {
+    try {
+      (void)wbcd::LoadConfig(kConfig, nullptr, {override_text});
+      ADD_FAILURE() << override_text << " was accepted";
+    } catch (const wbc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  }
+}
+
 // --set reaches a list entry by its name or its index (common/yaml_overrides.h): what
 // scripts/missions uses to give the weighted baseline its posture weight (docs/results.md).
 TEST(Overrides, ReachTaskEntriesByNameAndIndex) {

@@ -448,6 +448,12 @@ TEST(Controller, UpdateAllocatesNothing) {
       // Every other tick a wheel is up: other contact sets, and tasks below the three of the
       // paper keep a rank (Algorithm 1's paths for a posture task with freedom left).
       state.wheel_in_contact = {i % 2 == 0, true, i % 4 != 1, true};
+      // The hand's force row (hand_force.h): off, regulating, bounding; measured or not.
+      ref.hand_force_mode = static_cast<wbc::HandForceMode>(i % 3);
+      ref.hand_force_axis_W = Eigen::Vector3d::UnitY();
+      ref.hand_force_n = 5.0;
+      state.hand_force_measured = i % 5 != 0;
+      state.hand_force_W = Eigen::Vector3d(0.1 * i, -4.0, 0.5);
       controller.Update(state, ref, &out);
     }
     state.q(0) = std::numeric_limits<double>::quiet_NaN();

@@ -19,3 +19,6 @@ wbcd_add_gtest(truncated_inverse_test SOURCES controller/truncated_inverse_test.
                LIBS wbcd::wbc_controller wbcd_test_support)
 wbcd_add_gtest(wheel_terrain_test SOURCES controller/wheel_terrain_test.cc
                LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)
+# The hand's force row (docs/controller.md, "Force-regulated hand contact").
+wbcd_add_gtest(hand_force_test SOURCES controller/hand_force_test.cc
+               LIBS wbcd::wbc_controller wbcd::config)

@@ -195,6 +195,35 @@ TEST(ScenarioLoaderTest, MissionTimingAndReleaseKeys) {
   EXPECT_NO_THROW((void)wbcd::sim::MakeArmPlan(longer, path, ee0));
 }
 
+// The hand's force row keys (docs/planner.md, "Force in the contact directions").
+TEST(ScenarioLoaderTest, ForceRowKeys) {
+  const std::string dir = std::string(WBCD_SOURCE_DIR) + "/config/scenarios/";
+  const std::string door = dir + "door.yaml", wall = dir + "wall.yaml";
+  const Scenario w = LoadScenario(wall, {});
+  EXPECT_EQ(w.wall_plan.normal_force_n, 5.0);
+  EXPECT_EQ(w.wall_plan.force_ramp_s, 0.3);
+  EXPECT_EQ(w.wall_face_error_m, 0.0);
+  EXPECT_EQ(w.wall_plan.face_y_m, 0.65);
+  EXPECT_EQ(LoadScenario(door, {}).door_plan.max_push_force_n, 30.0);
+  EXPECT_TRUE(w.ee_force_sensor);
+  EXPECT_FALSE(LoadScenario(wall, {"world.end_effector.force_sensor=false"}).ee_force_sensor);
+  ExpectError(wall, {"world.end_effector.force_sensor=2"}, {"world.end_effector.force_sensor"});
+  // Absent: no force row (the priority scenarios), the plan's wall the world's.
+  EXPECT_EQ(LoadScenario(dir + "priority_stroke.yaml", {}).wall_plan.normal_force_n, 0.0);
+  EXPECT_EQ(LoadScenario(dir + "priority_wrench.yaml", {}).door_plan.max_push_force_n, 0.0);
+  // The world's wall 2 cm farther than the plan's: the plan's face is 2 cm nearer the path.
+  EXPECT_NEAR(LoadScenario(wall, {"wall_mission.face_error_m=0.02"}).wall_plan.face_y_m, 0.63,
+              1e-12);
+  ExpectError(wall, {"wall_mission.normal_force_n=-1"},
+              {"wall.yaml:", "wall_mission.normal_force_n: -1 is out of range"});
+  ExpectError(wall, {"wall_mission.normal_force_n=.nan"}, {"wall_mission.normal_force_n"});
+  ExpectError(wall, {"wall_mission.normal_force_n=5000"}, {"wall_mission.normal_force_n"});
+  ExpectError(wall, {"wall_mission.force_ramp_s=0"}, {"wall_mission.force_ramp_s: 0 is out"});
+  ExpectError(wall, {"wall_mission.face_error_m=0.5"}, {"wall_mission.face_error_m: 0.5 is out"});
+  ExpectError(door, {"door_mission.max_push_force_n=-5"},
+              {"door.yaml:", "door_mission.max_push_force_n: -5 is out of range"});
+}
+
 TEST(ScenarioLoaderTest, SetReachesListEntriesAndKeysTheFileLeavesOut) {
   const std::string f = WriteScenario("set", "", "");
   Scenario s = LoadScenario(

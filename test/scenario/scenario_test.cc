@@ -76,7 +76,24 @@ TEST(Scenario, WallMissionMeetsItsTargets) {
   // Contact with the wall, the normal force in the configured band, over 9.6-14.6 s.
   EXPECT_GE(j["wall_contact_fraction"].get<double>(), 0.9) << j.dump(2);
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);
+  // The force-regulated wash (docs/controller.md, "Force-regulated hand contact"): the push
+  // within 2 N RMS of its 5 N and the hand's orientation within 0.05 rad RMS.
+  EXPECT_LE(j["hand_force_rms_err_n"].get<double>(), 2.0) << j.dump(2);
+  EXPECT_GT(j["hand_force_ticks"].get<int>(), 5000) << j.dump(2);
+  EXPECT_LE(j["phases"]["wash"]["ee_rot_rms_rad"].get<double>(), 0.05) << j.dump(2);
   EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
+}
+
+// The wash pressed by position, as before the force row (wall_mission.normal_force_n 0): the
+// hand turns (0.25 rad RMS over the wash, docs/results.md), the targets are missed on it. Run to
+// 11 s, 1.7 s into the wash.
+TEST(Scenario, WallWithoutTheForceRowTurnsTheHand) {
+  const nlohmann::json j =
+      RunScenario("wall", " --set wall_mission.normal_force_n=0 --set duration_s=11");
+  ASSERT_TRUE(j.contains("phases")) << j.dump(2);
+  EXPECT_GT(j["phases"]["wash"]["ee_rot_rms_rad"].get<double>(), 0.15) << j.dump(2);
+  EXPECT_TRUE(j["hand_force_rms_err_n"].is_null()) << j.dump(2);
+  EXPECT_FALSE(j["targets_met"].get<bool>()) << j.dump(2);
 }
 
 // The robustness subset (docs/results.md, "Robustness"): rows of scripts/robustness's table,

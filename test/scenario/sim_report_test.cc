@@ -166,3 +166,43 @@ TEST(SimReportTargets, AreLeftOutUnlessAskedForOrWithoutAMissionsTargets) {
 }
 
 }  // namespace
+
+// The hand's force row (docs/controller.md, "Force-regulated hand contact"): the RMS of the
+// regulated push's error over the ticks with a regulating row only, the largest push, and the
+// sustained one (a 10-tick median: a one-tick impact spike does not count).
+TEST(SimReportHandForce, TheRegulatedErrorAndTheSustainedPush) {
+  wbcd::sim::ReportSetup setup;
+  setup.mission = "wall";
+  setup.phase_names = {"wash"};
+  setup.judge_targets = true;
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("wbcd_sim_report_force_" + std::to_string(getpid())))
+                              .string();
+  nlohmann::json j;
+  {
+    wbcd::sim::SimReport report(dir, setup);
+    wbcd::sim::TickRecord r;
+    for (int k = 0; k < 300; ++k) {
+      r.t_s = k / 1000.0;
+      // 100 ticks without a row (a push there does not count), 100 regulating at 5 N with the
+      // push alternating 4 and 7 N (errors -1, +2), 100 bounding with one 200 N spike.
+      r.hand_force_mode = k < 100 ? 0 : k < 200 ? 1 : 2;
+      r.hand_force_cmd_n = 5.0;
+      r.hand_push_n = k < 100 ? 50.0 : k < 200 ? (k % 2 == 0 ? 4.0 : 7.0) : (k == 250 ? 200 : 9.0);
+      report.Add(r);
+    }
+    j = nlohmann::json::parse(report.Finish(0.3, 1.0, 0, "synthetic"));
+  }
+  std::filesystem::remove_all(dir);
+  EXPECT_NEAR(j["hand_force_rms_err_n"].get<double>(), std::sqrt(2.5), 1e-12) << j.dump(2);
+  EXPECT_EQ(j["hand_force_ticks"].get<int>(), 100);
+  EXPECT_DOUBLE_EQ(j["hand_push_max_n"].get<double>(), 200.0);
+  EXPECT_DOUBLE_EQ(j["hand_push_sustained_max_n"].get<double>(), 9.0);
+  // The wall's targets name both (null without a row: not met).
+  bool force = false, rot = false;
+  for (const nlohmann::json& t : j["targets"]) {
+    force = force || t["metric"] == "hand_force_rms_err_n";
+    rot = rot || t["metric"] == "phases.wash.ee_rot_rms_rad";
+  }
+  EXPECT_TRUE(force && rot) << j.dump(2);
+}

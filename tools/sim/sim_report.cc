@@ -178,6 +178,14 @@ void SimReport::Add(const TickRecord& r) {
   if (r.hand_force_mode != 0) {
     hand_push_max_ = std::max(hand_push_max_, r.hand_push_n);
     hand_row_ticks_ += 1;
+    // The sustained push: the median of the last kPushWindowTicks ticks under a row (an
+    // impact's impulse of a tick or two, 200 N in the simulator, is not what a row can bound).
+    hand_push_window_[static_cast<std::size_t>(hand_row_ticks_ % kPushWindowTicks)] = r.hand_push_n;
+    if (hand_row_ticks_ >= kPushWindowTicks) {
+      std::array<double, kPushWindowTicks> sorted = hand_push_window_;
+      std::nth_element(sorted.begin(), sorted.begin() + kPushWindowTicks / 2, sorted.end());
+      hand_push_sustained_max_ = std::max(hand_push_sustained_max_, sorted[kPushWindowTicks / 2]);
+    }
   }
 
   all_.Add(r);
@@ -292,6 +300,10 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   // The largest push along the row's axis on any tick with a force row (null without one).
   j["hand_push_max_n"] =
       hand_row_ticks_ > 0 ? nlohmann::json(hand_push_max_) : nlohmann::json(nullptr);
+  // ... and of its medians over kPushWindowTicks consecutive ticks under a row.
+  j["hand_push_sustained_max_n"] = hand_row_ticks_ >= kPushWindowTicks
+                                       ? nlohmann::json(hand_push_sustained_max_)
+                                       : nlohmann::json(nullptr);
   j["qp_failures"] = qp_failures_;
   j["controller_failures"] = controller_failures_;
   j["contact_lost_ticks"] = contact_lost_ticks_;

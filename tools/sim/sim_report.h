@@ -3,6 +3,7 @@
 // figures of the paper's Fig. 6 (DIR/fig6_*.png, skipped with a warning when gnuplot is not
 // installed). The metrics and the columns are listed in docs/simulation.md.
 
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -106,7 +107,9 @@ class SimReport {
   std::vector<double> tick_us_, controller_us_;
   double tick_sum_s_ = 0.0;
   std::vector<EeTick> ee_ticks_;
-  double hand_force_err2_ = 0.0, hand_push_max_ = 0.0;
+  static constexpr int kPushWindowTicks = 10;  // 10 ms at the 1 kHz control period
+  double hand_force_err2_ = 0.0, hand_push_max_ = 0.0, hand_push_sustained_max_ = 0.0;
+  std::array<double, kPushWindowTicks> hand_push_window_{};
   std::int64_t hand_force_ticks_ = 0, hand_row_ticks_ = 0;
 };
 

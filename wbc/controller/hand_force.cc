@@ -54,20 +54,23 @@ void HandForce::Update(const Model& model, const Workspace& ws, const Controller
     const double norm = F_ff.norm();
     if (norm > p_.max_force_n) F_ff *= p_.max_force_n / norm;
     // The integral takes out what the model misses (the steady force error of the P row is
-    // that miss over Lambda_n kf); kept within half the a_n bound, and only while regulating.
+    // that miss over Lambda_n kf); kept within half the a_n bound, and only while regulating
+    // a contact.
     const double e = f_cmd_ - f_m_;
-    if (mode_ == HandForceMode::kRegulate) {
+    // Not before the contact: an integral wound up on the way to a wall farther than planned
+    // would hit it at speed (docs/results.md, "Force-regulated hand contact").
+    if (mode_ == HandForceMode::kRegulate && f_m_ >= kContactPushN) {
       const double bound = 0.5 * p_.max_normal_accel_m_s2;
       integral_ = std::clamp(integral_ + p_.force_integral_gain * e * dt_, -bound, bound);
     }
-    a_n_ = p_.force_gain * e + integral_ - kv_term_;
+    // kLimit: the pull back beyond the bound (ShapeLinearDemand), no damping (the hand moves
+    // with what it pushes, a door).
+    a_n_ = mode_ == HandForceMode::kRegulate ? p_.force_gain * e + integral_ - kv_term_
+                                             : p_.force_gain * e;
   } else if (mode_ == HandForceMode::kRegulate) {
     // No measurement: the commanded force is the model's, the row only damps (open loop).
     F_ff = -f_cmd_ * n_;
     a_n_ = -kv_term_;
-  } else {
-    // kLimit without a measurement cannot bound anything: plain motion control.
-    a_n_ = p_.max_normal_accel_m_s2;
   }
   a_n_ = std::clamp(a_n_, -p_.max_normal_accel_m_s2, p_.max_normal_accel_m_s2);
   // F_ff acts at the contact point E + rho n (rho = contact_offset_m): the force at E's origin and
@@ -80,7 +83,17 @@ void HandForce::Update(const Model& model, const Workspace& ws, const Controller
 Eigen::Vector3d HandForce::ShapeLinearDemand(const Eigen::Vector3d& a_pd) const noexcept {
   if (mode_ == HandForceMode::kNone) return a_pd;
   const double along = n_.dot(a_pd);
-  const double a_n = mode_ == HandForceMode::kLimit ? std::min(along, a_n_) : a_n_;
+  double a_n = a_n_;
+  if (mode_ == HandForceMode::kLimit) {
+    // The impedance's push fades out over the last kLimitMarginFraction of the bound, and
+    // beyond it the force row pulls back; a demand away from the contact always passes.
+    a_n = along;
+    if (along > 0.0) {
+      const double margin = kLimitMarginFraction * f_cmd_;
+      a_n = margin > 0.0 ? along * std::clamp((f_cmd_ - f_m_) / margin, 0.0, 1.0) : 0.0;
+    }
+    if (f_m_ > f_cmd_) a_n = std::min(a_n, a_n_);
+  }
   return a_pd + (a_n - along) * n_;
 }
 

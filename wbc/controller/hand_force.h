@@ -6,7 +6,9 @@
 //
 //   rows off n     the task's Cartesian impedance, unchanged (eq. 29)
 //   row along n    kRegulate: a_n = kf (f_d - f_m) + ki int (f_d - f_m) dt - kv (n . v_E)
-//                  kLimit:    a_n = min(n . a_pd, kf (f_max - f_m) - kv (n . v_E))
+//                  kLimit:    a_n = s n . a_pd for a push (n . a_pd > 0), s = clamp((f_max -
+//                             f_m) / (0.2 f_max), 0, 1), and beyond the bound (f_m > f_max) at
+//                             most kf (f_max - f_m): the impedance, faded out near the bound
 //   dynamics       h - J_C' F_ff (eq. 28's known generalized forces), F_ff the environment's
 //                  force on the hand: the filtered measurement, or -f_d n without one; J_C the
 //                  point Jacobian of the contact point C = E + rho n (rho: contact_offset_m)
@@ -28,6 +30,11 @@
 #include "wbc/model.h"
 
 namespace wbc {
+
+/// kRegulate integrates the force error only with at least this push measured (in contact) [N].
+inline constexpr double kContactPushN = 0.5;
+/// kLimit: the push fades out over this fraction of the bound below it.
+inline constexpr double kLimitMarginFraction = 0.2;
 
 class HandForce {
  public:

@@ -44,6 +44,6 @@ door_mission:
   release_duration_s: 0.7        # beyond the free edge -> retract pose [s]
   retract_m: 0.1                 # retract pose: pre-contact pose this much nearer the path [m]
   retract_x_rel_m: 0.4           # ... and this far ahead of the planned base [m]
-  max_push_force_n: 30.0         # the push on the panel is bounded to this over the push [N]
+  max_push_force_n: 50.0         # the push on the panel is bounded to this over the push [N]
   times_at_speed_m_s: 1.0        # the times above are for 1 m/s; at another drive.speed_m_s
                                  # the phases keep their places along the path [m/s]

@@ -204,7 +204,7 @@ TEST(ScenarioLoaderTest, ForceRowKeys) {
   EXPECT_EQ(w.wall_plan.force_ramp_s, 0.3);
   EXPECT_EQ(w.wall_face_error_m, 0.0);
   EXPECT_EQ(w.wall_plan.face_y_m, 0.65);
-  EXPECT_EQ(LoadScenario(door, {}).door_plan.max_push_force_n, 30.0);
+  EXPECT_EQ(LoadScenario(door, {}).door_plan.max_push_force_n, 50.0);
   EXPECT_TRUE(w.ee_force_sensor);
   EXPECT_FALSE(LoadScenario(wall, {"world.end_effector.force_sensor=false"}).ee_force_sensor);
   ExpectError(wall, {"world.end_effector.force_sensor=2"}, {"world.end_effector.force_sensor"});

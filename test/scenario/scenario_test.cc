@@ -120,15 +120,18 @@ std::string FirstMissed(const nlohmann::json& j) {
   return "";
 }
 
-// A door spring twice the file's (20 N m/rad; it passes up to 32, docs/results.md): the door opens
-// less, the hand stays on the push.
+// A door spring twice the file's (20 N m/rad; it passes up to 32, docs/results.md): the hand
+// stays on the push and pushes harder. With the measured force in the model (docs/controller.md,
+// "Force-regulated hand contact") the door follows its plan as with the file's spring (0.768 rad
+// against 0.769); the sustained push is 29.6 N against the file's 20.5 N (was: the door opened
+// less, 0.76 rad against 0.78, before the force row).
 TEST(Robustness, DoorWithASpringTwiceAsStiffMeetsItsTargets) {
   const nlohmann::json j = RunScenario("door", " --set world.door.stiffness_nm_per_rad=20");
   ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
   EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
   EXPECT_EQ(FirstMissed(j), "");
-  // The door opens less than with the file's 10 N m/rad (0.78 rad), still past the target.
-  EXPECT_LT(Target(j, "door_max_angle_rad")["value"].get<double>(), 0.76) << j.dump(2);
+  EXPECT_GT(j["hand_push_sustained_max_n"].get<double>(), 25.0) << j.dump(2);
+  EXPECT_LT(j["hand_push_sustained_max_n"].get<double>(), 50.0) << j.dump(2);  // the bound
 }
 
 // Both bumps twice as high (8 cm) and under the left wheels only: the base rolls, the wash holds.
@@ -141,22 +144,24 @@ TEST(Robustness, WallOverOneSidedBumpsTwiceAsHighMeetsItsTargets) {
   const nlohmann::json j = RunScenario("wall", sets);
   ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
   EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
-  // The roll the one-sided bumps give: the tilt beyond the nominal's 0.0034 rad (its pitch is
-  // 0.0025 rad in both), but below 0.01 rad, which it passed while the controller took every
-  // contact on flat ground (docs/controller.md, "Terrain under the wheels": 0.0047 rad).
-  EXPECT_GT(j["base_tilt_max_rad"].get<double>(), 0.004) << j.dump(2);
+  // The roll the one-sided bumps give: the tilt twice the nominal's 0.0016 rad (0.0035; 0.0034
+  // and 0.0047 before the force row took the wash's pressing off the trunk), but below 0.01 rad,
+  // which it passed while the controller took every contact on flat ground (docs/controller.md,
+  // "Terrain under the wheels").
+  EXPECT_GT(j["base_tilt_max_rad"].get<double>(), 0.003) << j.dump(2);
   EXPECT_LT(j["base_tilt_max_rad"].get<double>(), 0.01) << j.dump(2);
 }
 
 // Documented failure: 0.5 kg at the hand that the controller does not know pulls the hand off
-// the push (measured 0.113 m RMS; the limit is near 0.1 kg). Stopped at 7.8 s, after the push.
+// the push (measured 0.048 m RMS with the door's force row, 0.116 m without it; the limit was
+// near 0.1 kg without it). Stopped at 7.8 s, after the push.
 TEST(Robustness, DoorWithAnUnknownHalfKiloAtTheHandMissesThePush) {
   const nlohmann::json j =
       RunScenario("door", " --set plant.payload_mass_kg=0.5 --set duration_s=7.8");
   ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
   EXPECT_FALSE(j["targets_met"].get<bool>()) << j.dump(2);
   EXPECT_EQ(FirstMissed(j), "phases.push.ee_pos_rms_m") << j.dump(2);
-  EXPECT_GT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.06) << j.dump(2);
+  EXPECT_GT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.04) << j.dump(2);
   EXPECT_FALSE(j["fell"].get<bool>());
 }
 

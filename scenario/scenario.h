@@ -59,8 +59,9 @@ struct Scenario {
   std::vector<FrictionPatchParams> friction_patches;  ///< world.friction_patches (optional)
   std::optional<DoorParams> door;
   std::optional<WallParams> wall;
-  double ee_radius_m = 0.04;  ///< the end effector's sphere collider [m]
-  double ee_friction = 0.3;   ///< its Coulomb coefficient [-]
+  double ee_radius_m = 0.04;    ///< the end effector's sphere collider [m]
+  double ee_friction = 0.3;     ///< its Coulomb coefficient [-]
+  bool ee_force_sensor = true;  ///< world.end_effector.force_sensor: the hand's force measured
   WheelCollider wheel_collider = WheelCollider::kCylinder;  ///< world.wheel_collider
   /// `sensors` (optional): noise, bias and latency per group; absent = the paper's ideal sensors.
   SensorModelParams sensors;
@@ -79,6 +80,9 @@ struct Scenario {
   planner::WallPlanParams wall_plan;  ///< mission: wall
   double wall_force_min_n = 0.0;      ///< contact counts when the normal force is in this band
   double wall_force_max_n = 0.0;      ///< [N]
+  /// wall_mission.face_error_m: the world's wall is this much farther from the path than the
+  /// plan's (negative: nearer) [m]; the plan is built for the wall it believes in.
+  double wall_face_error_m = 0.0;
 };
 
 /// Loads `path` with the `overrides` ("a.b=value") applied. Throws wbc::ConfigError.

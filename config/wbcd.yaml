@@ -31,6 +31,12 @@ controller:
   friction_mu: 0.6
   normal_force_min_n: 20.0
   normal_force_max_n: 1500.0
+  # Margins (docs/controller.md, "Margins"): the pyramid at friction_mu * (1 - friction_margin);
+  # slip detection per wheel and its reaction; the known latency of the measurements [s].
+  friction_margin: 0.1
+  slip: {on_speed_m_s: 0.05, off_speed_m_s: 0.02, confirm_ticks: 5, release_ticks: 50,
+         friction_scale: 0.5}
+  measurement_latency_s: 0.0
   qp_max_iterations: 200
   qp_time_budget_s: 4.0e-4
   tasks:                          # priority 0 is the highest

@@ -35,7 +35,6 @@ add_library(wbcd_daemon
   reference_convert.cc
   estimator.cc
   rt_loop.cc
-  reference_extrapolation.cc
   reference_governor.cc
   rt_setup.cc
   sd_notify.cc

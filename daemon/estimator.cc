@@ -3,11 +3,14 @@
 #include <cmath>
 
 #include "estimation/state_from_sensors.h"
+#include "estimation/state_prediction.h"
 
 namespace wbcd {
 
-Estimator::Estimator(const wbc::Model& model, const EstimatorLimits& limits)
+Estimator::Estimator(const wbc::Model& model, const EstimatorLimits& limits,
+                     double measurement_latency_s)
     : limits_(limits),
+      latency_s_(measurement_latency_s),
       q_lower_(model.JointLowerLimits()),
       q_upper_(model.JointUpperLimits()),
       qd_max_(model.JointVelocityLimits()) {}
@@ -37,6 +40,8 @@ Reason Estimator::Update(const hal::State& sensors, wbc::ControllerState* state,
       return Reason::kJointLimit;
     }
   }
+  // The checks are on the measurements; the controller gets the state of now.
+  estimation::PredictState(latency_s_, state->v, &state->q);
   return Reason::kNone;
 }
 

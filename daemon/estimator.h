@@ -4,8 +4,10 @@
 // joint_limit).
 //
 // The estimate is estimation/state_from_sensors.h's (the simulator's closed loop uses it too): base
-// pose from the GPS-like position and the IMU, twist in base axes, joints from the encoders. The
-// sim backend's sensors are ideal; a real one needs a filter here.
+// pose from the GPS-like position and the IMU, twist in base axes, joints from the encoders,
+// predicted forward by the known measurement latency (estimation/state_prediction.h;
+// controller.measurement_latency_s). The sim backend's sensors are ideal; a real one needs a
+// filter here.
 
 #include <cstdint>
 
@@ -21,7 +23,9 @@ namespace wbcd {
 
 class Estimator {
  public:
-  Estimator(const wbc::Model& model, const EstimatorLimits& limits);
+  /// \param measurement_latency_s the known latency the state is predicted forward by [s]
+  Estimator(const wbc::Model& model, const EstimatorLimits& limits,
+            double measurement_latency_s = 0.0);
 
   /// Fills `state` (sized by Controller::MakeState) from `sensors`. Returns Reason::kNone for a
   /// usable state, kInvalidState for NaN, infinity, a non-unit IMU quaternion or an absurd
@@ -33,6 +37,7 @@ class Estimator {
 
  private:
   EstimatorLimits limits_;
+  double latency_s_;
   Eigen::VectorXd q_lower_, q_upper_, qd_max_;  // na; infinite where unlimited
 };
 

@@ -254,6 +254,8 @@ void LcmBridge::PublishStatus(const TickSnapshot& s, const Transition& t,
   m.references_rejected_resume = rc.rejected_resume;
   m.reference_age_us = s.reference_age_us;
   m.governor_limited_ticks = s.governor_limited_ticks;
+  for (int k = 0; k < 4; ++k)
+    m.wheel_slip_ticks[k] = s.wheel_slip_ticks[static_cast<std::size_t>(k)];
   const CommandCounts& cc = gate_.counts();
   m.commands_accepted = cc.accepted;
   m.commands_rejected = cc.rejected();

@@ -7,7 +7,7 @@
 
 #include "common/robot_layout.h"
 #include "daemon/config/controller_setup.h"
-#include "daemon/reference_extrapolation.h"
+#include "wbc/controller/reference_extrapolation.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
 #include "wbc/dynamics/kinematics.h"
@@ -117,7 +117,7 @@ RtLoop::RtLoop(const wbc::Model& model, const Config& config, hal::Backend* back
       period_ns_(std::llround(config.control_period_s * 1e9)),
       nominal_posture_(config.robot.nominal_posture),
       controller_(model, MakeControllerSetup(config, options.host_clock)),
-      estimator_(model, config.safety.estimator),
+      estimator_(model, config.safety.estimator, config.controller.measurement_latency_s),
       safety_(std::llround(config.safety.damping_duration_s * 1e6),
               std::llround(config.safety.command_dwell_s * 1e6)),
       governor_(config.safety.governor, GainsOf(config.controller), model.JointLowerLimits(),
@@ -283,7 +283,7 @@ void RtLoop::RunController() noexcept {
     holding_ = false;
     in_use_ = ref_.ref;
     // The sample at this tick, not at its acceptance (reference_extrapolation.h).
-    ExtrapolateReference(ref_age_s_, &in_use_);
+    wbc::ExtrapolateReference(ref_age_s_, &in_use_);
     // A driven wheel tracks its rate only: its angle reference is where it is.
     for (std::size_t i = 0; i < wheel_joint_.size(); ++i) {
       if (ref_.wheel_modes[i] == reference_t::WHEEL_DRIVE) {
@@ -480,6 +480,9 @@ void RtLoop::FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) 
   snap_.reference_age_us = have_ref_ ? timing.wake_us - ref_.accepted_us : -1;
   snap_.read_failures = read_failures_;
   snap_.governor_limited_ticks = governor_limited_ticks_;
+  for (int k = 0; k < 4; ++k) {
+    snap_.wheel_slip_ticks[static_cast<std::size_t>(k)] = controller_.slip().slip_ticks(k);
+  }
   snap_.requests_refused = safety_.refused();
   snap_.requests_debounced = safety_.debounced();
   for (int k = 0; k < 3; ++k) {

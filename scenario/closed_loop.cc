@@ -6,6 +6,8 @@
 #include <string>
 
 #include "estimation/state_from_sensors.h"
+#include "estimation/state_prediction.h"
+#include "wbc/controller/reference_extrapolation.h"
 #include "wbc/controller/tasks.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/jacobians.h"
@@ -44,6 +46,19 @@ ClosedLoop::ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup)
       backend_(model, setup_.backend),
       ws_(model) {
   if (!(setup_.drive.accel_m_s2 > 0.0)) throw wbc::ConfigError("drive: accel_m_s2 must be > 0");
+  const double dt = setup_.controller.control_period_s;
+  if (!(setup_.planner_period_s >= 0.0) || !std::isfinite(setup_.planner_period_s)) {
+    throw wbc::ConfigError("ClosedLoop: planner_period_s must be >= 0");
+  }
+  if (setup_.planner_period_s > 0.0) {
+    planner_ticks_ = std::llround(setup_.planner_period_s / dt);
+    if (planner_ticks_ < 1 ||
+        std::abs(static_cast<double>(planner_ticks_) * dt - setup_.planner_period_s) > 1e-9) {
+      throw wbc::ConfigError(
+          "ClosedLoop: planner_period_s " + std::to_string(setup_.planner_period_s) +
+          " s is not a whole number of control periods (" + std::to_string(dt) + " s)");
+    }
+  }
   if (setup_.backend.initial_q.size() != model.nq()) {
     throw wbc::ConfigError("ClosedLoop: initial_q must have nq entries");
   }
@@ -83,7 +98,10 @@ ClosedLoop::ClosedLoop(const wbc::Model& model, const ClosedLoopSetup& setup)
 
   tau_max_ = model.JointEffortLimits();
   state_ = controller_.MakeState();
+  q_true_ = state_.q;
+  v_true_ = state_.v;
   ref_ = controller_.MakeReference();
+  sample_ = ref_;
   out_ = controller_.MakeOutput();
   backend_.Configure();
   backend_.Activate();
@@ -95,9 +113,20 @@ bool ClosedLoop::Step(TickRecord* rec) {
   const double t = backend_.world().time_s();
   const double t0 = HostSeconds();
   if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
+  // The truth of this read for the record: with the sensor model on, the state the controller
+  // sees is not where the robot is (a delayed state would hide a lead of v T).
+  estimation::StateFromSensors(backend_.truth(), &q_true_, &v_true_);
   estimation::StateFromSensors(sensors_, &state_.q, &state_.v);
+  estimation::PredictState(setup_.controller.config.measurement_latency_s, state_.v, &state_.q);
   state_.wheel_in_contact = sensors_.wheel_contact;
-  mission_->Reference(t, &ref_);
+  // The planner's sample of this tick, or the last one carried forward by its age.
+  if (tick_ % planner_ticks_ == 0) {
+    mission_->Reference(t, &sample_);
+    sample_t_ = t;
+  }
+  ++tick_;
+  ref_ = sample_;
+  if (setup_.extrapolate_reference) wbc::ExtrapolateReference(t - sample_t_, &ref_);
   const double t_update = HostSeconds();
   rec->status = controller_.Update(state_, ref_, &out_);
   rec->controller_s = HostSeconds() - t_update;
@@ -105,19 +134,19 @@ bool ClosedLoop::Step(TickRecord* rec) {
   if (backend_.Write(0, cmd_) != hal::IoStatus::kOk) return false;
   rec->tick_s = HostSeconds() - t0;
 
-  // Truth at the state the controller saw (ideal sensors: the same).
+  // Truth at the read (ideal sensors: the state the controller saw).
   rec->t_s = t;
   rec->phase = mission_->plan().PhaseAt(t);
   rec->p_WG_ref = ref_.p_WG;
-  rec->p_WG = wbc::ComputeCenterOfMass(model_, state_.q, wbc::BodySubset::kQuadruped, &ws_);
-  wbc::ForwardKinematics(model_, state_.q, &ws_);
+  rec->p_WG = wbc::ComputeCenterOfMass(model_, q_true_, wbc::BodySubset::kQuadruped, &ws_);
+  wbc::ForwardKinematics(model_, q_true_, &ws_);
   const wbc::RigidTransform X_WE = wbc::FramePose(model_, ws_, ee_frame_);
   rec->p_WE = X_WE.translation();
   rec->p_WE_ref = ref_.p_WE;
   const Eigen::Matrix3d R_WE_ref = ref_.R_WE.toRotationMatrix();
   rec->ee_rot_err_rad = wbc::RotationError(R_WE_ref, X_WE.rotation()).norm();
-  const Eigen::Matrix3d R = sensors_.imu_orientation_WB.toRotationMatrix();
-  const Eigen::Vector3d& p_WB = sensors_.base_position_W;
+  const Eigen::Matrix3d R = backend_.truth().imu_orientation_WB.toRotationMatrix();
+  const Eigen::Vector3d p_WB = q_true_.head<3>();
   rec->p_BE = R.transpose() * (rec->p_WE - p_WB);
   rec->p_BE_ref = R.transpose() * (rec->p_WE_ref - p_WB);
   rec->rpy_BE = RollPitchYaw(R.transpose() * X_WE.rotation());
@@ -131,7 +160,7 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->wheels_in_contact = 0;
   for (int i = 0; i < kNumWheels; ++i) {
     const std::size_t w = static_cast<std::size_t>(i);
-    rec->q_wheel(i) = state_.q(wheel_q_index_[w]);
+    rec->q_wheel(i) = q_true_(wheel_q_index_[w]);
     rec->normal_force_n[w] = backend_.world().wheel_contacts()[w].normal_force_n;
     if (sensors_.wheel_contact[w]) ++rec->wheels_in_contact;
   }
@@ -150,6 +179,8 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->qp_status = out_.qp_status;
   rec->qp_iterations = out_.qp_iterations;
   rec->qp_time_s = out_.times.qp;
+  rec->wheels_slipping = 0;
+  for (int i = 0; i < kNumWheels; ++i) rec->wheels_slipping += controller_.slip().slipping(i);
   return std::isfinite(rec->p_WG.norm()) && std::isfinite(rec->p_WE.norm());
 }
 

@@ -2,7 +2,12 @@
 // ClosedLoop: wbc::Controller driving SimBackend in lockstep, one control period per Step, with
 // the references of a planner::Mission (the drive, door or wall; docs/planner.md). Ideal state
 // estimation: the controller state is read straight from the sensors (hal::State); with sensor
-// noise or latency configured in the backend the controller sees them.
+// noise or latency configured in the backend the controller sees them, the latency compensated by
+// the controller configuration's measurement_latency_s (estimation/state_prediction.h) as in the
+// daemon. The mission is sampled every tick, or every planner_period_s as a planner process
+// slower than the tick would be, each tick's reference then the last sample carried forward by
+// its age (wbc/controller/reference_extrapolation.h) as in the daemon (docs/simulation.md,
+// "Planner period").
 //
 // What ClosedLoop adds to the mission is only what needs the simulator: the initial state it
 // starts the mission from, and the truth it records for the logs (TickRecord).
@@ -10,6 +15,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <functional>
 #include <memory>
 
@@ -36,12 +42,19 @@ struct ClosedLoopSetup {
   /// Sample the plan with the arm IK before starting and refuse an unreachable one
   /// (wbc::ConfigError naming the time); the horizon [s], 0 = no check.
   double reach_check_s = 0.0;
+  /// The planner's period [s]: the mission sampled every this long (a multiple of the control
+  /// period), held between samples; 0: every tick.
+  double planner_period_s = 0.0;
+  /// Between samples, each tick's reference is the sample carried forward by its age (as the
+  /// daemon does); false: the sample held as it is.
+  bool extrapolate_reference = true;
   /// Time the controller on the host clock (QP budget, stage times, qp_time_s): the run then
   /// depends on the machine's load. Off: deterministic, every stage time 0.
   bool host_timing = false;
 };
 
-/// What one tick did, for logs and summaries. Truth from the simulator.
+/// What one tick did, for logs and summaries. Truth from the simulator (SimBackend::truth(), not
+/// the sensors: with latency or noise on they differ).
 struct TickRecord {
   double t_s = 0.0;                                    ///< simulated time of the read [s]
   int phase = 0;                                       ///< the mission's phase at t
@@ -79,6 +92,8 @@ struct TickRecord {
   /// Host time of the controller's Update alone [s]: measured around the call and never given
   /// to the controller, so a lockstep run stays deterministic (docs/simulation.md).
   double controller_s = 0.0;
+  /// Wheels the controller flagged slipping this tick (wbc/controller/wheel_slip.h) [-].
+  int wheels_slipping = 0;
 };
 
 /// Roll, pitch, yaw (ZYX convention: R = Rz(yaw) Ry(pitch) Rx(roll)) [rad].
@@ -111,10 +126,15 @@ class ClosedLoop {
   wbc::Workspace ws_;
   std::unique_ptr<planner::Mission> mission_;
   wbc::ControllerState state_;
+  Eigen::VectorXd q_true_, v_true_;  // the truth of the last read (nq, nv)
   wbc::ControllerReference ref_;
   wbc::ControllerOutput out_;
   hal::State sensors_;
   hal::Command cmd_;
+  wbc::ControllerReference sample_;  // the planner's last sample (planner_period_s)
+  std::int64_t tick_ = 0;
+  std::int64_t planner_ticks_ = 1;  // ticks per planner period
+  double sample_t_ = 0.0;           // its time [s]
   std::array<int, kNumWheels> wheel_q_index_{};
   int ee_frame_ = -1;
   Eigen::VectorXd tau_max_;  // effort limits (na) [N m]

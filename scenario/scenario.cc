@@ -363,6 +363,12 @@ Scenario LoadScenario(const std::string& path, const std::vector<std::string>& o
   s.drive.speed_m_s = drive.RequiredDouble("speed_m_s", 0.0, 3.0);
   s.drive.accel_m_s2 = drive.RequiredDouble("accel_m_s2", 0.01, 5.0);
   drive.Finish();
+  if (r.Has("planner")) {
+    YamlReader planner = r.RequiredMap("planner");
+    s.planner_period_s = planner.OptionalDouble("period_s", 0.0, 0.0, 1.0);
+    s.extrapolate_reference = planner.OptionalBool("extrapolate", true);
+    planner.Finish();
+  }
 
   YamlReader world = r.RequiredMap("world");
   s.wheel_friction = world.RequiredDouble("wheel_friction", 0.0, 2.0);

@@ -46,6 +46,11 @@ struct Scenario {
   /// on purpose: the priority benchmark's reach beyond the workspace (docs/results.md).
   bool reach_check = true;
   planner::DriveProfile drive;
+  /// `planner` (optional): the planner's period [s] (0, the default: every tick) and whether
+  /// each tick's reference is the last sample carried forward by its age (true, as the daemon
+  /// does) or held (docs/simulation.md, "Planner period").
+  double planner_period_s = 0.0;
+  bool extrapolate_reference = true;
   // world
   double wheel_friction = 0.8;          ///< Coulomb coefficient wheel-ground [-]
   double wheel_rolling_friction = 0.0;  ///< [m]

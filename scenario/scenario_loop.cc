@@ -20,6 +20,8 @@ ClosedLoopSetup ScenarioLoopSetup(const Scenario& scenario, const wbc::Model& mo
   setup.backend.actuator_bandwidth_per_joint_hz =
       ActuatorBandwidths(scenario, model, world.wheel_joints);
   setup.drive = scenario.drive;
+  setup.planner_period_s = scenario.planner_period_s;
+  setup.extrapolate_reference = scenario.extrapolate_reference;
   setup.arm_plan = [&scenario](const planner::Path& path, const planner::Pose& ee0) {
     return MakeArmPlan(scenario, path, ee0);
   };

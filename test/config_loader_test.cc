@@ -114,6 +114,48 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
   }
 }
 
+// The margins of docs/controller.md, "Margins": the friction margin, the slip detection and its
+// reaction, the known measurement latency. Read, defaulted, and bad values named.
+TEST(ControllerKeys, MarginsAreReadAndBadValuesNameTheKey) {
+  const wbcd::Config shipped = wbcd::LoadConfig(kConfig);
+  EXPECT_DOUBLE_EQ(shipped.controller.friction_margin, 0.1);
+  EXPECT_DOUBLE_EQ(shipped.controller.measurement_latency_s, 0.0);
+  const wbc::SlipDetectionParams slip_defaults;
+  EXPECT_EQ(shipped.controller.slip.on_speed_m_s, slip_defaults.on_speed_m_s);
+  EXPECT_EQ(shipped.controller.slip.off_speed_m_s, slip_defaults.off_speed_m_s);
+  EXPECT_EQ(shipped.controller.slip.confirm_ticks, slip_defaults.confirm_ticks);
+  EXPECT_EQ(shipped.controller.slip.release_ticks, slip_defaults.release_ticks);
+  EXPECT_EQ(shipped.controller.slip.friction_scale, slip_defaults.friction_scale);
+  const wbcd::Config set =
+      wbcd::LoadConfig(kConfig, nullptr,
+                       {"controller.friction_margin=0.2", "controller.measurement_latency_s=0.003",
+                        "controller.slip.on_speed_m_s=0.1", "controller.slip.confirm_ticks=3",
+                        "controller.slip.friction_scale=1"});
+  EXPECT_DOUBLE_EQ(set.controller.friction_margin, 0.2);
+  EXPECT_DOUBLE_EQ(set.controller.measurement_latency_s, 0.003);
+  EXPECT_DOUBLE_EQ(set.controller.slip.on_speed_m_s, 0.1);
+  EXPECT_EQ(set.controller.slip.confirm_ticks, 3);
+  EXPECT_DOUBLE_EQ(set.controller.slip.friction_scale, 1.0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"controller.friction_margin=0.95", "controller.friction_margin"},
+      {"controller.friction_margin=-0.1", "controller.friction_margin"},
+      {"controller.measurement_latency_s=-0.001", "controller.measurement_latency_s"},
+      {"controller.measurement_latency_s=0.5", "controller.measurement_latency_s"},
+      {"controller.slip.off_speed_m_s=0.1", "off_speed_m_s"},  // above on_speed_m_s
+      {"controller.slip.confirm_ticks=0", "controller.slip.confirm_ticks"},
+      {"controller.slip.friction_scale=0", "controller.slip.friction_scale"},
+      {"controller.slip.nosuch=1", "nosuch"},
+  };
+  for (const auto& [override_kv, key] : cases) {
+    try {
+      wbcd::LoadConfig(kConfig, nullptr, {override_kv});
+      ADD_FAILURE() << override_kv << " was accepted";
+    } catch (const wbc::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 // The com task's `angular` key (docs/configuration.md): read for the com task only, and the
 // paper's momentum rows refuse a stiffness they have no orientation for.
 TEST(ControllerKeys, ComAngularAndTheRemovedWheelImpedanceNameTheKey) {

@@ -79,6 +79,19 @@ TaskConfig ReadTask(YamlReader r, int num_joints) {
   return task;
 }
 
+wbc::SlipDetectionParams ReadSlipDetection(YamlReader r) {
+  wbc::SlipDetectionParams p;
+  p.on_speed_m_s = r.OptionalDouble("on_speed_m_s", p.on_speed_m_s, 1e-3, 10.0);
+  p.off_speed_m_s = r.OptionalDouble("off_speed_m_s", p.off_speed_m_s, 0.0, 10.0);
+  if (p.off_speed_m_s > p.on_speed_m_s) r.Fail("off_speed_m_s", "is above on_speed_m_s");
+  p.confirm_ticks = r.OptionalInt("confirm_ticks", p.confirm_ticks, 1, 10000);
+  p.release_ticks = r.OptionalInt("release_ticks", p.release_ticks, 1, 100000);
+  // 0 would leave a slipping wheel no tangential force at all; 1 is detection only.
+  p.friction_scale = r.OptionalDouble("friction_scale", p.friction_scale, 0.05, 1.0);
+  r.Finish();
+  return p;
+}
+
 ControllerConfig ReadController(YamlReader r, int num_joints) {
   ControllerConfig c;
   const std::string formulation =
@@ -104,6 +117,10 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   if (c.normal_force_min_n > c.normal_force_max_n) {
     r.Fail("normal_force_min_n", "is above normal_force_max_n");
   }
+  // The margins (docs/controller.md, "Margins").
+  c.friction_margin = r.OptionalDouble("friction_margin", 0.0, 0.0, 0.9);
+  if (r.Has("slip")) c.slip = ReadSlipDetection(r.RequiredMap("slip"));
+  c.measurement_latency_s = r.OptionalDouble("measurement_latency_s", 0.0, 0.0, 0.1);
   // Removed, and named rather than left to the unknown-key error: a file that relied on it
   // gets the reason and where its gains went.
   if (r.Has("wheel_impedance")) {

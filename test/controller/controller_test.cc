@@ -370,7 +370,7 @@ TEST(Controller, TorqueLimitsAndFrictionPyramidHoldOnRandomStates) {
   wbc::ControllerReference ref = controller.MakeReference();
   wbc::ControllerOutput out = controller.MakeOutput();
   const Eigen::VectorXd tau_max = model.JointEffortLimits();
-  const double mu = robot.loaded.config.controller.friction_mu / std::sqrt(2.0);
+  int slipping_ticks = 0;
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int ok = 0;
@@ -415,6 +415,17 @@ TEST(Controller, TorqueLimitsAndFrictionPyramidHoldOnRandomStates) {
       const double fz = F.z();
       ASSERT_GE(fz, robot.loaded.config.controller.normal_force_min_n - 1e-6) << trial;
       ASSERT_LE(fz, robot.loaded.config.controller.normal_force_max_n + 1e-6) << trial;
+      // The pyramid the QP was built with: the margin and the slip scale (docs/controller.md,
+      // "Margins"), never above the configured coefficient.
+      const double mu = controller.constraints().EffectiveFriction(k) / std::sqrt(2.0);
+      const wbc::ControllerConfig& c = robot.loaded.config.controller;
+      ASSERT_LE(mu, c.friction_mu * (1.0 - c.friction_margin) / std::sqrt(2.0) + 1e-15);
+      if (controller.slip().slipping(k)) {
+        ++slipping_ticks;
+        ASSERT_NEAR(
+            mu, c.friction_mu * (1.0 - c.friction_margin) * c.slip.friction_scale / std::sqrt(2.0),
+            1e-15);
+      }
       ASSERT_LE(F.head<2>().lpNorm<1>(), 2.0 * mu * fz + 1e-6) << trial << " wheel " << k;
       if (std::acos(R_WC(2, 2)) > 0.05) ++tilted;
     }
@@ -422,7 +433,8 @@ TEST(Controller, TorqueLimitsAndFrictionPyramidHoldOnRandomStates) {
   std::printf("random states: %d solved, %d fell back, %d tilted contact frames\n", ok, failed,
               tilted);
   EXPECT_GT(ok, 900);
-  EXPECT_GT(tilted, 100);  // the test reaches the estimated normals
+  EXPECT_GT(tilted, 100);          // the test reaches the estimated normals
+  EXPECT_GT(slipping_ticks, 100);  // and the slip reaction's tighter pyramids
 }
 
 TEST(Controller, UpdateAllocatesNothing) {

@@ -159,6 +159,41 @@ TEST(QpConstraints, RowsAreTheQuantitiesOfEq24And25) {
   EXPECT_NEAR(fz - 800.0, row(rn) - problem.uA(rn), 1e-8);
 }
 
+// The pyramid of wheel c is built at mu (1 - margin) s_c (docs/controller.md, "Margins"): each
+// of its four rows is (t -+ mu' u)'Fc, (b -+ mu' u)'Fc with mu' that coefficient / sqrt(2).
+TEST(QpConstraints, FrictionMarginAndSlipScaleTightenThePyramid) {
+  Fixture f(33);
+  wbc::ConstraintSettings settings = Settings();
+  settings.friction_margin = 0.25;
+  wbc::QpConstraints constraints(settings, 4);
+  constraints.SetFrictionScale(1, 0.5);
+  EXPECT_DOUBLE_EQ(constraints.EffectiveFriction(0), 0.6 * 0.75);
+  EXPECT_DOUBLE_EQ(constraints.EffectiveFriction(1), 0.6 * 0.75 * 0.5);
+  wbc::qp::QpProblem problem(constraints.dims());
+  std::array<bool, 4> in_contact = {true, true, true, true};
+  std::array<Eigen::Matrix3d, 4> R;
+  for (auto& r : R) r = Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::VectorXd q = Eigen::VectorXd::Zero(kNa);
+  constraints.Fill(q, q, f.elim, in_contact, R, &problem);
+  std::mt19937 rng(7);
+  const Eigen::VectorXd tau = wbcd::test::RandomMatrix(kNa, 1, &rng) * 50.0;
+  const Eigen::VectorXd Fc = f.elim.Ac_T() * tau + f.elim.Bc();
+  const Eigen::VectorXd row = problem.A * tau;
+  for (int c = 0; c < 2; ++c) {
+    const double mu = (c == 0 ? 0.45 : 0.225) / std::sqrt(2.0);
+    const Eigen::Vector3d F = Fc.segment(3 * c, 3);
+    const Eigen::Vector3d t = R[static_cast<std::size_t>(c)].col(0);
+    const Eigen::Vector3d u = R[static_cast<std::size_t>(c)].col(2);
+    const int r = constraints.contact_row(c);
+    // Row 0: (t - mu' u)'F <= 0, written as A tau <= uA.
+    EXPECT_NEAR((t - mu * u).dot(F), row(r) - problem.uA(r), 1e-8) << c;
+    EXPECT_NEAR((t + mu * u).dot(F), row(r + 1) - problem.lA(r + 1), 1e-8) << c;
+  }
+  // Back to 1: the same rows as without the scale.
+  constraints.SetFrictionScale(1, 1.0);
+  EXPECT_DOUBLE_EQ(constraints.EffectiveFriction(1), constraints.EffectiveFriction(0));
+}
+
 TEST(QpConstraints, SolvedTorquesRespectLimitsAndFrictionPyramid) {
   Fixture f(41);
   const wbc::ConstraintSettings settings = Settings();

@@ -17,5 +17,9 @@ wbcd_add_gtest(hierarchy_test SOURCES controller/hierarchy_test.cc
                LIBS wbcd::wbc_controller wbcd::config)
 wbcd_add_gtest(truncated_inverse_test SOURCES controller/truncated_inverse_test.cc
                LIBS wbcd::wbc_controller wbcd_test_support)
+wbcd_add_gtest(reference_extrapolation_test SOURCES controller/reference_extrapolation_test.cc
+               LIBS wbcd::wbc_controller wbcd_test_support)
+wbcd_add_gtest(wheel_slip_test SOURCES controller/wheel_slip_test.cc
+               LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)
 wbcd_add_gtest(wheel_terrain_test SOURCES controller/wheel_terrain_test.cc
                LIBS wbcd::wbc_controller wbcd::config wbcd_test_support)

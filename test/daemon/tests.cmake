@@ -78,9 +78,9 @@ endif()
 wbcd_add_gtest(daemon_safety_state_machine_test
   SOURCES daemon/safety_state_machine_test.cc
   LIBS wbcd_daemon_core)
-wbcd_add_gtest(daemon_reference_extrapolation_test
-  SOURCES daemon/reference_extrapolation_test.cc
-  LIBS wbcd::daemon wbcd_daemon_test_support)
+wbcd_add_gtest(daemon_estimator_test
+  SOURCES daemon/estimator_test.cc
+  LIBS wbcd::daemon wbcd::config wbcd::estimation wbcd_daemon_test_support)
 wbcd_add_gtest(daemon_reference_validator_test
   SOURCES daemon/reference_validator_test.cc
   LIBS wbcd_daemon_core)
@@ -113,7 +113,7 @@ wbcd_add_gtest(daemon_lcm_bridge_test
   SOURCES daemon/lcm_bridge_test.cc
   LIBS wbcd::daemon)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
-  daemon_reference_validator_test daemon_reference_extrapolation_test daemon_command_gate_test
+  daemon_reference_validator_test daemon_estimator_test daemon_command_gate_test
   daemon_lcm_udp_receiver_test
   daemon_rt_loop_test daemon_latency_histogram_test
   daemon_hal_warnings_test daemon_lcm_bridge_test)

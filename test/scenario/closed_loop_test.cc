@@ -8,11 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "daemon/config/config.h"
 #include "daemon/config/controller_setup.h"
 #include "scenario/closed_loop.h"
 #include "test/sim_backend/sim_test_util.h"
+#include "wbc/errors.h"
 
 namespace {
 
@@ -103,6 +105,110 @@ TEST(SimClosedLoopTest, DrivesStraightAtHalfAMetrePerSecond) {
   EXPECT_LT(res.tilt_max, 0.05);
   // It went where it was sent: x(3 s) = 0.25 + 1.0 = 1.25 m.
   EXPECT_GT(res.final_com.x(), 1.2);
+}
+
+// The loop of `seconds` of a 0.5 m/s drive with `edit` applied to its setup.
+template <typename Edit>
+std::unique_ptr<wbcd::sim::ClosedLoop> MakeLoop(const wbcd::LoadedRobot& robot, Edit edit) {
+  wbcd::sim::ClosedLoopSetup setup;
+  setup.controller = wbcd::ControllerSetupFrom(robot.config);
+  setup.nominal_posture = robot.config.robot.nominal_posture;
+  setup.backend.initial_q = wbcd::test::NominalStandingQ(robot);
+  setup.backend.world.wheel_radius_m = robot.config.robot.wheel_radius_m;
+  setup.drive = wbcd::planner::DriveProfile{0.5, 0.5};
+  edit(&setup);
+  return std::make_unique<wbcd::sim::ClosedLoop>(robot.model, setup);
+}
+
+// A planner slower than the tick (docs/simulation.md, "Planner period"): its samples carried
+// forward by their age are the every-tick references (the drive's are exact polynomials in t
+// between the ramp's ends); held, they lag by up to nine ticks of motion. The references do not
+// depend on the state (the drive's plan is a function of t), so three loops side by side compare.
+TEST(SimClosedLoopTest, APlannerSlowerThanTheTickIsExtrapolatedByAge) {
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(wbcd::test::kSimConfig);
+  auto every_tick = MakeLoop(robot, [](wbcd::sim::ClosedLoopSetup*) {});
+  auto extrapolated =
+      MakeLoop(robot, [](wbcd::sim::ClosedLoopSetup* s) { s->planner_period_s = 0.01; });
+  auto held = MakeLoop(robot, [](wbcd::sim::ClosedLoopSetup* s) {
+    s->planner_period_s = 0.01;
+    s->extrapolate_reference = false;
+  });
+  wbcd::sim::TickRecord a, b, c;
+  double extrapolated_err = 0.0, held_err = 0.0, held_wheel_err = 0.0;
+  Eigen::Vector3d held_previous = Eigen::Vector3d::Zero();
+  int held_changes = 0;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_TRUE(every_tick->Step(&a));
+    ASSERT_TRUE(extrapolated->Step(&b));
+    ASSERT_TRUE(held->Step(&c));
+    if (k % 10 == 0) {
+      // A sample: all three have the planner's reference of this tick.
+      EXPECT_EQ(b.p_WG_ref, a.p_WG_ref) << k;
+      EXPECT_EQ(c.p_WG_ref, a.p_WG_ref) << k;
+    }
+    const auto& ra = every_tick->last_reference();
+    extrapolated_err = std::max(extrapolated_err, (b.p_WG_ref - a.p_WG_ref).norm());
+    extrapolated_err =
+        std::max(extrapolated_err,
+                 (extrapolated->last_reference().q_wheel - ra.q_wheel).cwiseAbs().maxCoeff());
+    held_err = std::max(held_err, (c.p_WG_ref - a.p_WG_ref).norm());
+    held_wheel_err = std::max(held_wheel_err,
+                              (held->last_reference().q_wheel - ra.q_wheel).cwiseAbs().maxCoeff());
+    if (c.p_WG_ref != held_previous) ++held_changes;
+    held_previous = c.p_WG_ref;
+  }
+  std::printf("planner at 100 Hz: extrapolated %.3g, held %.3g m (wheels %.3g rad)\n",
+              extrapolated_err, held_err, held_wheel_err);
+  // The ramp's ends (1 s) are the only kinks inside a period: 0.5 m/s^2 over < 10 ms.
+  EXPECT_LT(extrapolated_err, 0.5 * 0.5 * 0.01 * 0.01 + 1e-9);
+  EXPECT_GT(held_err, 0.5 * 0.008);  // cruising at 0.5 m/s, nine ticks behind
+  EXPECT_GT(held_wheel_err, 5.0 * 0.008);
+  EXPECT_EQ(held_changes, 150);  // once per planner period
+}
+
+TEST(SimClosedLoopTest, APlannerPeriodThatIsNoWholeNumberOfTicksIsRefused) {
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(wbcd::test::kSimConfig);
+  try {
+    MakeLoop(robot, [](wbcd::sim::ClosedLoopSetup* s) { s->planner_period_s = 0.0015; });
+    ADD_FAILURE() << "accepted";
+  } catch (const wbc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner_period_s"), std::string::npos) << e.what();
+  }
+}
+
+// A known sensor latency (every group, 5 periods) compensated by measurement_latency_s
+// (estimation/state_prediction.h): the base position the controller gets is where the base is
+// now, not where it was 5 ms ago (2.5 mm behind at 0.5 m/s).
+TEST(SimClosedLoopTest, AKnownSensorLatencyIsPredictedAway) {
+  const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(wbcd::test::kSimConfig);
+  const auto delayed = [](double compensation_s) {
+    return [compensation_s](wbcd::sim::ClosedLoopSetup* s) {
+      for (wbcd::sim::SensorErrorParams* g :
+           {&s->backend.sensors.joint_position, &s->backend.sensors.joint_velocity,
+            &s->backend.sensors.imu_orientation, &s->backend.sensors.imu_angular_velocity,
+            &s->backend.sensors.gps_position, &s->backend.sensors.gps_velocity}) {
+        g->latency_periods = 5;
+      }
+      s->controller.config.measurement_latency_s = compensation_s;
+    };
+  };
+  double err[2] = {0.0, 0.0};
+  for (int i = 0; i < 2; ++i) {
+    auto loop = MakeLoop(robot, delayed(i == 0 ? 0.0 : 0.005));
+    wbcd::sim::TickRecord rec;
+    for (int k = 0; k < 2000; ++k) {
+      ASSERT_TRUE(loop->Step(&rec));
+      if (k < 1500) continue;  // cruising at 0.5 m/s
+      // The truth after the step is that of the next read; the state is of this read.
+      const double truth_x = loop->backend().world().multibody().getBasePos().x();
+      const double seen_x = loop->last_state().q(0) + 0.5 * 0.001;
+      err[i] = std::max(err[i], std::abs(seen_x - truth_x));
+    }
+  }
+  std::printf("5 periods of latency: base x error %.3g m uncompensated, %.3g m predicted\n", err[0],
+              err[1]);
+  EXPECT_GT(err[0], 0.002);
+  EXPECT_LT(err[1], 0.2 * err[0]);
 }
 
 }  // namespace

@@ -149,6 +149,22 @@ TEST(ScenarioLoaderTest, BadValuesAreRefusedNamingFileLineAndKey) {
   ExpectError(pushes, {}, {"pushes[0].force_n: required key is missing"});
 }
 
+// The planner's period and the extrapolation of its samples (docs/simulation.md, "Planner
+// period"): every tick and extrapolated by default, read, refused by name when bad.
+TEST(ScenarioLoaderTest, PlannerPeriodKeys) {
+  const std::string f = WriteScenario("planner", "", "");
+  const Scenario defaults = LoadScenario(f, {});
+  EXPECT_EQ(defaults.planner_period_s, 0.0);
+  EXPECT_TRUE(defaults.extrapolate_reference);
+  const Scenario s = LoadScenario(f, {"planner.period_s=0.01", "planner.extrapolate=false"});
+  EXPECT_EQ(s.planner_period_s, 0.01);
+  EXPECT_FALSE(s.extrapolate_reference);
+  ExpectError(f, {"planner.period_s=-0.01"}, {"planner.yaml", "planner.period_s", "range"});
+  ExpectError(f, {"planner.period_s=2"}, {"planner.period_s: 2 is out of range"});
+  ExpectError(f, {"planner.extrapolate=maybe"}, {"planner.extrapolate"});
+  ExpectError(f, {"planner.rate_hz=100"}, {"planner.rate_hz: unknown key"});
+}
+
 // The missions' timing and release keys (docs/simulation.md, "Scenario files"; docs/planner.md):
 // read from the shipped files, refused by name when bad, and a drive too slow for the run's
 // duration refused before the first tick naming the duration it needs.

@@ -197,6 +197,7 @@ void SimReport::Add(const TickRecord& r) {
   if (r.wheels_in_contact < kNumWheels) ++contact_lost_ticks_;
   if (r.torque_clamped) ++torque_clamped_ticks_;
   if (r.torque_at_limit) ++torque_at_limit_ticks_;
+  wheel_slip_ticks_ += r.wheels_slipping;
   qp_iterations_max_ = std::max(qp_iterations_max_, r.qp_iterations);
   if (r.tilt_rad > kFallTiltRad || r.base_z_m < kFallBaseHeightM) fell_ = true;
   tick_us_.push_back(r.tick_s * 1e6);
@@ -279,6 +280,7 @@ std::string SimReport::Finish(double sim_s, double wall_s, std::int64_t torque_c
   // its torque bound is not one (it is inside the limits); those ticks are counted apart.
   j["torque_limit_violations"] = std::max(torque_clamps, torque_clamped_ticks_);
   j["torque_at_limit_ticks"] = torque_at_limit_ticks_;
+  j["wheel_slip_ticks"] = wheel_slip_ticks_;  // wheel-ticks flagged slipping (wheel_slip.h)
   j["tick_us_p50"] = Percentile(tick_us_, 0.50);
   j["tick_us_p99"] = Percentile(tick_us_, 0.99);
   // The controller's Update alone (host clock, measured beside the run: reported, not a target).

@@ -101,6 +101,7 @@ class SimReport {
   double wall_force_min_seen_ = 0.0, wall_force_max_seen_ = 0.0, wall_force_sum_ = 0.0;
   std::int64_t qp_failures_ = 0, controller_failures_ = 0, contact_lost_ticks_ = 0;
   std::int64_t torque_clamped_ticks_ = 0, torque_at_limit_ticks_ = 0;
+  std::int64_t wheel_slip_ticks_ = 0;
   int qp_iterations_max_ = 0;
   bool fell_ = false;
   std::vector<double> tick_us_, controller_us_;

@@ -21,6 +21,7 @@ ConstraintSettings MakeConstraintSettings(const Model& model, const ControllerSe
   ConstraintSettings s;
   s.horizon_s = setup.control_period_s;
   s.friction_mu = setup.config.friction_mu;
+  s.friction_margin = setup.config.friction_margin;
   s.normal_force_min_n = setup.config.normal_force_min_n;
   s.normal_force_max_n = setup.config.normal_force_max_n;
   s.q_lower = model.JointLowerLimits();
@@ -53,6 +54,7 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
       na_(model.num_joints()),
       ws_(model),
       quadruped_(model),
+      slip_(setup.config.slip),
       Jc_wheel_(3, model.nv()),
       contacts_(model.nv()),
       maps_(model.nv()),
@@ -143,6 +145,8 @@ void Controller::Reset() noexcept {
   last_good_tau_.setZero();
   consecutive_failures_ = 0;
   terrain_.Reset();
+  slip_.Reset();
+  for (int k = 0; k < kNumWheels; ++k) constraints_.SetFrictionScale(k, 1.0);
 }
 
 ControllerState Controller::MakeState() const {
@@ -254,6 +258,12 @@ void Controller::ComputeContacts(const ControllerState& state) noexcept {
     Jcd_qd_.segment(row, 3) = WheelContactJdotV(model_, ws_, body, setup_.wheel_radius_m, n);
     row += 3;
   }
+  // Slip: a slipping wheel's pyramid tightened from this tick's QP on (docs/controller.md,
+  // "Margins").
+  std::array<Eigen::Vector3d, kNumWheels> normals;
+  for (int k = 0; k < kNumWheels; ++k) normals[static_cast<std::size_t>(k)] = terrain_.normal(k);
+  slip_.Update(model_, ws_, wheel_bodies_, in_contact_, normals, setup_.wheel_radius_m);
+  for (int k = 0; k < kNumWheels; ++k) constraints_.SetFrictionScale(k, slip_.friction_scale(k));
 }
 
 void Controller::ComputeTasks(const ControllerState& state,

@@ -23,6 +23,7 @@
 #include "wbc/controller/qp_cost.h"
 #include "wbc/controller/stack_products.h"
 #include "wbc/controller/tasks.h"
+#include "wbc/controller/wheel_slip.h"
 #include "wbc/controller/wheel_terrain.h"
 #include "wbc/dynamics/centroidal.h"
 #include "wbc/dynamics/workspace.h"
@@ -110,6 +111,11 @@ class Controller {
   /// wheel angles beyond the reference's (the wheel task tracks reference.q_wheel +
   /// terrain().angle_offset(); docs/controller.md, "Terrain under the wheels").
   const WheelTerrain& terrain() const { return terrain_; }
+  /// The wheels' slip as the last Update detected it, and its counts (docs/controller.md,
+  /// "Margins").
+  const WheelSlip& slip() const { return slip_; }
+  /// The QP's constraints (the friction each wheel's pyramid was built with).
+  const QpConstraints& constraints() const { return constraints_; }
   /// Contact frame of wheel k, world (columns t, b, u: rolling direction, lateral, normal).
   const Eigen::Matrix3d& contact_frame(int k) const { return R_WC_[static_cast<std::size_t>(k)]; }
 
@@ -145,6 +151,7 @@ class Controller {
   std::array<Eigen::Matrix3d, kNumWheels> R_WC_{};
   std::array<bool, kNumWheels> in_contact_{};
   WheelTerrain terrain_;
+  WheelSlip slip_;
   ControllerReference reference_;  // the caller's with the terrain's wheel offsets added
   Eigen::Matrix<double, 3, Eigen::Dynamic> Jc_wheel_;
   ContactElimination contacts_;

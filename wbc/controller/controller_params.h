@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "wbc/controller/nullspace_task_maps.h"
+#include "wbc/controller/wheel_slip.h"
 
 namespace wbc {
 
@@ -55,8 +56,15 @@ struct ControllerConfig {
   TruncationRule truncation = TruncationRule::kTrace;
   double eigen_threshold = 1e-6;
   double task_inertia_threshold = 0.05;
-  double regularization = 1e-6;      ///< eps of H = A W A' + eps I
-  double friction_mu = 0.6;          ///< friction pyramid coefficient (-)
+  double regularization = 1e-6;  ///< eps of H = A W A' + eps I
+  double friction_mu = 0.6;      ///< friction pyramid coefficient (-)
+  /// The pyramid at friction_mu * (1 - friction_margin) [-] (docs/controller.md, "Margins").
+  double friction_margin = 0.0;
+  SlipDetectionParams slip;  ///< controller.slip: detection and reaction (wheel_slip.h)
+  /// The known latency of the measurements [s]: the state is predicted forward by it before the
+  /// controller sees it (estimation/state_prediction.h; the daemon's estimator and wbcd-sim's
+  /// closed loop do it, not Controller::Update). 0: none.
+  double measurement_latency_s = 0.0;
   double normal_force_min_n = 10.0;  ///< per wheel [N]
   double normal_force_max_n = 1500.0;
   int qp_max_iterations = 200;

@@ -18,6 +18,7 @@ QpConstraints::QpConstraints(const ConstraintSettings& settings, int num_contact
   WBC_DEMAND(settings.q_lower.size() == na_ && settings.q_upper.size() == na_ &&
              settings.qd_max.size() == na_);
   WBC_DEMAND(settings.horizon_s > 0.0);
+  WBC_DEMAND(settings.friction_margin >= 0.0 && settings.friction_margin < 1.0);
   for (int j = 0; j < na_; ++j) {
     if (std::isfinite(settings.q_lower(j)) || std::isfinite(settings.q_upper(j))) {
       limited_joints_.push_back(j);
@@ -79,11 +80,11 @@ void QpConstraints::Fill(const Eigen::Ref<const Eigen::VectorXd>& q_joints,
     p.lA(r) = lo - Bq(6 + j);
     p.uA(r) = hi - Bq(6 + j);
   }
-  // Contact rows (eq. 25).
-  const double mu = settings_.friction_mu / std::sqrt(2.0);
+  // Contact rows (eq. 25), each wheel's pyramid with the margin and its slip scale.
   int active = 0;
   for (int c = 0; c < num_contacts_; ++c) {
     const int r = contact_row(c);
+    const double mu = EffectiveFriction(c) / std::sqrt(2.0);
     if (!in_contact[static_cast<std::size_t>(c)]) {
       p.A.middleRows(r, kRowsPerContact).setZero();
       p.lA.segment(r, kRowsPerContact).setConstant(-kInf);

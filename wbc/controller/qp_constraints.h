@@ -6,7 +6,9 @@
 //   rows [0, P)            joint position over the horizon dt (joints with position limits):
 //                          q_min <= q + qd dt + 1/2 qdd dt^2 <= q_max,  qdd = Aq' tau + Bq
 //   rows [P, P + na)       joint velocity: -qd_max <= qd + qdd dt <= qd_max
-//   rows per wheel c, 5:   friction pyramid with mu' = mu / sqrt(2) (eq. 25), 4 one-sided rows
+//   rows per wheel c, 5:   friction pyramid with mu' = mu (1 - margin) s_c / sqrt(2) (eq. 25;
+//                          margin the friction margin, s_c the wheel's slip scale, 1 unless it
+//                          slips: docs/controller.md, "Margins"), 4 one-sided rows
 //                          (t - mu' u)'Fc <= 0, (t + mu' u)'Fc >= 0, same with b,
 //                          and the normal force band fz_min <= u'Fc <= fz_max [N]
 //   bounds                 -tau_max <= tau <= tau_max
@@ -26,6 +28,8 @@ namespace wbc {
 struct ConstraintSettings {
   double horizon_s = 0.001;  ///< dt of the position and velocity rows [s]
   double friction_mu = 0.6;  ///< friction coefficient (-)
+  /// The pyramid is built at friction_mu * (1 - friction_margin) [-], in [0, 1).
+  double friction_margin = 0.0;
   double normal_force_min_n = 10.0;
   double normal_force_max_n = 1500.0;
   Eigen::VectorXd q_lower;  ///< na, -inf for continuous joints [rad]
@@ -58,6 +62,17 @@ class QpConstraints {
             const std::array<Eigen::Matrix3d, kMaxContacts>& R_WC,
             qp::QpProblem* problem) const noexcept;
 
+  /// Wheel `contact`'s pyramid at `scale` (in (0, 1]) times the others' from the next Fill on
+  /// (the slip reaction, wheel_slip.h). noexcept, no allocation.
+  void SetFrictionScale(int contact, double scale) noexcept {
+    friction_scale_[static_cast<std::size_t>(contact)] = scale;
+  }
+  /// The coefficient wheel `contact`'s pyramid is built with: mu (1 - margin) scale [-].
+  double EffectiveFriction(int contact) const noexcept {
+    return settings_.friction_mu * (1.0 - settings_.friction_margin) *
+           friction_scale_[static_cast<std::size_t>(contact)];
+  }
+
   int position_rows() const { return static_cast<int>(limited_joints_.size()); }
   int velocity_row(int joint) const { return position_rows() + joint; }
   int contact_row(int contact) const { return position_rows() + na_ + kRowsPerContact * contact; }
@@ -67,6 +82,7 @@ class QpConstraints {
   int na_;
   int num_contacts_;
   std::vector<int> limited_joints_;
+  std::array<double, kMaxContacts> friction_scale_ = {1.0, 1.0, 1.0, 1.0};
 };
 
 }  // namespace wbc

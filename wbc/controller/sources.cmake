@@ -10,6 +10,8 @@ list(APPEND WBC_CONTROLLER_SOURCES
   controller/controller_params.cc
   controller/tasks.cc
   controller/wheel_terrain.cc
+  controller/wheel_slip.cc
+  controller/reference_extrapolation.cc
   controller/controller.cc
   controller/motion_generator.cc
 )

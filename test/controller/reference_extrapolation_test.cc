@@ -1,7 +1,7 @@
 // ExtrapolateReference: a reference sampled on a constant-acceleration trajectory and carried
 // forward by its age equals the trajectory's own sample at that age.
 
-#include "daemon/reference_extrapolation.h"
+#include "wbc/controller/reference_extrapolation.h"
 
 #include <gtest/gtest.h>
 
@@ -44,7 +44,7 @@ wbc::ControllerReference SampleAt(double t) {
 TEST(ReferenceExtrapolation, CarriesASampleAlongItsOwnTrajectory) {
   for (const double age : {0.001, 0.005, 0.01, 0.05}) {
     wbc::ControllerReference r = SampleAt(0.0);
-    wbcd::ExtrapolateReference(age, &r);
+    wbc::ExtrapolateReference(age, &r);
     const wbc::ControllerReference want = SampleAt(age);
     EXPECT_LT((r.p_WG - want.p_WG).norm(), 1e-12) << age;
     EXPECT_LT((r.v_WG - want.v_WG).norm(), 1e-12) << age;
@@ -64,7 +64,7 @@ TEST(ReferenceExtrapolation, CarriesASampleAlongItsOwnTrajectory) {
 TEST(ReferenceExtrapolation, AZeroOrNegativeAgeChangesNothing) {
   for (const double age : {0.0, -0.01}) {
     wbc::ControllerReference r = SampleAt(0.3);
-    wbcd::ExtrapolateReference(age, &r);
+    wbc::ExtrapolateReference(age, &r);
     const wbc::ControllerReference want = SampleAt(0.3);
     EXPECT_EQ(r.p_WG, want.p_WG);
     EXPECT_EQ(r.q_wheel, want.q_wheel);
@@ -76,7 +76,7 @@ TEST(ReferenceExtrapolation, AllocatesNothing) {
   if (!wbcd::test::NoAllocGuard::Available()) GTEST_SKIP() << "allocations cannot be counted";
   wbc::ControllerReference r = SampleAt(0.0);
   wbcd::test::NoAllocGuard guard;
-  wbcd::ExtrapolateReference(0.004, &r);
+  wbc::ExtrapolateReference(0.004, &r);
   EXPECT_EQ(guard.count(), 0);
 }
 

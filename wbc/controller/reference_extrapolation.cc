@@ -1,8 +1,8 @@
-#include "daemon/reference_extrapolation.h"
+#include "wbc/controller/reference_extrapolation.h"
 
 #include <Eigen/Geometry>
 
-namespace wbcd {
+namespace wbc {
 namespace {
 
 // Exp of the rotation vector r [rad], world axes, applied on the left: R(t) = exp(r) R(0).
@@ -31,4 +31,4 @@ void ExtrapolateReference(double age_s, wbc::ControllerReference* ref) noexcept 
   r.R_WB = RotateBy(r.w_WB_W * t, r.R_WB);
 }
 
-}  // namespace wbcd
+}  // namespace wbc

@@ -115,7 +115,7 @@ bool ClosedLoop::Step(TickRecord* rec) {
   if (backend_.Read(0, &sensors_) != hal::IoStatus::kOk) return false;
   // The truth of this read for the record: with the sensor model on, the state the controller
   // sees is not where the robot is (a delayed state would hide a lead of v T).
-  estimation::StateFromSensors(backend_.truth(), &q_true_, &v_true_);
+  backend_.world().GetState(&q_true_, &v_true_);
   estimation::StateFromSensors(sensors_, &state_.q, &state_.v);
   estimation::PredictState(setup_.controller.config.measurement_latency_s, state_.v, &state_.q);
   state_.wheel_in_contact = sensors_.wheel_contact;
@@ -145,7 +145,8 @@ bool ClosedLoop::Step(TickRecord* rec) {
   rec->p_WE_ref = ref_.p_WE;
   const Eigen::Matrix3d R_WE_ref = ref_.R_WE.toRotationMatrix();
   rec->ee_rot_err_rad = wbc::RotationError(R_WE_ref, X_WE.rotation()).norm();
-  const Eigen::Matrix3d R = backend_.truth().imu_orientation_WB.toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(q_true_(6), q_true_(3), q_true_(4), q_true_(5)).toRotationMatrix();
   const Eigen::Vector3d p_WB = q_true_.head<3>();
   rec->p_BE = R.transpose() * (rec->p_WE - p_WB);
   rec->p_BE_ref = R.transpose() * (rec->p_WE_ref - p_WB);

@@ -53,7 +53,7 @@ struct ClosedLoopSetup {
   bool host_timing = false;
 };
 
-/// What one tick did, for logs and summaries. Truth from the simulator (SimBackend::truth(), not
+/// What one tick did, for logs and summaries. Truth from the simulator (SimWorld::GetState, not
 /// the sensors: with latency or noise on they differ).
 struct TickRecord {
   double t_s = 0.0;                                    ///< simulated time of the read [s]

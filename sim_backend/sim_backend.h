@@ -54,9 +54,6 @@ class SimBackend final : public hal::Backend {
 
   /// The world (valid after Configure): truth for tests and tools, not for the controller.
   const SimWorld& world() const { return *world_; }
-  /// The exact sensor values of the current state (what Read returns without the sensor model's
-  /// noise, bias and latency): truth for the logs, not for the controller.
-  const hal::State& truth() const { return truth_; }
   /// Ticks on which at least one joint command exceeded its effort limit and was clamped.
   std::int64_t torque_limit_clamps() const { return torque_limit_clamps_; }
   /// The torque the actuators apply now (na) [N m].

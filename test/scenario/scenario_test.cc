@@ -144,7 +144,8 @@ TEST(Robustness, DoorWithAnUnknownHalfKiloAtTheHandMissesThePush) {
 }
 
 // Documented failure: a 10 cm step up across the path at x = 3 m (the wheel's radius): the
-// robot falls as its front wheels meet it (measured at 4.23 s; the limit is between 5 and 10 cm).
+// robot falls after its front wheels meet it (measured at 5.71 s with the slip reaction of
+// docs/controller.md, "Margins", at 4.26 s without; the limit is between 5 and 10 cm).
 TEST(Robustness, DoorOverATenCentimetreStepFalls) {
   const nlohmann::json j = RunScenario(
       "door", " --set world.steps[0].x_m=3.0 --set world.steps[0].height_m=0.1 --set duration_s=6");
@@ -152,7 +153,7 @@ TEST(Robustness, DoorOverATenCentimetreStepFalls) {
   EXPECT_FALSE(j["targets_met"].get<bool>());
   EXPECT_EQ(FirstMissed(j), "fell") << j.dump(2);
   EXPECT_TRUE(j["fell"].get<bool>());
-  EXPECT_LT(j["sim_time_s"].get<double>(), 5.0) << j.dump(2);  // stopped at the fall
+  EXPECT_LT(j["sim_time_s"].get<double>(), 6.0) << j.dump(2);  // stopped at the fall
 }
 
 // The same files at 2 m/s: their phases are placed along the path (times_at_speed_m_s, docs/

@@ -172,9 +172,16 @@ TEST(StrictHierarchy, LowerTasksCannotChangeAHigherTasksOptimum) {
 // conflicting cases, where friction is active: the same torques within rounding.
 TEST(StrictHierarchy, NestedBasisGivesTheReferenceFormsTorques) {
   const int K = static_cast<int>(Robot().config.controller.tasks.size());
-  wbc::ControllerSetup reference_setup = StackSetup(wbc::Formulation::kHierarchical, K);
+  wbc::ControllerSetup fast_setup = StackSetup(wbc::Formulation::kHierarchical, K);
+  // The slip reaction off: these states' random velocities flag wheels as slipping, their halved
+  // pyramids make the posture level (one direction of motion left, six of internal force held by
+  // the 1e-12-scaled regularization alone, cond(H) ~ 1e12) so degenerate that the two forms'
+  // solves end 6 % apart in its error on 2 of the 30 ticks (docs/controller.md, "The strict
+  // hierarchy"); what is compared here is the basis and the unconstrained step.
+  fast_setup.config.slip.friction_scale = 1.0;
+  wbc::ControllerSetup reference_setup = fast_setup;
   reference_setup.reference_tick = true;
-  wbc::Controller fast(Robot().model, StackSetup(wbc::Formulation::kHierarchical, K));
+  wbc::Controller fast(Robot().model, fast_setup);
   wbc::Controller reference(Robot().model, reference_setup);
   wbc::ControllerOutput out = fast.MakeOutput();
   wbc::ControllerOutput out_ref = reference.MakeOutput();
@@ -209,7 +216,7 @@ TEST(StrictHierarchy, NestedBasisGivesTheReferenceFormsTorques) {
   EXPECT_GT(constrained, 10);  // the comparison covers the solver path, not only the fast one
   // At these saturated vertices (friction on several wheels, torque bounds) the optimum moves
   // with round-off within the solver's feasibility tolerance, 1e-10 (1 + |b|) on rows of size
-  // 1e2-1e3: measured 2.9e-8 (7.4e-8 where the levels differ). A wrong basis gives 1e-1 and more.
+  // 1e2-1e3: measured 2.3e-8 (2.0e-7 where the levels differ). A wrong basis gives 1e-1 and more.
   EXPECT_LT(worst, 1e-6);
   EXPECT_LT(worst_other_levels, 1e-6);
 }

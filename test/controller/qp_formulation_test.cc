@@ -71,6 +71,37 @@ TEST(JointSpaceCost, ReachesCompatibleReferencesExactly) {
   EXPECT_LT((f.TaskAccelerations(tau) - Eigen::VectorXd(f.xdd_ref)).norm(), 1e-6);
 }
 
+TEST(JointSpaceCost, IsTheSumOfEq23) {
+  // H and g against eq. (23) summed task by task: D_i = sum_{j<=i} P (L_j|pre J_j|pre)' A_j',
+  // c_i = sum_{j<=i} P (L_j|pre J_j|pre)' (xdd*_j - B_j), H = sum_i w_i D_i' D_i,
+  // g = -sum_i w_i D_i' c_i; distinct weights, no regularization.
+  Fixture f(24);
+  wbc::JointSpaceCost cost(kNv);
+  const double weights[3] = {3.0, 0.5, 2.0};
+  wbc::MatrixAA H;
+  wbc::VectorA g;
+  ASSERT_TRUE(cost.Compute(f.elim, f.maps, f.xdd_ref, f.rows, 3, weights, 0.0, &H, &g));
+  const Eigen::MatrixXd P = cost.projector();
+  const Eigen::MatrixXd L = f.maps.L_Jpre();
+  const Eigen::MatrixXd A = f.maps.A_T();
+  const Eigen::VectorXd e = Eigen::VectorXd(f.xdd_ref) - Eigen::VectorXd(f.maps.B());
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(kNa, kNa);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(kNa);
+  Eigen::MatrixXd H_sum = Eigen::MatrixXd::Zero(kNa, kNa);
+  Eigen::VectorXd g_sum = Eigen::VectorXd::Zero(kNa);
+  for (int i = 0; i < 3; ++i) {
+    const int row = f.rows[i];
+    const int m = f.rows[i + 1] - row;
+    const Eigen::MatrixXd Q = P * L.middleRows(row, m).transpose();
+    D += Q * A.middleRows(row, m);
+    c += Q * e.segment(row, m);
+    H_sum += weights[i] * D.transpose() * D;
+    g_sum -= weights[i] * D.transpose() * c;
+  }
+  EXPECT_LT((Eigen::MatrixXd(H) - H_sum).norm(), 1e-10 * H_sum.norm());
+  EXPECT_LT((Eigen::VectorXd(g) - g_sum).norm(), 1e-10 * g_sum.norm());
+}
+
 TEST(JointSpaceCost, ProjectorRemovesContactForces) {
   // P Jc' = 0: a contact force produces no joint-space torque (Mistry and Righetti).
   Fixture f(23);

@@ -1,5 +1,6 @@
 #include "wbc/controller/qp_cost.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "wbc/controller/triangular_columns.h"
@@ -49,7 +50,13 @@ void OperationalSpaceCost(const NullspaceTaskMaps::MatrixSA& A_T,
   g->noalias() = A.transpose() * W_residual;
 }
 
-JointSpaceCost::JointSpaceCost(int nv) : nv_(nv) { WBC_DEMAND(nv > 6 && nv <= kMaxDof); }
+JointSpaceCost::JointSpaceCost(int nv)
+    : nv_(nv),
+      A_sel_(kMaxStackDim, nv - kBaseNv),
+      L_sel_T_(nv, kMaxStackDim),
+      e_sel_(kMaxStackDim) {
+  WBC_DEMAND(nv > kBaseNv && nv <= kMaxDof);
+}
 
 bool JointSpaceCost::ProjectorFromContactNullspace(
     const BoundedMatrix<kMaxContactRows, kMaxDof>& Jc) noexcept {
@@ -145,44 +152,49 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
     }
   }
 
-  H->setZero(na, na);
-  g->setZero(na);
-  D_.setZero(na, na);
-  c_.setZero(na);
-  sqrtW_D_.resize(num_tasks * na, na);
+  // Eq. (23) with D_i = sum_{j<=i} Q_j A_j' and Q_j = P (L_j|pre J_j|pre)' (22): with the rows of
+  // the tasks of rank > 0 stacked (r of them; a rank-0 task has L_j|pre J_j|pre = 0), G = P Lambda'
+  // (na x r, Lambda those rows of L|pre J|pre), A those rows of A_T (r x na) and E_i the rows of
+  // tasks <= i, D_i = G E_i A, so
+  //   sum_i w_i D_i' D_i = A' M A,   M = (G'G) o Omega,   Omega_ab = sum_{i >= max(t_a, t_b)} w_i
+  //   -sum_i w_i D_i' c_i = -A' M e,  e = xdd* - B on those rows,
+  // t_a the task of row a: one r x r matrix in place of a D_i and its product per task.
   const auto& A_T = maps.A_T();
   const auto& B = maps.B();
-  // || c_i - D_i tau ||^2 w_i  ->  H += w D' D (its upper triangle; Symmetrize mirrors it),
-  // g -= w D' c. D and c change only at a task of rank > 0, so the tasks between two changes
-  // add their weights to one update (the posture task after a full stack adds no product).
-  // The updates are stacked as rows sqrt(w) D of one matrix and applied at the end as one
-  // rank update (the same sum, one product instead of one per change of D).
-  double pending_weight = 0.0;
-  int stacked = 0;
-  auto add_pending = [&]() noexcept {
-    if (pending_weight == 0.0) return;
-    sqrtW_D_.middleRows(stacked, na) = std::sqrt(pending_weight) * D_;
-    stacked += na;
-    g->noalias() -= pending_weight * D_.transpose() * c_;
-    pending_weight = 0.0;
-  };
+  int r = 0;
   for (int i = 0; i < num_tasks; ++i) {
     const int row = task_rows[i];
     const int m = task_rows[i + 1] - row;
-    if (maps.rank(i) > 0) {
-      add_pending();
-      // Q_i|pre = P J_i|pre' L_i|pre = P (L_i|pre J_i|pre)'   (na x m), eq. (22); a rank-0 task
-      // has L_i|pre J_i|pre = 0 and adds nothing to D and c.
-      BoundedMatrix<kMaxActuated, kMaxTaskDim> Qi(na, m);
-      Qi.noalias() = P_ * maps.L_Jpre().middleRows(row, m).transpose();
-      D_.noalias() += Qi * A_T.middleRows(row, m);
-      BoundedVector<kMaxTaskDim> e = xdd_ref.segment(row, m) - B.segment(row, m);
-      c_.noalias() += Qi * e;
-    }
-    pending_weight += task_weight[i];
+    if (maps.rank(i) <= 0) continue;
+    A_sel_.middleRows(r, m) = A_T.middleRows(row, m);
+    L_sel_T_.middleCols(r, m) = maps.L_Jpre().middleRows(row, m).transpose();
+    e_sel_.segment(r, m) = xdd_ref.segment(row, m) - B.segment(row, m);
+    for (int q = 0; q < m; ++q) row_task_[static_cast<std::size_t>(r + q)] = i;
+    r += m;
   }
-  add_pending();
-  H->selfadjointView<Eigen::Upper>().rankUpdate(sqrtW_D_.topRows(stacked).transpose());
+  // weight_from_[i] = sum_{l >= i} w_l
+  double suffix = 0.0;
+  for (int i = num_tasks - 1; i >= 0; --i) {
+    suffix += task_weight[i];
+    weight_from_[static_cast<std::size_t>(i)] = suffix;
+  }
+  G_.resize(na, r);
+  G_.noalias() = P_ * L_sel_T_.leftCols(r);
+  M_.resize(r, r);
+  M_.noalias() = G_.transpose() * G_;
+  for (int b = 0; b < r; ++b) {
+    const int tb = row_task_[static_cast<std::size_t>(b)];
+    for (int a = 0; a < r; ++a) {
+      M_(a, b) *= weight_from_[static_cast<std::size_t>(
+          std::max(tb, row_task_[static_cast<std::size_t>(a)]))];
+    }
+  }
+  MA_.resize(r, na);
+  MA_.noalias() = M_ * A_sel_.topRows(r);
+  H->resize(na, na);
+  H->noalias() = A_sel_.topRows(r).transpose() * MA_;
+  g->resize(na);
+  g->noalias() = -(MA_.transpose() * e_sel_.head(r));
   Regularize(eps, H);
   Symmetrize(H);
   return H->allFinite() && g->allFinite();

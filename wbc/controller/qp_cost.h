@@ -16,6 +16,8 @@
 //  with one scalar weight w_i per task (the mean of its weight vector): the torque-space
 //  residual has no task coordinates to weight separately.
 
+#include <array>
+
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 
@@ -71,12 +73,16 @@ class JointSpaceCost {
   BoundedMatrix<kMaxDof, kMaxActuated> Pqr_S_T_;
   Eigen::LLT<BoundedMatrix<kMaxDof, kMaxDof>> llt_;
   BoundedMatrix<kMaxActuated, kMaxDof> P_;
-  /// sqrt(w_i) D_i of every change of D, stacked (at most one block of na rows per task).
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor,
-                NullspaceTaskMaps::kMaxTasks * kMaxActuated, kMaxActuated>
-      sqrtW_D_;
-  MatrixAA D_;  // sum_{j<=i} Q_j A_j'
-  VectorA c_;   // sum_{j<=i} Q_j (xdd*_j - B_j)
+  // Eq. (23) as A' M A (Compute): the rank > 0 tasks' rows of A_T, of (L|pre J|pre)' and of
+  // xdd* - B, each row's task, the weights summed from each task down, G = P Lambda', M, M A.
+  BoundedMatrix<kMaxStackDim, kMaxActuated> A_sel_;
+  BoundedMatrix<kMaxDof, kMaxStackDim> L_sel_T_;
+  BoundedVector<kMaxStackDim> e_sel_;
+  std::array<int, kMaxStackDim> row_task_{};
+  std::array<double, NullspaceTaskMaps::kMaxTasks> weight_from_{};
+  BoundedMatrix<kMaxActuated, kMaxStackDim> G_;
+  BoundedMatrix<kMaxStackDim, kMaxStackDim> M_;
+  BoundedMatrix<kMaxStackDim, kMaxActuated> MA_;
 };
 
 }  // namespace wbc

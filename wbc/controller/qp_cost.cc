@@ -66,9 +66,9 @@ bool JointSpaceCost::ProjectorFromContactNullspace(
   // N = Q2 Q2' = I - Jc' inv(Jc Jc') Jc the projector onto Jc's null space and
   // I - N_bb = Z_b Z_b' (Z = Jc' R^-T, Jc Jc' = R R'):
   //   P = S [N + N_:b inv(Z_b Z_b') N_b:]
-  // the same matrix without the nv x nv Q or the (nv - 3nc) x (nv - 3nc) Gram matrix.
-  const int n = nv_;
-  const int na = n - kBaseNv;
+  // the same matrix without the nv x nv Q or the (nv - 3nc) x (nv - 3nc) Gram matrix. With
+  // N_:b inv(Z_b Z_b') N_b: = Y Y' (Y = N_:b R_b^-T, Z_b Z_b' = R_b R_b'), P = S [I - Z Z' + Y Y']
+  // is kept as its factors Z and Y: the tick needs only P times the tasks' rows (Compute).
   const int k = static_cast<int>(Jc.rows());
   BoundedMatrix<kMaxContactRows, kMaxContactRows> JcJcT(k, k);
   JcJcT.noalias() = Jc.lazyProduct(Jc.transpose());
@@ -76,9 +76,6 @@ bool JointSpaceCost::ProjectorFromContactNullspace(
   if (llt_c_.info() != Eigen::Success) return false;
   Z_ = Jc.transpose();
   SolveRightLowerTransposed(llt_c_.matrixLLT(), &Z_);
-  N_.setIdentity(n, n);
-  N_.selfadjointView<Eigen::Lower>().rankUpdate(Z_, -1.0);
-  N_.triangularView<Eigen::StrictlyUpper>() = N_.transpose();
   const Eigen::Matrix<double, 6, 6> base_gram =
       Z_.topRows<kBaseNv>().lazyProduct(Z_.topRows<kBaseNv>().transpose());
   llt_b_.compute(base_gram);
@@ -87,13 +84,23 @@ bool JointSpaceCost::ProjectorFromContactNullspace(
   if (llt_b_.info() != Eigen::Success) return false;
   const double min_pivot = llt_b_.matrixLLT().diagonal().minCoeff();
   if (!(min_pivot * min_pivot > 1e-10 * base_gram.trace() / kBaseNv)) return false;
-  // N_:b inv(Z_b Z_b') N_b: = Y Y' with Y = N_:b R_b^-T (Z_b Z_b' = R_b R_b'): a rank-6 update.
-  Y_ = N_.leftCols<kBaseNv>();
+  // N_:b = I_:b - Z Z_b'.
+  Y_.noalias() = -Z_ * Z_.topRows<kBaseNv>().transpose();
+  Y_.topRows<kBaseNv>().diagonal().array() += 1.0;
   SolveRightLowerTransposed(llt_b_.matrixLLT(), &Y_);
-  N_.selfadjointView<Eigen::Lower>().rankUpdate(Y_, 1.0);
-  N_.triangularView<Eigen::StrictlyUpper>() = N_.transpose();
-  P_ = N_.bottomRows(na);
   return true;
+}
+
+const BoundedMatrix<kMaxActuated, kMaxDof>& JointSpaceCost::projector() const {
+  if (factored_) {
+    // S [I - Z Z' + Y Y'], formed only when asked (tests, diagnostics; not the tick).
+    const int na = nv_ - kBaseNv;
+    P_.setZero(na, nv_);
+    P_.rightCols(na).setIdentity();
+    P_.noalias() -= Z_.bottomRows(na) * Z_.transpose();
+    P_.noalias() += Y_.bottomRows(na) * Y_.transpose();
+  }
+  return P_;
 }
 
 bool JointSpaceCost::Compute(const ContactElimination& contacts, const NullspaceTaskMaps& maps,
@@ -104,7 +111,8 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
   const int na = n - 6;
   const int k = contacts.contact_rows();
   if (num_tasks < 1 || num_tasks > NullspaceTaskMaps::kMaxTasks) return false;
-  if (k < kBaseNv || !ProjectorFromContactNullspace(contacts.Jc())) {
+  factored_ = k >= kBaseNv && ProjectorFromContactNullspace(contacts.Jc());
+  if (!factored_) {
     // Pqr: the rows of Q' orthogonal to the range of Jc' (Mistry and Righetti's decomposition):
     // Pqr (Jc' Fc) = 0 removes the contact forces from eq. (2).
     if (k > 0) {
@@ -179,7 +187,19 @@ bool JointSpaceCost::Compute(const ContactElimination& contacts, const Nullspace
     weight_from_[static_cast<std::size_t>(i)] = suffix;
   }
   G_.resize(na, r);
-  G_.noalias() = P_ * L_sel_T_.leftCols(r);
+  if (factored_) {
+    // P Lambda' = S [Lambda' - Z (Z' Lambda') + Y (Y' Lambda')]: products with the k + 6 columns
+    // of the factors instead of the nv x nv projector.
+    ZtL_.resize(Z_.cols(), r);
+    ZtL_.noalias() = Z_.transpose() * L_sel_T_.leftCols(r);
+    YtL_.resize(kBaseNv, r);
+    YtL_.noalias() = Y_.transpose() * L_sel_T_.leftCols(r);
+    G_ = L_sel_T_.block(kBaseNv, 0, na, r);
+    G_.noalias() -= Z_.bottomRows(na) * ZtL_;
+    G_.noalias() += Y_.bottomRows(na) * YtL_;
+  } else {
+    G_.noalias() = P_ * L_sel_T_.leftCols(r);
+  }
   M_.resize(r, r);
   M_.noalias() = G_.transpose() * G_;
   for (int b = 0; b < r; ++b) {

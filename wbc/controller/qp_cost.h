@@ -53,26 +53,29 @@ class JointSpaceCost {
                const NullspaceTaskMaps::VectorS& xdd_ref, const int* task_rows, int num_tasks,
                const double* task_weight, double eps, MatrixAA* H, VectorA* g) noexcept;
 
-  /// P = pinv(Pqr S') Pqr (na x nv) of the last Compute.
-  const BoundedMatrix<kMaxActuated, kMaxDof>& projector() const { return P_; }
+  /// P = pinv(Pqr S') Pqr (na x nv) of the last Compute (formed from its factors on demand).
+  const BoundedMatrix<kMaxActuated, kMaxDof>& projector() const;
 
  private:
   int nv_;
-  /// P without the QR of Jc' when Pqr S' has full row rank (nc >= 2), false if the base rows of
-  /// the contact null space's complement are singular (then the QR path, which damps).
+  /// P's factors Z and Y without the QR of Jc' when Pqr S' has full row rank (nc >= 2), false if
+  /// the base rows of the contact null space's complement are singular (then the QR path, which
+  /// damps, forms P itself).
   bool ProjectorFromContactNullspace(const BoundedMatrix<kMaxContactRows, kMaxDof>& Jc) noexcept;
 
   Eigen::HouseholderQR<BoundedMatrix<kMaxDof, kMaxContactRows>> qr_;
   Eigen::LLT<BoundedMatrix<kMaxContactRows, kMaxContactRows>> llt_c_;
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt_b_;
   BoundedMatrix<kMaxDof, kMaxContactRows> Z_;  // Jc' R^-T, Jc Jc' = R R'
-  BoundedMatrix<kMaxDof, kMaxDof> N_;          // I - Z Z', Jc's null-space projector (then + Y Y')
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::ColMajor, kMaxDof, 6> Y_;  // N_:b R_b^-T
+  bool factored_ = false;  // P is S [I - Z Z' + Y Y'] (else P_ holds the QR path's P)
+  BoundedMatrix<kMaxContactRows, kMaxStackDim> ZtL_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxStackDim> YtL_;
   BoundedMatrix<kMaxDof, kMaxDof> Q_;
   BoundedMatrix<kMaxDof, kMaxDof> Pqr_;
   BoundedMatrix<kMaxDof, kMaxActuated> Pqr_S_T_;
   Eigen::LLT<BoundedMatrix<kMaxDof, kMaxDof>> llt_;
-  BoundedMatrix<kMaxActuated, kMaxDof> P_;
+  mutable BoundedMatrix<kMaxActuated, kMaxDof> P_;
   // Eq. (23) as A' M A (Compute): the rank > 0 tasks' rows of A_T, of (L|pre J|pre)' and of
   // xdd* - B, each row's task, the weights summed from each task down, G = P Lambda', M, M A.
   BoundedMatrix<kMaxStackDim, kMaxActuated> A_sel_;

@@ -5,7 +5,9 @@
 
 #include <fstream>
 #include <regex>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include "daemon/config/config.h"
 #include "test/support/bad_corpus.h"
@@ -15,6 +17,19 @@ namespace {
 
 const std::string kConfig = std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml";
 const std::string kBadDir = std::string(WBCD_TEST_DATA_DIR) + "/bad/";
+
+// Loading the shipped file with one --set assignment must be refused, the message naming each
+// of `parts` (the key, the file's line, the assignment).
+void ExpectOverrideRefused(const std::string& assignment, const std::vector<std::string>& parts) {
+  try {
+    wbcd::LoadConfig(kConfig, nullptr, {assignment});
+    ADD_FAILURE() << assignment << " was accepted";
+  } catch (const wbc::ConfigError& e) {
+    for (const std::string& part : parts) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  }
+}
 
 TEST(ShippedConfig, LoadsAndMatchesTheModel) {
   const wbcd::LoadedRobot robot = wbcd::LoadConfigAndModel(kConfig);
@@ -103,15 +118,8 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
       {"safety.estimator.joint_limit_margin=-0.1", "safety.estimator.joint_limit_margin"},
       {"safety.estimator.velocity_limit_factor=0.5", "safety.estimator.velocity_limit_factor"},
   };
-  for (const auto& [override_kv, key] : cases) {
-    try {
-      wbcd::LoadConfig(kConfig, nullptr, {override_kv});
-      ADD_FAILURE() << override_kv << " was accepted";
-    } catch (const wbc::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("wbcd.yaml:"), std::string::npos) << e.what();
-    }
-  }
+  for (const auto& [override_kv, key] : cases)
+    ExpectOverrideRefused(override_kv, {key, "wbcd.yaml:"});
 }
 
 // The margins of docs/controller.md, "Margins": the friction margin, the slip detection and its
@@ -146,14 +154,7 @@ TEST(ControllerKeys, MarginsAreReadAndBadValuesNameTheKey) {
       {"controller.slip.friction_scale=0", "controller.slip.friction_scale"},
       {"controller.slip.nosuch=1", "nosuch"},
   };
-  for (const auto& [override_kv, key] : cases) {
-    try {
-      wbcd::LoadConfig(kConfig, nullptr, {override_kv});
-      ADD_FAILURE() << override_kv << " was accepted";
-    } catch (const wbc::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  for (const auto& [override_kv, key] : cases) ExpectOverrideRefused(override_kv, {key});
 }
 
 // The com task's `angular` key (docs/configuration.md): read for the com task only, and the
@@ -227,12 +228,7 @@ TEST(ControllerKeys, HandForce) {
            {"controller.hand_force.filter_time_s=.nan", "controller.hand_force.filter_time_s"},
            {"controller.hand_force.contact_offset_m=2", "controller.hand_force.contact_offset_m"},
            {"controller.hand_force.gain=1", "controller.hand_force.gain"}}) {
-    try {
-      (void)wbcd::LoadConfig(kConfig, nullptr, {override_text});
-      ADD_FAILURE() << override_text << " was accepted";
-    } catch (const wbc::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
+    ExpectOverrideRefused(override_text, {part});
   }
 }
 
@@ -257,15 +253,8 @@ TEST(Overrides, ReachTaskEntriesByNameAndIndex) {
       {"controller.tasks.posture.nosuch=1", "has no key controller.tasks.posture.nosuch"},
       {"controller.tasks[99999999999].weight=1", "bad list index"},
   };
-  for (const auto& [assignment, why] : bad) {
-    try {
-      wbcd::LoadConfig(kConfig, nullptr, {assignment});
-      ADD_FAILURE() << assignment << " was accepted";
-    } catch (const wbc::ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("--set " + assignment), std::string::npos) << e.what();
-    }
-  }
+  for (const auto& [assignment, why] : bad)
+    ExpectOverrideRefused(assignment, {why, "--set " + assignment});
   // A value out of range is the reader's error at the key's line, as for any other key.
   try {
     wbcd::LoadConfig(kConfig, nullptr, {"controller.tasks.posture.weight=0"});

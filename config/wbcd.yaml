@@ -62,6 +62,16 @@ controller:
     max_force_n: 50.0             # largest command and fed-forward force [N]
     max_normal_accel_m_s2: 5.0    # bound of |a_n| [m/s^2]
     contact_offset_m: 0.04        # contact point from the end-effector frame along the axis [m]
+  # The hand's unknown load (a payload), estimated from the end-effector task's pose error and
+  # told to the dynamics as a known wrench (docs/controller.md, "The hand's unknown load").
+  hand_load:
+    force_gain: 200.0             # [N/(m s)]
+    moment_gain: 0.5              # [N m/(rad s)]
+    max_force_n: 40.0             # the arm's rated payload, 4 kg [N]
+    max_moment_nm: 4.0            # 40 N at 0.1 m [N m]
+    learn_max_error_m: 0.05       # beyond: a reference not reached yet, not a load [m]
+    learn_max_rotation_rad: 0.5   # [rad]
+    learn_min_limit_distance_rad: 0.1  # nor near an arm joint's limit: the limit's error [rad]
 
 safety:
   qp_failure_ticks: 10            # consecutive QP failures before FAULT

@@ -232,6 +232,44 @@ TEST(ControllerKeys, HandForce) {
   }
 }
 
+// controller.hand_load (docs/configuration.md; wbc/controller/hand_load.h): the shipped values,
+// every key reaching its field, bad values and unknown keys refused naming the key.
+TEST(ControllerKeys, HandLoad) {
+  const wbc::HandLoadParams shipped = wbcd::LoadConfig(kConfig).controller.hand_load;
+  EXPECT_EQ(shipped.force_gain, 200.0);
+  EXPECT_EQ(shipped.moment_gain, 0.5);
+  EXPECT_EQ(shipped.max_force_n, 40.0);
+  EXPECT_EQ(shipped.max_moment_nm, 4.0);
+  EXPECT_EQ(shipped.learn_max_error_m, 0.05);
+  EXPECT_EQ(shipped.learn_max_rotation_rad, 0.5);
+  EXPECT_EQ(shipped.learn_min_limit_distance_rad, 0.1);
+  const wbc::HandLoadParams set =
+      wbcd::LoadConfig(
+          kConfig, nullptr,
+          {"controller.hand_load.force_gain=0", "controller.hand_load.moment_gain=1",
+           "controller.hand_load.max_force_n=20", "controller.hand_load.max_moment_nm=2",
+           "controller.hand_load.learn_max_error_m=0.1",
+           "controller.hand_load.learn_max_rotation_rad=0.2",
+           "controller.hand_load.learn_min_limit_distance_rad=0.3"})
+          .controller.hand_load;
+  EXPECT_EQ(set.force_gain, 0.0);
+  EXPECT_EQ(set.moment_gain, 1.0);
+  EXPECT_EQ(set.max_force_n, 20.0);
+  EXPECT_EQ(set.max_moment_nm, 2.0);
+  EXPECT_EQ(set.learn_max_error_m, 0.1);
+  EXPECT_EQ(set.learn_max_rotation_rad, 0.2);
+  EXPECT_EQ(set.learn_min_limit_distance_rad, 0.3);
+  for (const auto& [override_text, part] : std::vector<std::pair<std::string, std::string>>{
+           {"controller.hand_load.force_gain=-1", "controller.hand_load.force_gain: -1"},
+           {"controller.hand_load.moment_gain=.nan", "controller.hand_load.moment_gain"},
+           {"controller.hand_load.max_force_n=1e4", "controller.hand_load.max_force_n"},
+           {"controller.hand_load.max_moment_nm=-2", "controller.hand_load.max_moment_nm"},
+           {"controller.hand_load.learn_max_error_m=2", "controller.hand_load.learn_max_error_m"},
+           {"controller.hand_load.gain=1", "controller.hand_load.gain"}}) {
+    ExpectOverrideRefused(override_text, {part});
+  }
+}
+
 // --set reaches a list entry by its name or its index (common/yaml_overrides.h): what
 // scripts/missions uses to give the weighted baseline its posture weight (docs/results.md).
 TEST(Overrides, ReachTaskEntriesByNameAndIndex) {

@@ -95,6 +95,20 @@ wbc::HandForceParams ReadHandForce(YamlReader r) {
   return p;
 }
 
+// controller.hand_load (docs/configuration.md; wbc/controller/hand_load.h).
+wbc::HandLoadParams ReadHandLoad(YamlReader r) {
+  wbc::HandLoadParams p;
+  p.force_gain = r.RequiredDouble("force_gain", 0.0, 1e4);
+  p.moment_gain = r.RequiredDouble("moment_gain", 0.0, 1e3);
+  p.max_force_n = r.RequiredDouble("max_force_n", 0.0, 500.0);
+  p.max_moment_nm = r.RequiredDouble("max_moment_nm", 0.0, 100.0);
+  p.learn_max_error_m = r.RequiredDouble("learn_max_error_m", 0.0, 1.0);
+  p.learn_max_rotation_rad = r.RequiredDouble("learn_max_rotation_rad", 0.0, 3.2);
+  p.learn_min_limit_distance_rad = r.RequiredDouble("learn_min_limit_distance_rad", 0.0, 1.0);
+  r.Finish();
+  return p;
+}
+
 // controller.slip (docs/configuration.md; wbc/controller/wheel_slip.h).
 wbc::SlipDetectionParams ReadSlipDetection(YamlReader r) {
   wbc::SlipDetectionParams p;
@@ -167,6 +181,7 @@ ControllerConfig ReadController(YamlReader r, int num_joints) {
   }
   if (c.tasks.empty()) r.Fail("tasks", "the task stack is empty");
   if (r.Has("hand_force")) c.hand_force = ReadHandForce(r.RequiredMap("hand_force"));
+  if (r.Has("hand_load")) c.hand_load = ReadHandLoad(r.RequiredMap("hand_load"));
   std::sort(c.tasks.begin(), c.tasks.end(),
             [](const TaskConfig& a, const TaskConfig& b) { return a.priority < b.priority; });
   r.Finish();

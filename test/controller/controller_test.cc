@@ -52,6 +52,9 @@ struct Robot {
         tasks.push_back(c);
       }
       setup.config.tasks = tasks;
+      // No load estimate: it would turn the pose error into a wrench on the hand (hand_load.h)
+      // that the forward dynamics these tests compare against do not have.
+      setup.config.hand_load = wbc::HandLoadParams{};
     }
     return setup;
   }

@@ -54,7 +54,7 @@ struct Fixture {
 
 TEST(HandForce, ReplacesTheAxisRowOnly) {
   Fixture fx;
-  wbc::HandForce hand(fx.model, fx.frame, fx.params, kDt);
+  wbc::HandForce hand(fx.model, fx.frame, fx.params, wbc::HandLoadParams{}, kDt);
   wbc::ControllerState state = fx.State(Eigen::VectorXd::Zero(fx.model.nv()));
   state.hand_force_measured = true;
   state.hand_force_W = Eigen::Vector3d(0.3, -2.0, 0.5);  // the wall pushes back along -y
@@ -82,7 +82,7 @@ TEST(HandForce, ReplacesTheAxisRowOnly) {
 
 TEST(HandForce, TheLoopIntegratesTheForceErrorWithinItsBound) {
   Fixture fx;
-  wbc::HandForce hand(fx.model, fx.frame, fx.params, kDt);
+  wbc::HandForce hand(fx.model, fx.frame, fx.params, wbc::HandLoadParams{}, kDt);
   wbc::ControllerState state = fx.State(Eigen::VectorXd::Zero(fx.model.nv()));
   state.hand_force_measured = true;
   state.hand_force_W = Eigen::Vector3d(0.0, -4.0, 0.0);
@@ -123,7 +123,7 @@ TEST(HandForce, TheLoopIntegratesTheForceErrorWithinItsBound) {
 TEST(HandForce, TheLimitFadesThePushNearTheBound) {
   Fixture fx;
   fx.params.filter_time_s = 0.0;  // the measurement as it is
-  wbc::HandForce hand(fx.model, fx.frame, fx.params, kDt);
+  wbc::HandForce hand(fx.model, fx.frame, fx.params, wbc::HandLoadParams{}, kDt);
   wbc::ControllerState state = fx.State(Eigen::VectorXd::Zero(fx.model.nv()));
   state.hand_force_measured = true;
   fx.Kinematics(state);
@@ -152,7 +152,7 @@ TEST(HandForce, TheFedForwardForceActsAtTheContactPoint) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 5; ++trial) {
-    wbc::HandForce hand(fx.model, fx.frame, fx.params, kDt);
+    wbc::HandForce hand(fx.model, fx.frame, fx.params, wbc::HandLoadParams{}, kDt);
     Eigen::VectorXd v(fx.model.nv());
     for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = u(rng);
     wbc::ControllerState state = fx.State(v);

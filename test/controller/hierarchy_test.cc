@@ -43,6 +43,9 @@ wbc::ControllerSetup StackSetup(wbc::Formulation formulation, int num_tasks) {
   setup.config.tasks.resize(static_cast<std::size_t>(num_tasks));
   setup.wheel_radius_m = robot.config.robot.wheel_radius_m;
   setup.end_effector_frame = robot.config.robot.end_effector_frame;
+  // No load estimate: it turns the end-effector task's error into a wrench in h (hand_load.h),
+  // so two references of a lower task would be solved against two different dynamics.
+  setup.config.hand_load = wbc::HandLoadParams{};
   return setup;
 }
 

@@ -26,3 +26,6 @@ wbcd_add_gtest(wheel_terrain_test SOURCES controller/wheel_terrain_test.cc
 # The hand's force row (docs/controller.md, "Force-regulated hand contact").
 wbcd_add_gtest(hand_force_test SOURCES controller/hand_force_test.cc
                LIBS wbcd::wbc_controller wbcd::config)
+# The hand's unknown load (docs/controller.md, "The hand's unknown load").
+wbcd_add_gtest(hand_load_test SOURCES controller/hand_load_test.cc
+               LIBS wbcd::wbc_controller wbcd::config)

@@ -74,8 +74,9 @@ Controller::Controller(const Model& model, const ControllerSetup& setup)
   }
   robot.end_effector_frame = model.FindFrame(setup.end_effector_frame);
   if (robot.end_effector_frame >= 0) {
-    hand_force_ = std::make_unique<HandForce>(model, robot.end_effector_frame,
-                                              setup.config.hand_force, setup.control_period_s);
+    hand_force_ =
+        std::make_unique<HandForce>(model, robot.end_effector_frame, setup.config.hand_force,
+                                    setup.config.hand_load, setup.control_period_s);
   }
   if (setup.config.tasks.empty()) throw ConfigError("controller: the task stack is empty");
   if (static_cast<int>(setup.config.tasks.size()) > NullspaceTaskMaps::kMaxTasks) {
@@ -422,8 +423,8 @@ ControllerStatus Controller::Update(const ControllerState& state,
   reference_.q_wheel += terrain_.angle_offset();
   reference_.qd_wheel += terrain_.rate_offset();
   ComputeTasks(state, reference_);
-  // The hand's contact force as a known generalized force: h - J_E' F_ff (eq. 28).
-  if (hand_force_ && hand_force_->active()) h_ -= hand_force_->generalized_force();
+  // The hand's contact force and its estimated load as known generalized forces (eq. 28).
+  if (hand_force_) h_ -= hand_force_->generalized_force();
   const double t1 = Now();
   out->times.dynamics = t1 - t0;
   if (!contacts_.Compute(M_inv_, h_, Jc_, Jcd_qd_)) {

@@ -59,6 +59,21 @@ struct HandForceParams {
   double contact_offset_m = 0.04;
 };
 
+/// The estimate of the hand's unknown load (hand_load.h; docs/controller.md, "The hand's unknown
+/// load"): config/wbcd.yaml's controller.hand_load. Both gains 0: off.
+struct HandLoadParams {
+  double force_gain = 0.0;     ///< kF: force per position error and second [N/(m s)]
+  double moment_gain = 0.0;    ///< kM: moment per rotation error and second [N m/(rad s)]
+  double max_force_n = 0.0;    ///< bound of the estimated force [N]
+  double max_moment_nm = 0.0;  ///< bound of the estimated moment [N m]
+  /// The force learns only while the position error is at most this [m], the moment only while
+  /// the rotation error is at most learn_max_rotation_rad [rad].
+  double learn_max_error_m = 0.0;
+  double learn_max_rotation_rad = 0.0;
+  /// Nor while a joint of the hand's chain is within this of a position limit [rad].
+  double learn_min_limit_distance_rad = 0.0;
+};
+
 struct ControllerConfig {
   Formulation formulation = Formulation::kNullspaceOpspace;
   /// Metric of Algorithm 1's projections: true = contact-consistent Phi = Nc inv(M) (default),
@@ -85,6 +100,7 @@ struct ControllerConfig {
   double qp_time_budget_s = 4e-4;  ///< wall-time budget of one QP solve [s]
   std::vector<TaskConfig> tasks;   ///< in priority order after loading
   HandForceParams hand_force;
+  HandLoadParams hand_load;
 };
 
 }  // namespace wbc

@@ -2,24 +2,44 @@
 
 #include <algorithm>
 
+#include "wbc/controller/tasks.h"
 #include "wbc/dynamics/jacobians.h"
 
 namespace wbc {
 
-HandForce::HandForce(const Model& model, int frame, const HandForceParams& params, double dt)
-    : p_(params), J6_(6, model.nv()) {
+HandForce::HandForce(const Model& model, int frame, const HandForceParams& params,
+                     const HandLoadParams& load, double dt)
+    : p_(params), J6_(6, model.nv()), load_(load, dt) {
   const Frame& f = model.frames().at(static_cast<std::size_t>(frame));
   body_ = f.body;
   X_BF_ = f.X_BF;
   alpha_ = dt / (std::max(params.filter_time_s, 0.0) + dt);
   dt_ = dt;
   tau_ext_.setZero(model.nv());
+  limit_distance_ = load.learn_min_limit_distance_rad;
+  for (int b = body_; b > 0; b = model.bodies()[static_cast<std::size_t>(b)].parent) {
+    const Body& body = model.bodies()[static_cast<std::size_t>(b)];
+    if (body.joint_type != JointType::kRevolute || num_chain_ == kMaxChainJoints) continue;
+    chain_[static_cast<std::size_t>(num_chain_++)] = {body.q_index, body.limits.lower,
+                                                      body.limits.upper};
+  }
+}
+
+bool HandForce::NearJointLimit(const Eigen::VectorXd& q) const noexcept {
+  for (int k = 0; k < num_chain_; ++k) {
+    const ChainJoint& j = chain_[static_cast<std::size_t>(k)];
+    if (q(j.q_index) < j.lower + limit_distance_ || q(j.q_index) > j.upper - limit_distance_) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void HandForce::Reset() noexcept {
   have_filter_ = false;
   F_filt_.setZero();
   integral_ = 0.0;
+  load_.Reset();
 }
 
 void HandForce::Update(const Model& model, const Workspace& ws, const ControllerState& state,
@@ -38,13 +58,30 @@ void HandForce::Update(const Model& model, const Workspace& ws, const Controller
   f_m_ = 0.0;
   a_n_ = 0.0;
   kv_term_ = 0.0;
-  if (mode_ == HandForceMode::kNone) {
-    n_.setZero();
-    return;
+  n_.setZero();
+  if (mode_ == HandForceMode::kNone && !load_.enabled()) return;
+  FrameJacobian(model, ws, body_, X_BF_, JacobianFrame::kMixed, J6_);
+  if (mode_ != HandForceMode::kNone) UpdateRow(state, reference);
+  if (load_.enabled()) {
+    // The task's errors (tasks.cc, EndEffectorTask). In contact the pose error is the contact's
+    // (friction, a surface where the plan did not put it), near a joint's limit the limit's, and
+    // while the reference accelerates the dynamics' (the payload's inertia too), not a load's:
+    // the estimate holds what it learned.
+    const RigidTransform X_WF = ws.X_WB[static_cast<std::size_t>(body_)] * X_BF_;
+    load_.Update(X_WF.rotation(), RotationError(reference.R_WE.toRotationMatrix(), X_WF.rotation()),
+                 reference.p_WE - X_WF.translation(), n_,
+                 f_m_ < kContactPushN && !NearJointLimit(state.q) &&
+                     reference.a_WE.norm() <= kLoadLearnMaxAccel &&
+                     reference.dw_WE.norm() <= kLoadLearnMaxAngularAccel);
+    tau_ext_.noalias() += J6_.bottomRows<3>().transpose() * load_.force();
+    tau_ext_.noalias() += J6_.topRows<3>().transpose() * load_.moment();
   }
+}
+
+void HandForce::UpdateRow(const ControllerState& state,
+                          const ControllerReference& reference) noexcept {
   n_ = reference.hand_force_axis_W.normalized();  // the validator checked |axis| ~ 1
   f_cmd_ = std::clamp(reference.hand_force_n, 0.0, p_.max_force_n);
-  FrameJacobian(model, ws, body_, X_BF_, JacobianFrame::kMixed, J6_);
   // Linear rows of the mixed frame: the origin's velocity, world axes.
   kv_term_ = p_.normal_damping * n_.dot(J6_.bottomRows<3>() * state.v);
   Eigen::Vector3d F_ff = Eigen::Vector3d::Zero();

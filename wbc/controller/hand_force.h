@@ -20,12 +20,18 @@
 // error (stable for 0 < Lambda_n kf < 2, Lambda_n the hand's inertia along n [kg]) and the
 // orientation rows see only what the model does not predict: the change of the force, not the
 // force.
+//
+// The hand's unknown load (hand_load.h) enters the same generalized force, in every mode: the
+// dynamics are told the measured contact and the estimated load alike.
+
+#include <array>
 
 #include <Eigen/Core>
 
 #include "wbc/controller/controller_io.h"
 #include "wbc/controller/controller_params.h"
 #include "wbc/controller/fixed_size.h"
+#include "wbc/controller/hand_load.h"
 #include "wbc/dynamics/workspace.h"
 #include "wbc/model.h"
 
@@ -41,9 +47,10 @@ class HandForce {
   using VectorN = BoundedVector<kMaxDof>;
 
   /// `frame`: the end-effector frame (Model::frames() index); dt the control period [s].
-  HandForce(const Model& model, int frame, const HandForceParams& params, double dt);
+  HandForce(const Model& model, int frame, const HandForceParams& params,
+            const HandLoadParams& load, double dt);
 
-  /// Forgets the measurement filter.
+  /// Forgets the measurement filter, the force row's integral and the load estimate.
   void Reset() noexcept;
 
   /// Once per tick after the kinematics of `state` (ws current). No allocation.
@@ -54,15 +61,33 @@ class HandForce {
   /// The end-effector task's linear demand (world, m/s^2) with its component along n replaced by
   /// the force row's a_n; unchanged when not active.
   Eigen::Vector3d ShapeLinearDemand(const Eigen::Vector3d& a_pd) const noexcept;
-  /// J_E' F_ff (nv) [N, N m]: the controller subtracts it from h. Zero when not active.
+  /// J_C' F_ff + J_E' [M_hat; F_hat] (nv) [N, N m]: the controller subtracts it from h. Zero
+  /// when the row is not active and the load estimate is off.
   const VectorN& generalized_force() const noexcept { return tau_ext_; }
   /// The filtered push f_m along n [N] (0 without a measurement or when not active).
   double measured_push_n() const noexcept { return f_m_; }
   /// The force row's a_n of the last Update [m/s^2] (before ShapeLinearDemand's kLimit min).
   double normal_accel() const noexcept { return a_n_; }
   const Eigen::Vector3d& axis() const noexcept { return n_; }
+  const HandLoadEstimate& load() const noexcept { return load_; }
 
  private:
+  /// The force row's part of Update: a_n and the fed-forward contact force (mode not kNone).
+  void UpdateRow(const ControllerState& state, const ControllerReference& reference) noexcept;
+  /// A joint of the hand's chain within learn_min_limit_distance_rad of a position limit.
+  bool NearJointLimit(const Eigen::VectorXd& q) const noexcept;
+
+  /// The hand's chain's limited joints: q index, lower, upper [rad].
+  struct ChainJoint {
+    int q_index = 0;
+    double lower = 0.0;
+    double upper = 0.0;
+  };
+  static constexpr int kMaxChainJoints = 16;
+  std::array<ChainJoint, kMaxChainJoints> chain_{};
+  int num_chain_ = 0;
+  double limit_distance_ = 0.0;
+
   HandForceParams p_;
   int body_ = 0;
   RigidTransform X_BF_;
@@ -79,6 +104,7 @@ class HandForce {
   double kv_term_ = 0.0;   // kv (n . v_E)
   double integral_ = 0.0;  // ki times the integral of the force error [m/s^2]
   double dt_ = 0.001;
+  HandLoadEstimate load_;
 };
 
 }  // namespace wbc

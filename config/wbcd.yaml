@@ -140,6 +140,10 @@ safety:
     posture_limit_margin_rad: 0.1   # arm posture kept inside the joint limits [rad]
     max_suspension_offset_m: 0.05   # suspension_x_B from its value at ENABLE [m]
     max_suspension_rate_m_s: 0.2
+    # The hand's force row (docs/daemon.md, "Reference governor"): a regulated push grows at
+    # most this fast (it may fall at once) [N/s], and its axis turns at most this fast [rad/s].
+    hand_force_max_rate_n_s: 100.0
+    hand_force_axis_max_rate_rad_s: 4.0
 
 lcm:
   # Inputs (commands, references) and outputs (state, status) on two ports: a flood on one never

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 #include <wbcd/command_t.hpp>
 
@@ -129,7 +130,11 @@ void LcmBridge::OnReference(const void* data, std::uint32_t size) noexcept {
       validator_.CheckEncoded(data, static_cast<int>(size), now, &reference_msg_);
   if (verdict != ReferenceVerdict::kAccepted) {
     try {
-      reference_rejections_.Note(now, ToString(verdict));
+      // The verdict and the field it names ("range: hand_force_n negative").
+      const char* reason = validator_.reason();
+      reference_rejections_.Note(now, *reason == '\0'
+                                          ? std::string(ToString(verdict))
+                                          : std::string(ToString(verdict)) + ": " + reason);
     } catch (const std::exception&) {
       ++callback_exceptions_;  // the journal line only (an allocation); the count stands
     }
@@ -254,6 +259,7 @@ void LcmBridge::PublishStatus(const TickSnapshot& s, const Transition& t,
   m.references_rejected_resume = rc.rejected_resume;
   m.reference_age_us = s.reference_age_us;
   m.governor_limited_ticks = s.governor_limited_ticks;
+  m.hand_force_ticks = s.hand_force_ticks;
   for (int k = 0; k < 4; ++k)
     m.wheel_slip_ticks[k] = s.wheel_slip_ticks[static_cast<std::size_t>(k)];
   const CommandCounts& cc = gate_.counts();

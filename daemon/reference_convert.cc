@@ -13,6 +13,32 @@ Eigen::Map<Eigen::Matrix<double, N, 1>> Out(double (&v)[N]) noexcept {
   return Eigen::Map<Eigen::Matrix<double, N, 1>>(v);
 }
 
+// reference_t.hand_force_mode <-> wbc::HandForceMode. An unknown value (which the validator
+// rejects before FromLcm sees it, docs/daemon.md "Reference validation") is the row off, never
+// an enum value cast from the wire.
+wbc::HandForceMode HandForceModeFromLcm(std::int8_t mode) noexcept {
+  switch (mode) {
+    case reference_t::HAND_FORCE_REGULATE:
+      return wbc::HandForceMode::kRegulate;
+    case reference_t::HAND_FORCE_LIMIT:
+      return wbc::HandForceMode::kLimit;
+    default:
+      return wbc::HandForceMode::kNone;
+  }
+}
+
+std::int8_t HandForceModeToLcm(wbc::HandForceMode mode) noexcept {
+  switch (mode) {
+    case wbc::HandForceMode::kRegulate:
+      return reference_t::HAND_FORCE_REGULATE;
+    case wbc::HandForceMode::kLimit:
+      return reference_t::HAND_FORCE_LIMIT;
+    case wbc::HandForceMode::kNone:
+      break;
+  }
+  return reference_t::HAND_FORCE_NONE;
+}
+
 }  // namespace
 
 void FromLcm(const reference_t& m, const Eigen::VectorXd& nominal_posture,
@@ -42,6 +68,9 @@ void FromLcm(const reference_t& m, const Eigen::VectorXd& nominal_posture,
   for (int i = 0; i < reference_t::NUM_WHEELS; ++i) {
     (*wheel_modes)[static_cast<std::size_t>(i)] = m.wheel_mode[i];
   }
+  ref->hand_force_mode = HandForceModeFromLcm(m.hand_force_mode);
+  ref->hand_force_axis_W = In(m.hand_force_axis_W);
+  ref->hand_force_n = m.hand_force_n;
 }
 
 void ToLcm(const wbc::ControllerReference& ref, const WheelModes& wheel_modes,
@@ -69,6 +98,9 @@ void ToLcm(const wbc::ControllerReference& ref, const WheelModes& wheel_modes,
   for (int i = 0; i < reference_t::NUM_WHEELS; ++i) {
     m->wheel_mode[i] = wheel_modes[static_cast<std::size_t>(i)];
   }
+  m->hand_force_mode = HandForceModeToLcm(ref.hand_force_mode);
+  Out(m->hand_force_axis_W) = ref.hand_force_axis_W;
+  m->hand_force_n = ref.hand_force_n;
 }
 
 }  // namespace wbcd

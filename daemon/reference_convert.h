@@ -23,7 +23,8 @@ using WheelModes = std::array<std::int8_t, 4>;
 inline constexpr int kArmOffset = robot_state_t::ARM_OFFSET;
 
 /// Fills `ref` (posture sized na) from `msg`. The posture is `nominal_posture` with the arm's
-/// entries from the message if it says use_arm_posture.
+/// entries from the message if it says use_arm_posture. The hand's force row is the message's;
+/// an unknown hand_force_mode (the validator rejects it first) is the row off.
 void FromLcm(const reference_t& msg, const Eigen::VectorXd& nominal_posture,
              wbc::ControllerReference* ref, WheelModes* wheel_modes) noexcept;
 

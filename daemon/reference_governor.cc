@@ -93,6 +93,21 @@ bool SlewRotation(const Eigen::Quaterniond& previous, double step, Eigen::Quater
   return true;
 }
 
+// `*axis` turned from the unit `previous` towards itself by at most `step` [rad]; true if
+// limited. A turn of pi (the axis reversed) has no plane of its own: any one through
+// `previous` will do.
+bool TurnAxis(const Eigen::Vector3d& previous, double step, Eigen::Vector3d* axis) noexcept {
+  const double n = axis->norm();
+  if (!(n > 1e-9)) return false;  // not a direction: the controller refuses it
+  const Eigen::Vector3d a = *axis / n;
+  const Eigen::Vector3d k = previous.cross(a);
+  const double angle = std::atan2(k.norm(), previous.dot(a));
+  if (angle <= step) return false;
+  const Eigen::Vector3d about = k.norm() > 1e-12 ? k.normalized() : previous.unitOrthogonal();
+  *axis = Eigen::AngleAxisd(step, about) * previous;
+  return true;
+}
+
 // R_WH of the heading frame H (x along the base's heading, z up), horizontal part.
 Eigen::Matrix2d HeadingFrame(const Eigen::Quaterniond& R_WB) noexcept {
   return Eigen::Rotation2Dd(Yaw(R_WB)).toRotationMatrix();
@@ -217,6 +232,8 @@ void ReferenceGovernor::Reset(const GovernorMeasurement& m,
   suspension0_ = ref.suspension_x_B;
   support0_H_ = HeadingFrame(m.R_WB).transpose() * (m.p_WG.head<2>() - m.p_W_hubs);
   suspension_ = ref.suspension_x_B;
+  hand_force_n_ = 0.0;
+  have_hand_axis_ = false;
   started_ = true;
 }
 
@@ -347,11 +364,48 @@ bool ReferenceGovernor::Apply(const GovernorMeasurement& m,
   }
   suspension_ = r.suspension_x_B;
 
+  limited |= LimitHandForce(&r);
+
   limited |= LimitDemands(m, &r);
   v_WG_ = r.v_WG;
   v_WE_ = r.v_WE;
   qd_wheel_ = r.qd_wheel;
   R_WE_ = r.R_WE;
+  return limited;
+}
+
+// The hand's force row (docs/daemon.md, "Reference governor"). The daemon has no wrist force
+// sensor: kRegulate feeds the commanded push forward as a known force (F_ff = -f_d n,
+// docs/controller.md "Force-regulated hand contact"), so a step of hand_force_n is a step of
+// arm torque and an axis that jumps turns that torque with it. The push grows from the last
+// governed one (0 when the row was off: a row that starts, or restarts after a tick off, ramps
+// up) and may fall at once (releasing, like braking, is never limited); the axis turns from the
+// last governed one while the row stays on. kLimit's force is a bound, which only takes push
+// away: it passes.
+bool ReferenceGovernor::LimitHandForce(wbc::ControllerReference* r) noexcept {
+  if (r->hand_force_mode == wbc::HandForceMode::kNone) {
+    hand_force_n_ = 0.0;
+    have_hand_axis_ = false;
+    return false;
+  }
+  bool limited = false;
+  if (have_hand_axis_) {
+    limited |=
+        TurnAxis(hand_axis_W_, l_.hand_force_axis_max_rate_rad_s * dt_, &r->hand_force_axis_W);
+  }
+  const double n = r->hand_force_axis_W.norm();
+  have_hand_axis_ = n > 1e-9;
+  if (have_hand_axis_) hand_axis_W_ = r->hand_force_axis_W / n;
+  if (r->hand_force_mode == wbc::HandForceMode::kRegulate) {
+    const double top = hand_force_n_ + l_.hand_force_max_rate_n_s * dt_;
+    if (r->hand_force_n > top) {
+      r->hand_force_n = top;
+      limited = true;
+    }
+    hand_force_n_ = r->hand_force_n;
+  } else {
+    hand_force_n_ = 0.0;
+  }
   return limited;
 }
 

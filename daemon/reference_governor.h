@@ -6,8 +6,9 @@
 // robot can follow: the CoM near the measured CoM and inside a height band, speeds and
 // accelerations bounded and slew-limited, the base level within a tilt, the hand near where it
 // is, inside the arm's reach, the arm posture inside the joint limits, the suspension near its
-// value at ENABLE. A reference inside every limit passes unchanged (bit for bit): the nominal
-// missions do not see the governor.
+// value at ENABLE, the hand's regulated push growing and its force axis turning at bounded
+// rates. A reference inside every limit passes unchanged (bit for bit): the nominal missions do
+// not see the governor.
 // Tick-side: noexcept, allocation-free after construction.
 
 #include <Eigen/Core>
@@ -77,6 +78,7 @@ class ReferenceGovernor {
 
  private:
   bool LimitDemands(const GovernorMeasurement& m, wbc::ControllerReference* r) noexcept;
+  bool LimitHandForce(wbc::ControllerReference* r) noexcept;
 
   GovernorLimits l_;
   GovernorGains k_;
@@ -95,6 +97,11 @@ class ReferenceGovernor {
   // The CoM's offset from the wheel hubs' centre at Reset, heading frame [m].
   Eigen::Vector2d support0_H_ = Eigen::Vector2d::Zero();
   Eigen::Vector4d suspension_ = Eigen::Vector4d::Zero();
+  // The hand's force row as governed on the previous tick: the regulated push [N] (0 with the
+  // row off or bounding) and the unit axis (W), if the row was on.
+  double hand_force_n_ = 0.0;
+  Eigen::Vector3d hand_axis_W_ = Eigen::Vector3d::Zero();
+  bool have_hand_axis_ = false;
 };
 
 }  // namespace wbcd

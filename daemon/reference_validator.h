@@ -6,7 +6,9 @@
 //   - holds a NaN or an infinity anywhere: kNan;
 //   - has a value outside config safety.reference_limits (CoM height band, speeds,
 //     accelerations, angular rates, wheel rates, end-effector distance from the CoM, a
-//     non-unit quaternion, an unknown wheel mode, a validity horizon <= 0 or too long): kRange;
+//     non-unit quaternion, an unknown wheel mode, a validity horizon <= 0 or too long), or a
+//     hand force row that is on with an unknown mode, an axis not unit within 0.1, or a force
+//     below 0 or above controller.hand_force.max_force_n: kRange;
 //   - continues a live stream (the last acceptance within safety.reference_timeout_s) and
 //     does not increase its sequence number (a replay, a stale duplicate): kSequence;
 //   - continues a live stream and jumps from the last accepted reference further than the
@@ -73,16 +75,21 @@ class ReferenceValidator {
   void SetMeasured(const double (&p_WG)[3], const double (&p_WE)[3], std::int64_t at_us) noexcept;
 
   const ReferenceCounters& counters() const noexcept { return counters_; }
+  /// What the last Check rejected, naming the field ("hand_force_axis_W not a unit vector",
+  /// "p_WG"): a static string, "" for an acceptance or a decode failure. For the journal.
+  const char* reason() const noexcept { return reason_; }
   /// The limits (for messages).
   const ReferenceLimits& limits() const noexcept { return limits_; }
 
  private:
-  ReferenceVerdict Classify(const reference_t& ref, std::int64_t now_us) const noexcept;
+  ReferenceVerdict Classify(const reference_t& ref, std::int64_t now_us,
+                            const char** reason) const noexcept;
   void Count(ReferenceVerdict verdict) noexcept;
 
   ReferenceLimits limits_;
   std::int64_t gap_timeout_us_;
   ReferenceCounters counters_;
+  const char* reason_ = "";
   bool have_last_ = false;
   std::int64_t last_seq_ = 0;
   std::int64_t last_accepted_us_ = 0;

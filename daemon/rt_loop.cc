@@ -215,6 +215,8 @@ void RtLoop::MakeHoldReference() noexcept {
   hold_.w_WE.setZero();
   hold_.dw_WE.setZero();
   hold_.suspension_x_B = ref_.ref.suspension_x_B;
+  // A hold pushes on nothing: the hand's force row off.
+  hold_.hand_force_mode = wbc::HandForceMode::kNone;
   // Legs and wheels to the nominal posture, the arm where it is.
   hold_.posture = nominal_posture_;
   hold_.posture.segment<6>(kArmOffset) = q.segment<6>(wbc::kBaseNq + kArmOffset);
@@ -305,6 +307,7 @@ void RtLoop::RunController() noexcept {
   // The governor: whatever the reference, nothing beyond what the robot can follow.
   if (!controlled_last_tick_) governor_.Reset(measured_, in_use_);
   if (governor_.Apply(measured_, &in_use_)) ++governor_limited_ticks_;
+  if (in_use_.hand_force_mode != wbc::HandForceMode::kNone) ++hand_force_ticks_;
   controller_.Update(state_, in_use_, &out_);
   controller_ran_ = true;
   if (out_.consecutive_failures >= safety_config_.qp_failure_ticks) {
@@ -480,6 +483,7 @@ void RtLoop::FillSnapshot(const TickTiming& timing, std::int64_t write_done_us) 
   snap_.reference_age_us = have_ref_ ? timing.wake_us - ref_.accepted_us : -1;
   snap_.read_failures = read_failures_;
   snap_.governor_limited_ticks = governor_limited_ticks_;
+  snap_.hand_force_ticks = hand_force_ticks_;
   for (int k = 0; k < 4; ++k) {
     snap_.wheel_slip_ticks[static_cast<std::size_t>(k)] = controller_.slip().slip_ticks(k);
   }

@@ -118,7 +118,8 @@ class RtLoop {
   ReferenceGovernor governor_;
   GovernorMeasurement measured_;
   std::int64_t governor_limited_ticks_ = 0;
-  bool measured_valid_ = false;  // measured_ is of this tick's state
+  std::int64_t hand_force_ticks_ = 0;  // ticks the controller ran with the hand's force row on
+  bool measured_valid_ = false;        // measured_ is of this tick's state
   double wheel_radius_m_ = 0.0;
   wbc::Workspace ws_;  // for the hold reference and the governor (CoM, end-effector pose)
   int ee_frame_ = -1;

@@ -79,6 +79,8 @@ struct TickSnapshot {
   // Safety: ticks the governor limited the reference, requests the state machine refused (and
   // of those, debounced) [-].
   std::int64_t governor_limited_ticks = 0;
+  /// Ticks the controller ran with the hand's force row on (after the governor).
+  std::int64_t hand_force_ticks = 0;
   /// Ticks each wheel (LF RF LH RH) was flagged slipping since start (wbc/controller/wheel_slip.h).
   std::array<std::int64_t, 4> wheel_slip_ticks{};
   std::int64_t requests_refused = 0;

@@ -105,6 +105,22 @@ TEST(SafetyKeys, EstimatorLimitsAreRead) {
   EXPECT_DOUBLE_EQ(c.safety.estimator.max_speed, wbcd::EstimatorLimits{}.max_speed);
 }
 
+// The hand's force row (docs/daemon.md, "Reference validation" and "Reference governor"): the
+// governor's two rates are read, and the validator's force bound is the controller's.
+TEST(SafetyKeys, TheHandForceRowsLimitsAreRead) {
+  const wbcd::Config c = wbcd::LoadConfig(kConfig, nullptr,
+                                          {"safety.governor.hand_force_max_rate_n_s=20",
+                                           "safety.governor.hand_force_axis_max_rate_rad_s=1.5",
+                                           "controller.hand_force.max_force_n=30"});
+  EXPECT_DOUBLE_EQ(c.safety.governor.hand_force_max_rate_n_s, 20.0);
+  EXPECT_DOUBLE_EQ(c.safety.governor.hand_force_axis_max_rate_rad_s, 1.5);
+  EXPECT_DOUBLE_EQ(c.controller.hand_force.max_force_n, 30.0);
+  EXPECT_DOUBLE_EQ(c.safety.reference_limits.max_hand_force_n, 30.0);
+  const wbcd::Config shipped = wbcd::LoadConfig(kConfig);
+  EXPECT_DOUBLE_EQ(shipped.safety.reference_limits.max_hand_force_n,
+                   shipped.controller.hand_force.max_force_n);
+}
+
 TEST(SafetyKeys, BadValuesNameTheKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"safety.governor.com_height_min_m=0.6", "com_height_min_m"},  // above the maximum
@@ -117,6 +133,12 @@ TEST(SafetyKeys, BadValuesNameTheKey) {
       {"safety.estimator.max_speed=0", "safety.estimator.max_speed"},
       {"safety.estimator.joint_limit_margin=-0.1", "safety.estimator.joint_limit_margin"},
       {"safety.estimator.velocity_limit_factor=0.5", "safety.estimator.velocity_limit_factor"},
+      {"safety.governor.hand_force_max_rate_n_s=-1", "safety.governor.hand_force_max_rate_n_s"},
+      {"safety.governor.hand_force_max_rate_n_s=.nan", "safety.governor.hand_force_max_rate_n_s"},
+      {"safety.governor.hand_force_axis_max_rate_rad_s=1000",
+       "safety.governor.hand_force_axis_max_rate_rad_s"},
+      {"safety.governor.hand_force_axis_max_rate_rad_s=fast",
+       "safety.governor.hand_force_axis_max_rate_rad_s"},
   };
   for (const auto& [override_kv, key] : cases)
     ExpectOverrideRefused(override_kv, {key, "wbcd.yaml:"});

@@ -242,6 +242,8 @@ GovernorLimits ReadGovernorLimits(YamlReader r) {
   read("posture_limit_margin_rad", &g.posture_limit_margin_rad, 0.0, 1.0);
   read("max_suspension_offset_m", &g.max_suspension_offset_m, 0.0, 1.0);
   read("max_suspension_rate_m_s", &g.max_suspension_rate_m_s, 0.0, 10.0);
+  read("hand_force_max_rate_n_s", &g.hand_force_max_rate_n_s, 0.0, 1e4);
+  read("hand_force_axis_max_rate_rad_s", &g.hand_force_axis_max_rate_rad_s, 0.0, 100.0);
   if (g.com_height_min_m > g.com_height_max_m) {
     r.Fail("com_height_min_m", "must not exceed com_height_max_m");
   }
@@ -351,6 +353,9 @@ Config LoadConfig(const std::string& path, std::vector<std::string>* defaults,
   config.controller =
       ReadController(root.RequiredMap("controller"), static_cast<int>(config.robot.joints.size()));
   config.safety = ReadSafety(root.RequiredMap("safety"));
+  // The validator refuses a hand force above the controller's own bound (docs/daemon.md,
+  // "Reference validation"): one value, controller.hand_force.max_force_n.
+  config.safety.reference_limits.max_hand_force_n = config.controller.hand_force.max_force_n;
   config.lcm = ReadLcm(root.RequiredMap("lcm"));
   config.realtime = ReadRealtime(root.RequiredMap("realtime"));
   root.Finish();

@@ -75,6 +75,13 @@ struct GovernorLimits {
   double posture_limit_margin_rad = 0.1;  ///< arm posture kept this far inside the joint limits
   double max_suspension_offset_m = 0.05;  ///< suspension_x_B from its value at ENABLE [m]
   double max_suspension_rate_m_s = 0.2;   ///< its slew [m/s]
+  // The hand's force row (docs/controller.md, "Force-regulated hand contact"; docs/daemon.md,
+  // "Reference governor").
+  /// How fast a regulated push (hand_force_n under kRegulate) may grow from the last governed
+  /// one, 0 with the row off or bounding [N/s]; it may fall at once.
+  double hand_force_max_rate_n_s = 100.0;
+  /// How fast the row's axis hand_force_axis_W may turn from the last governed one [rad/s].
+  double hand_force_axis_max_rate_rad_s = 4.0;
 };
 
 }  // namespace wbcd

@@ -28,6 +28,9 @@ struct ReferenceLimits {
   /// A stream that starts (first reference, or first after a gap) must have its CoM and hand
   /// within this of the measured ones [m].
   double resume_tolerance_m = 0.05;
+  /// The largest hand_force_n [N]: not a key of its own, the loader sets it to
+  /// controller.hand_force.max_force_n, the controller's own bound (one value for both).
+  double max_hand_force_n = 50.0;
 };
 
 }  // namespace wbcd

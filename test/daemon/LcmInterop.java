@@ -46,6 +46,8 @@ public class LcmInterop {
     check(Arrays.equals(reencode(ref), b), "reference_t bytes");
     check(ref.seq == 7 && ref.validity_us == 50000, "reference_t.seq, validity_us");
     check(ref.wheel_mode[1] == wbcd.reference_t.WHEEL_DRIVE, "reference_t.wheel_mode");
+    check(ref.hand_force_mode == wbcd.reference_t.HAND_FORCE_LIMIT && ref.hand_force_n == 12.5,
+        "reference_t.hand_force_mode, hand_force_n");
     decoded++;
 
     b = read(dir, "command_t");
@@ -61,6 +63,7 @@ public class LcmInterop {
     check(status.num_tasks == 3 && "end_effector".equals(status.task_name[2]),
         "wbc_status_t.task_name");
     check(status.reason == wbcd.wbc_status_t.REASON_STALE_REFERENCE, "wbc_status_t.reason");
+    check(status.hand_force_ticks == 600, "wbc_status_t.hand_force_ticks");
     decoded++;
 
     b = read(dir, "hal_status_t");

@@ -290,7 +290,7 @@ struct Counters {
       commands_rejected_stale, commands_rejected_replay, requests_refused, requests_debounced;
   std::int64_t references_accepted, references_rejected_decode, references_rejected_nan,
       references_rejected_range, references_rejected_rate, references_rejected_seq,
-      references_rejected_resume, governor_limited_ticks, state_ring_dropped;
+      references_rejected_resume, governor_limited_ticks, state_ring_dropped, hand_force_ticks;
   std::int32_t transitions;
   std::int64_t mode_changes;  // seen by this test (Heard::mode_changes)
   static Counters Of(const wbc_status_t& s, std::int64_t mode_changes = 0) {
@@ -310,6 +310,7 @@ struct Counters {
             s.references_rejected_resume,
             s.governor_limited_ticks,
             s.state_ring_dropped,
+            s.hand_force_ticks,
             s.transitions,
             mode_changes};
   }
@@ -951,6 +952,111 @@ TEST_F(AdversarialLcmTest, NanInfAndHugeReferences) {
     ASSERT_NO_FATAL_FAILURE(
         AfterAttack(std::string("2b ") + v.name, /*restart=*/&v != &variants.back()));
   }
+}
+
+// 2c. The hand's force row (docs/daemon.md, "Reference validation" and "Reference governor").
+// Rows the validator must refuse (non-finite values whatever the mode, unknown modes, an axis
+// that is not unit, a force below 0 or above controller.hand_force.max_force_n) are counted as
+// NaN or range. Rows it lets through at their most aggressive: 50 N (the bound) regulated along
+// an axis reversed on every message, from 0 N, with the hand in free space, for 1 s interleaved
+// with the planner's references. Without a wrist sensor the daemon feeds that push forward; the
+// governor ramps it in and turns the axis at its rate, and the robot stands.
+TEST_F(AdversarialLcmTest, HostileHandForceRows) {
+  const reference_t base = PlannerReference();
+  heard_.capture_planner_references = false;
+  const double kNan = std::numeric_limits<double>::quiet_NaN();
+  const double kInf = std::numeric_limits<double>::infinity();
+  auto row = [&base](std::int8_t mode, double x, double y, double z, double force) {
+    reference_t r = base;
+    r.seq = kI64Max;  // above anything: only the row can reject it
+    r.hand_force_mode = mode;
+    r.hand_force_axis_W[0] = x;
+    r.hand_force_axis_W[1] = y;
+    r.hand_force_axis_W[2] = z;
+    r.hand_force_n = force;
+    return wbcd::test::Encode(r);
+  };
+  std::vector<Bytes> nan_refs, range_refs;
+  for (const std::int8_t mode : {reference_t::HAND_FORCE_NONE, reference_t::HAND_FORCE_REGULATE,
+                                 reference_t::HAND_FORCE_LIMIT}) {
+    for (const double v : {kNan, kInf, -kInf}) {
+      nan_refs.push_back(row(mode, v, 0.0, 1.0, 5.0));
+      nan_refs.push_back(row(mode, 0.0, v, 1.0, 5.0));
+      nan_refs.push_back(row(mode, 0.0, 0.0, v, 5.0));
+      nan_refs.push_back(row(mode, 0.0, 0.0, 1.0, v));
+    }
+  }
+  for (const std::int8_t mode : {std::int8_t{3}, std::int8_t{-1}, std::int8_t{127}}) {
+    range_refs.push_back(row(mode, 0.0, 0.0, 1.0, 5.0));
+  }
+  for (const std::int8_t mode : {reference_t::HAND_FORCE_REGULATE, reference_t::HAND_FORCE_LIMIT}) {
+    range_refs.push_back(row(mode, 0.0, 0.0, 0.0, 5.0));   // no direction
+    range_refs.push_back(row(mode, 0.0, 0.0, 2.0, 5.0));   // |n| 2
+    range_refs.push_back(row(mode, 0.0, 0.5, 0.0, 5.0));   // |n| 0.5
+    range_refs.push_back(row(mode, 1.0, 1.0, 0.0, 5.0));   // |n| sqrt 2
+    range_refs.push_back(row(mode, 0.0, 0.0, 1.0, -1.0));  // a pull
+    range_refs.push_back(row(mode, 0.0, 0.0, 1.0, -DBL_MAX));
+    range_refs.push_back(row(mode, 0.0, 0.0, 1.0, 50.001));  // above max_force_n (50)
+    range_refs.push_back(row(mode, 0.0, 0.0, 1.0, 1e300));
+    range_refs.push_back(row(mode, 0.0, 0.0, 1.0, DBL_MAX));
+  }
+  const Counters before = Now();
+  Publish(kReferenceChannel, nan_refs);
+  Publish(kReferenceChannel, range_refs);
+  Pump(0.3);
+  const Counters after = Now();
+  std::printf(
+      "2c: %zu non-finite force rows: references_rejected_nan +%lld; %zu out of range: "
+      "references_rejected_range +%lld; hand force ticks +%lld\n",
+      nan_refs.size(),
+      static_cast<long long>(after.references_rejected_nan - before.references_rejected_nan),
+      range_refs.size(),
+      static_cast<long long>(after.references_rejected_range - before.references_rejected_range),
+      static_cast<long long>(after.hand_force_ticks - before.hand_force_ticks));
+  EXPECT_EQ(after.references_rejected_nan - before.references_rejected_nan,
+            static_cast<std::int64_t>(nan_refs.size()));
+  EXPECT_EQ(after.references_rejected_range - before.references_rejected_range,
+            static_cast<std::int64_t>(range_refs.size()));
+  EXPECT_EQ(after.hand_force_ticks, before.hand_force_ticks) << "no refused row ran";
+  EXPECT_EQ(heard_.state.mode, wbc_status_t::MODE_ACTIVE);
+  EXPECT_EQ(after.mode_changes, before.mode_changes) << "no fault, no mode change";
+  ASSERT_NO_FATAL_FAILURE(AfterAttack("2c refused force rows"));
+
+  const Counters b = Now();
+  const std::int64_t end = NowUs() + 1'000'000;
+  std::int64_t sent = 0;
+  double sign = 1.0;
+  while (NowUs() < end) {
+    reference_t r = PlannerReference();  // also handles LCM for 10-20 ms
+    heard_.capture_planner_references = false;
+    r.seq += 1;
+    r.utime = NowUs();
+    r.hand_force_mode = reference_t::HAND_FORCE_REGULATE;
+    r.hand_force_axis_W[0] = sign;  // forwards, backwards: the base's pitch axis' lever
+    r.hand_force_axis_W[1] = r.hand_force_axis_W[2] = 0.0;
+    r.hand_force_n = 50.0;
+    sign = -sign;
+    const Bytes forged = wbcd::test::Encode(r);
+    Forged(forged);
+    ASSERT_EQ(attacker_->Publish(kReferenceChannel, forged), 0);
+    ++sent;
+  }
+  Pump(0.2);
+  const Counters a = Now();
+  std::printf(
+      "2c: 50 N regulated, axis reversed per message: %lld sent, accepted +%lld, hand force "
+      "ticks +%lld, governor-limited ticks +%lld, mode %s\n",
+      static_cast<long long>(sent),
+      static_cast<long long>(a.references_accepted - b.references_accepted),
+      static_cast<long long>(a.hand_force_ticks - b.hand_force_ticks),
+      static_cast<long long>(a.governor_limited_ticks - b.governor_limited_ticks),
+      ModeName(heard_.state.mode));
+  EXPECT_GT(a.references_accepted - b.references_accepted, sent / 2);
+  EXPECT_GT(a.hand_force_ticks - b.hand_force_ticks, 500) << "the row ran through the daemon";
+  EXPECT_GT(a.governor_limited_ticks - b.governor_limited_ticks, 500) << "and was governed";
+  EXPECT_EQ(heard_.state.mode, wbc_status_t::MODE_ACTIVE);
+  EXPECT_EQ(a.mode_changes, b.mode_changes) << "no fault";
+  ASSERT_NO_FATAL_FAILURE(AfterAttack("2c 50 N regulated, axis reversed", /*restart=*/false));
 }
 
 // 3. Future, past and extreme utime and seq, on command_t and reference_t: refused where they

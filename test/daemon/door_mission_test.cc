@@ -4,8 +4,10 @@
 // wbcd-planner (references at 1 kHz) in a private network namespace, then wbcd-log converts the
 // log. Checked: every robot_state_t tick is in the log (drop <= 0.1 %), the door targets
 // (docs/simulation.md, "wbcd-sim") that a log can show (CoM, wheels, end effector over the push, no
-// fall, no QP failure), and the daemon's and cyclictest's wake-up latencies are printed side by
-// side. Skipped (exit 77 of scripts/lcm-netns) where no network namespace can be made.
+// fall, no QP failure), that the controller ran the hand's force row over the push (the daemon's
+// wbc_status_t.hand_force_ticks), and the daemon's and cyclictest's wake-up latencies are
+// printed side by side. Skipped (exit 77 of scripts/lcm-netns) where no network namespace can be
+// made.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -44,6 +46,12 @@ TEST(DoorMission, RealTimeThroughDaemonPlannerAndLogger) {
   EXPECT_LE(j["wheel_rms_rad"].get<double>(), 0.02) << j.dump(2);
   EXPECT_LE(j["ee_pos_rms_m"].get<double>(), 0.03) << j.dump(2);
   EXPECT_EQ(j["qp_failures"].get<int>(), 0) << j.dump(2);
+  // The hand's force row crossed the daemon (reference_t's force fields, docs/daemon.md "LCM
+  // messages"): the controller ran with it on over the push, 7.0-7.6 s of mission time (600
+  // ticks at 1 kHz; the plan's kLimit row), and only then.
+  const long long force_ticks = log["controller_hand_force_ticks"].get<long long>();
+  EXPECT_GT(force_ticks, 400) << log.dump(2);
+  EXPECT_LT(force_ticks, 800) << log.dump(2);
   std::filesystem::remove_all(out);
 }
 

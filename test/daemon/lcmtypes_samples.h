@@ -78,6 +78,9 @@ inline reference_t MakeReference() {
   Fill(m.suspension_x_B, &f);
   m.use_arm_posture = true;
   Fill(m.q_arm_posture, &f);
+  m.hand_force_mode = reference_t::HAND_FORCE_LIMIT;
+  Fill(m.hand_force_axis_W, &f);
+  m.hand_force_n = 12.5;
   return m;
 }
 
@@ -125,6 +128,7 @@ inline wbcd::wbc_status_t MakeWbcStatus() {
   m.references_rejected_rate = 4;
   m.references_rejected_seq = 5;
   m.reference_age_us = 120'000;
+  m.hand_force_ticks = 600;
   m.commands_accepted = 6;
   m.commands_rejected = 7;
   m.state_ring_dropped = 8;

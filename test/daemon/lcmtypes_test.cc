@@ -15,6 +15,7 @@
 #include <wbcd/wbc_status_t.hpp>
 
 #include "test/daemon/lcmtypes_samples.h"
+#include "wbc/controller/controller_io.h"
 
 namespace {
 
@@ -57,6 +58,12 @@ static_assert(Extent<decltype(reference_t::qd_wheel)>() == reference_t::NUM_WHEE
 static_assert(Extent<decltype(reference_t::qdd_wheel)>() == reference_t::NUM_WHEELS);
 static_assert(Extent<decltype(reference_t::suspension_x_B)>() == reference_t::NUM_WHEELS);
 static_assert(Extent<decltype(reference_t::q_arm_posture)>() == reference_t::NUM_ARM_JOINTS);
+static_assert(Extent<decltype(reference_t::hand_force_axis_W)>() == 3);
+// The hand force modes are the controller's (daemon/reference_convert.cc maps one to the other
+// by name; these keep the numbers the same, so that a log reads the same either way).
+static_assert(reference_t::HAND_FORCE_NONE == static_cast<int>(wbc::HandForceMode::kNone));
+static_assert(reference_t::HAND_FORCE_REGULATE == static_cast<int>(wbc::HandForceMode::kRegulate));
+static_assert(reference_t::HAND_FORCE_LIMIT == static_cast<int>(wbc::HandForceMode::kLimit));
 
 template <typename Msg>
 std::vector<std::uint8_t> Encode(const Msg& m) {
@@ -123,6 +130,9 @@ TEST(LcmTypes, Reference) {
   EXPECT_EQ(d.wheel_mode[1], reference_t::WHEEL_DRIVE);
   EXPECT_EQ(d.q_arm_posture[5], m.q_arm_posture[5]);
   EXPECT_TRUE(d.use_arm_posture);
+  EXPECT_EQ(d.hand_force_mode, reference_t::HAND_FORCE_LIMIT);
+  EXPECT_EQ(d.hand_force_axis_W[2], m.hand_force_axis_W[2]);
+  EXPECT_EQ(d.hand_force_n, 12.5);
   ExpectTruncationRejected(m);
   ExpectFingerprintRejected<robot_state_t>(m);
 }
@@ -144,6 +154,7 @@ TEST(LcmTypes, WbcStatus) {
   ASSERT_EQ(d.task_name.size(), 3u);
   EXPECT_EQ(d.task_name[2], "end_effector");
   EXPECT_EQ(d.task_error[1], 1.5);
+  EXPECT_EQ(d.hand_force_ticks, 600);
   ExpectTruncationRejected(m);
   ExpectFingerprintRejected<wbcd::hal_status_t>(m);
 }

@@ -204,6 +204,129 @@ TEST(ReferenceGovernor, TheQuadrupedDoesNotTurnFasterThanItsWheelsCan) {
   EXPECT_NEAR(r.w_G.z(), -l.max_yaw_rate_rad_s, 1e-12);
 }
 
+// The hand's force row (docs/daemon.md, "Reference governor").
+double MinJerk(double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  return tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+}
+
+double AngleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+TEST(ReferenceGovernor, ARegulatedPushGrowsAtItsRateAndFallsAtOnce) {
+  ReferenceGovernor g = MakeGovernor();
+  const GovernorLimits l;
+  const GovernorMeasurement m = Standing();
+  wbc::ControllerReference r = Matching(m);
+  g.Reset(m, r);
+  const double step = l.hand_force_max_rate_n_s * kPeriodS;
+  // 0 -> 50 N in one message: a ramp at the rate, 0.5 s to the full push.
+  double previous = 0.0;
+  int ticks_to_full = -1;
+  for (int k = 1; k <= 700; ++k) {
+    wbc::ControllerReference a = Matching(m);
+    a.hand_force_mode = wbc::HandForceMode::kRegulate;
+    a.hand_force_axis_W = Eigen::Vector3d::UnitY();
+    a.hand_force_n = 50.0;
+    g.Apply(m, &a);
+    ASSERT_LE(a.hand_force_n, previous + step + 1e-12) << k;
+    ASSERT_GE(a.hand_force_n, 0.0);
+    if (ticks_to_full < 0 && a.hand_force_n == 50.0) ticks_to_full = k;
+    previous = a.hand_force_n;
+  }
+  EXPECT_NEAR(ticks_to_full, 50.0 / step, 1.0);
+  // Releasing is never limited.
+  wbc::ControllerReference a = Matching(m);
+  a.hand_force_mode = wbc::HandForceMode::kRegulate;
+  a.hand_force_axis_W = Eigen::Vector3d::UnitY();
+  a.hand_force_n = 1.0;
+  EXPECT_FALSE(g.Apply(m, &a));
+  EXPECT_EQ(a.hand_force_n, 1.0);
+  // The row off for one tick, or bounding (kLimit), and the push starts from 0 again: toggling
+  // the mode buys no step.
+  for (const wbc::HandForceMode between : {wbc::HandForceMode::kNone, wbc::HandForceMode::kLimit}) {
+    for (int k = 0; k < 50; ++k) {
+      wbc::ControllerReference off = Matching(m);
+      off.hand_force_mode = between;
+      off.hand_force_axis_W = Eigen::Vector3d::UnitY();
+      off.hand_force_n = 50.0;
+      g.Apply(m, &off);
+      EXPECT_EQ(off.hand_force_n, 50.0);  // a bound passes: it only takes push away
+      wbc::ControllerReference on = off;
+      on.hand_force_mode = wbc::HandForceMode::kRegulate;
+      g.Apply(m, &on);
+      ASSERT_LE(on.hand_force_n, step + 1e-12) << k;
+    }
+  }
+}
+
+TEST(ReferenceGovernor, TheForceAxisTurnsAtItsRate) {
+  ReferenceGovernor g = MakeGovernor();
+  const GovernorLimits l;
+  const GovernorMeasurement m = Standing();
+  wbc::ControllerReference r = Matching(m);
+  g.Reset(m, r);
+  const double step = l.hand_force_axis_max_rate_rad_s * kPeriodS;
+  Eigen::Vector3d previous = Eigen::Vector3d::UnitY();
+  // +y, then reversed (no plane of its own), then flipping every tick: the governed axis is a
+  // unit vector that never turns faster than the rate.
+  for (int k = 0; k < 2000; ++k) {
+    const double sign = k == 0 ? 1.0 : k < 1000 ? -1.0 : (k % 2 == 0 ? 1.0 : -1.0);
+    wbc::ControllerReference a = Matching(m);
+    a.hand_force_mode = k % 3 == 0 ? wbc::HandForceMode::kLimit : wbc::HandForceMode::kRegulate;
+    a.hand_force_axis_W = sign * Eigen::Vector3d::UnitY();
+    a.hand_force_n = 5.0;
+    g.Apply(m, &a);
+    ASSERT_NEAR(a.hand_force_axis_W.norm(), 1.0, 1e-12) << k;
+    ASSERT_LE(AngleBetween(previous, a.hand_force_axis_W), step + 1e-12) << k;
+    if (k == 999) {
+      // pi at the rate: reversed after pi / step ticks.
+      EXPECT_LT(AngleBetween(a.hand_force_axis_W, -Eigen::Vector3d::UnitY()), 1e-9);
+    }
+    previous = a.hand_force_axis_W;
+  }
+  // Off, and the next row starts where it asks.
+  wbc::ControllerReference off = Matching(m);
+  g.Apply(m, &off);
+  wbc::ControllerReference on = Matching(m);
+  on.hand_force_mode = wbc::HandForceMode::kLimit;
+  on.hand_force_axis_W = Eigen::Vector3d::UnitX();
+  on.hand_force_n = 5.0;
+  EXPECT_FALSE(g.Apply(m, &on));
+  EXPECT_EQ(on.hand_force_axis_W, Eigen::Vector3d::UnitX());
+}
+
+// The missions' rows are inside both rates: the wall's 5 N ramped in over 0.3 s (min-jerk, 31 N/s
+// at most), the door's bound turning with the panel (0.75 rad over 0.6 s, min-jerk, 2.3 rad/s at
+// most). They pass bit for bit.
+TEST(ReferenceGovernor, TheMissionsForceRowsPassBitForBit) {
+  for (const bool door : {false, true}) {
+    ReferenceGovernor g = MakeGovernor();
+    const GovernorMeasurement m = Standing();
+    wbc::ControllerReference r = Matching(m);
+    g.Reset(m, r);
+    for (int k = 0; k <= 700; ++k) {
+      const double t = k * kPeriodS;
+      wbc::ControllerReference a = Matching(m);
+      if (door) {
+        const double yaw = 0.75 * MinJerk(t / 0.6);
+        a.hand_force_mode = wbc::HandForceMode::kLimit;
+        a.hand_force_axis_W = Eigen::Vector3d(-std::sin(yaw), std::cos(yaw), 0.0);
+        a.hand_force_n = 50.0;
+      } else {
+        a.hand_force_mode = wbc::HandForceMode::kRegulate;
+        a.hand_force_axis_W = Eigen::Vector3d::UnitY();
+        a.hand_force_n = 5.0 * MinJerk(t / 0.3);
+      }
+      const wbc::ControllerReference before = a;
+      ASSERT_FALSE(g.Apply(m, &a)) << (door ? "door " : "wall ") << k;
+      ASSERT_EQ(a.hand_force_n, before.hand_force_n);
+      ASSERT_EQ(a.hand_force_axis_W, before.hand_force_axis_W);
+    }
+  }
+}
+
 TEST(ReferenceGovernor, TheHandStaysInsideTheReach) {
   ReferenceGovernor g = MakeGovernor();
   GovernorMeasurement m = Standing();
@@ -235,6 +358,9 @@ enum Family : unsigned {
   kWheelRates = 1u << 10,
   kWheelAccelerations = 1u << 11,
   kEverything = 0xFFFu,
+  // The hand's force row: a random mode, unit axis and force up to the bound, the axis
+  // reversed on every message (not in kEverything, whose runs are measured in docs/daemon.md).
+  kHandForce = 1u << 12,
 };
 
 class StreamGenerator {
@@ -266,6 +392,10 @@ class StreamGenerator {
     for (int k = 0; k < 3; ++k) {
       r.p_WG[k] = p_WG_[k];
       r.p_WE[k] = p_WE_[k];
+    }
+    if (families_ & kHandForce) {
+      flip_ = -flip_;
+      for (double& n : r.hand_force_axis_W) n *= flip_;
     }
     return r;
   }
@@ -353,6 +483,17 @@ class StreamGenerator {
       r.quat_WE_xyzw[3] = 1.0;  // the governor turns it to within its limit of the hand's
     }
     if (!(f & kArmPosture)) r.use_arm_posture = false;
+    if (f & kHandForce) {
+      const double u = Uniform(0.0, 3.0);
+      r.hand_force_mode = u < 1.0   ? reference_t::HAND_FORCE_NONE
+                          : u < 2.0 ? reference_t::HAND_FORCE_REGULATE
+                                    : reference_t::HAND_FORCE_LIMIT;
+      std::normal_distribution<> gauss;
+      Eigen::Vector3d n(gauss(rng_), gauss(rng_), gauss(rng_));
+      n.normalize();
+      for (int k = 0; k < 3; ++k) r.hand_force_axis_W[k] = n(k);
+      r.hand_force_n = Uniform(0.0, l_.max_hand_force_n);
+    }
   }
 
   std::mt19937 rng_;
@@ -362,6 +503,7 @@ class StreamGenerator {
   std::int64_t next_target_us_ = 0;
   double p_WG_[3] = {0, 0, 0}, p_WE_[3] = {0, 0, 0};
   double target_G_[3] = {0, 0, 0}, target_E_[3] = {0, 0, 0};
+  double flip_ = 1.0;
   reference_t shape_{};
 };
 
@@ -369,6 +511,7 @@ struct RunResult {
   std::int64_t accepted = 0;
   std::int64_t rejected = 0;
   std::int64_t governed = 0;
+  std::int64_t hand_force_ticks = 0;  // ticks the controller ran with the force row on
   double max_tilt_rad = 0.0;
   double min_base_z_m = 1e9;
   Mode final_mode = Mode::kInit;
@@ -453,6 +596,7 @@ RunResult RunStream(unsigned seed, unsigned families, double seconds, double gap
   }
   result.final_mode = loop.safety().mode();
   result.governed = loop.last_snapshot().governor_limited_ticks;
+  result.hand_force_ticks = loop.last_snapshot().hand_force_ticks;
   return result;
 }
 
@@ -484,6 +628,12 @@ TEST_P(GovernedStreams, NoValidStreamTipsTheRobot) {
   const auto& [family, seed] = GetParam();
   const RunResult r = RunStream(seed, family.families, 3.0);
   EXPECT_GT(r.accepted, 50);  // the validator let the stream through: the governor was tested
+  // The force row reached the controller (and only in its families).
+  if (family.families & kHandForce) {
+    EXPECT_GT(r.hand_force_ticks, 0);
+  } else {
+    EXPECT_EQ(r.hand_force_ticks, 0);
+  }
   ExpectStands(r, std::string(family.name) + " seed " + std::to_string(seed));
 }
 
@@ -507,6 +657,10 @@ const FamilyCase kFamilies[] = {
     // hold at zero while the trunk pitches; the base-orientation rows keep it within 0.21 rad
     // (docs/controller.md, "The CoM task's angular rows").
     {"everything", kEverything},
+    // Without a wrist sensor the daemon feeds a regulated push forward: up to 50 N along an axis
+    // that reverses on every message, with the hand in free space.
+    {"hand_force", kHandForce},
+    {"hand_force_and_motion", kHandForce | kHandPosition | kHandMotion},
 };
 
 std::string CaseName(const ::testing::TestParamInfo<std::tuple<FamilyCase, unsigned>>& info) {

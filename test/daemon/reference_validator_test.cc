@@ -216,6 +216,111 @@ TEST_F(ReferenceValidatorTest, AfterAGapTheRateCheckStartsOver) {
   EXPECT_EQ(v_.Check(moved, kGapUs + 1), ReferenceVerdict::kAccepted);
 }
 
+// The wall's row: 5 N along +y.
+reference_t Pushing(std::int64_t seq, std::int8_t mode) {
+  reference_t r = Valid(seq, 0);
+  r.hand_force_mode = mode;
+  r.hand_force_axis_W[1] = 1.0;
+  r.hand_force_n = 5.0;
+  return r;
+}
+
+TEST_F(ReferenceValidatorTest, AcceptsAForceRowInsideItsBounds) {
+  EXPECT_EQ(v_.Check(Pushing(1, reference_t::HAND_FORCE_REGULATE), 0), ReferenceVerdict::kAccepted);
+  reference_t edge = Pushing(2, reference_t::HAND_FORCE_LIMIT);
+  edge.hand_force_axis_W[1] = 1.09;  // the controller's tolerance: |n| within 0.1 of 1
+  edge.hand_force_n = ReferenceLimits{}.max_hand_force_n;
+  EXPECT_EQ(v_.Check(edge, 1'000), ReferenceVerdict::kAccepted) << v_.reason();
+  reference_t zero = Pushing(3, reference_t::HAND_FORCE_REGULATE);
+  zero.hand_force_n = 0.0;
+  EXPECT_EQ(v_.Check(zero, 2'000), ReferenceVerdict::kAccepted);
+  // Off: the axis and the force are not used (the planner leaves the axis 0).
+  reference_t off = Pushing(4, reference_t::HAND_FORCE_NONE);
+  off.hand_force_axis_W[1] = 0.0;
+  off.hand_force_n = -3.0;
+  EXPECT_EQ(v_.Check(off, 3'000), ReferenceVerdict::kAccepted);
+  EXPECT_STREQ(v_.reason(), "");
+}
+
+TEST_F(ReferenceValidatorTest, RejectsABadForceRowNamingTheField) {
+  struct Case {
+    reference_t r;
+    ReferenceVerdict verdict;
+    const char* reason;
+  };
+  std::vector<Case> cases;
+  auto add = [&cases](reference_t r, ReferenceVerdict v, const char* reason) {
+    cases.push_back({r, v, reason});
+  };
+  reference_t r = Pushing(1, 3);  // no such mode
+  add(r, ReferenceVerdict::kRange, "hand_force_mode unknown");
+  r = Pushing(1, -1);
+  add(r, ReferenceVerdict::kRange, "hand_force_mode unknown");
+  r = Pushing(1, reference_t::HAND_FORCE_REGULATE);
+  r.hand_force_axis_W[1] = 0.0;  // no direction
+  add(r, ReferenceVerdict::kRange, "hand_force_axis_W not a unit vector");
+  r = Pushing(1, reference_t::HAND_FORCE_LIMIT);
+  r.hand_force_axis_W[0] = 1.0;  // |n| = sqrt(2)
+  add(r, ReferenceVerdict::kRange, "hand_force_axis_W not a unit vector");
+  r = Pushing(1, reference_t::HAND_FORCE_REGULATE);
+  r.hand_force_axis_W[1] = 0.89;
+  add(r, ReferenceVerdict::kRange, "hand_force_axis_W not a unit vector");
+  r = Pushing(1, reference_t::HAND_FORCE_REGULATE);
+  r.hand_force_n = -0.5;  // a pull
+  add(r, ReferenceVerdict::kRange, "hand_force_n negative");
+  r = Pushing(1, reference_t::HAND_FORCE_LIMIT);
+  r.hand_force_n = 50.5;  // above controller.hand_force.max_force_n (50)
+  add(r, ReferenceVerdict::kRange, "hand_force_n above controller.hand_force.max_force_n");
+  // Non-finite values are refused whatever the mode (a NaN is a broken sender).
+  for (const std::int8_t mode : {reference_t::HAND_FORCE_NONE, reference_t::HAND_FORCE_REGULATE}) {
+    r = Pushing(1, mode);
+    r.hand_force_n = std::numeric_limits<double>::quiet_NaN();
+    add(r, ReferenceVerdict::kNan, "hand_force_n");
+    r = Pushing(1, mode);
+    r.hand_force_n = std::numeric_limits<double>::infinity();
+    add(r, ReferenceVerdict::kNan, "hand_force_n");
+    r = Pushing(1, mode);
+    r.hand_force_axis_W[2] = std::numeric_limits<double>::quiet_NaN();
+    add(r, ReferenceVerdict::kNan, "hand_force_axis_W");
+  }
+  std::int64_t range = 0, nan = 0;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_EQ(v_.Check(cases[i].r, 0), cases[i].verdict) << i;
+    EXPECT_STREQ(v_.reason(), cases[i].reason) << i;
+    (cases[i].verdict == ReferenceVerdict::kRange ? range : nan) += 1;
+  }
+  EXPECT_EQ(v_.counters().rejected_range, range);
+  EXPECT_EQ(v_.counters().rejected_nan, nan);
+  EXPECT_EQ(v_.counters().accepted, 0);
+}
+
+TEST_F(ReferenceValidatorTest, TheForceBoundIsTheConfiguredOne) {
+  ReferenceLimits limits;
+  limits.max_hand_force_n = 10.0;
+  ReferenceValidator v(limits, kGapUs);
+  reference_t r = Pushing(1, reference_t::HAND_FORCE_REGULATE);
+  r.hand_force_n = 10.0;
+  EXPECT_EQ(v.Check(r, 0), ReferenceVerdict::kAccepted);
+  r.seq = 2;
+  r.hand_force_n = 10.01;
+  EXPECT_EQ(v.Check(r, 1'000), ReferenceVerdict::kRange);
+}
+
+TEST_F(ReferenceValidatorTest, EveryRejectionNamesItsReason) {
+  reference_t r = Valid(1, 0);
+  r.v_WG[0] = 5.0;
+  EXPECT_EQ(v_.Check(r, 0), ReferenceVerdict::kRange);
+  EXPECT_STREQ(v_.reason(), "v_WG");
+  EXPECT_EQ(v_.Check(Valid(5, 0), 0), ReferenceVerdict::kAccepted);
+  EXPECT_STREQ(v_.reason(), "");
+  EXPECT_EQ(v_.Check(Valid(5, 0), 1'000), ReferenceVerdict::kSequence);
+  EXPECT_STREQ(v_.reason(), "seq");
+  r = Valid(6, 0);
+  r.p_WE[0] += 0.5;
+  EXPECT_EQ(v_.Check(r, 2'000), ReferenceVerdict::kRate);
+  EXPECT_STREQ(v_.reason(), "p_WE");
+}
+
 TEST_F(ReferenceValidatorTest, CountsAddUp) {
   reference_t nan = Valid(1, 0);
   nan.a_WG[0] = std::nan("");

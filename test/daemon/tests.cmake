@@ -23,7 +23,7 @@ wbcd_add_gtest(daemon_rt_stress_test
   LIBS wbcd::rt Threads::Threads)
 wbcd_add_gtest(daemon_lcmtypes_test
   SOURCES daemon/lcmtypes_test.cc
-  LIBS wbcd::lcmtypes)
+  LIBS wbcd::lcmtypes wbcd::wbc_controller)
 target_include_directories(daemon_lcmtypes_test PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_custom_target(wbcd_daemon_tests DEPENDS
@@ -112,11 +112,14 @@ wbcd_add_gtest(daemon_hal_warnings_test
 wbcd_add_gtest(daemon_lcm_bridge_test
   SOURCES daemon/lcm_bridge_test.cc
   LIBS wbcd::daemon)
+wbcd_add_gtest(daemon_reference_convert_test
+  SOURCES daemon/reference_convert_test.cc
+  LIBS wbcd::daemon)
 add_dependencies(wbcd_daemon_tests daemon_safety_state_machine_test
   daemon_reference_validator_test daemon_estimator_test daemon_command_gate_test
   daemon_lcm_udp_receiver_test
   daemon_rt_loop_test daemon_latency_histogram_test
-  daemon_hal_warnings_test daemon_lcm_bridge_test)
+  daemon_hal_warnings_test daemon_lcm_bridge_test daemon_reference_convert_test)
 
 # End to end over LCM udpm inside a private network namespace (scripts/lcm-netns; exit 77, a
 # skip, where none can be made): wbcd + wbcd-planner on loopback.

@@ -9,8 +9,11 @@
 // thread sees a planner's messages: each one that decodes goes to ReferenceValidator::Check
 // (daemon/reference_validator.h), so that its range, sequence and rate arithmetic runs on
 // hostile values under UBSan; a second validator gets the same bytes through CheckEncoded and
-// must give the same verdicts. An accepted reference must have a CoM height inside the limits
-// and, within safety.reference_timeout_s of the last accepted one, a larger sequence number.
+// must give the same verdicts and reasons. An accepted reference must have a CoM height inside
+// the limits, within safety.reference_timeout_s of the last accepted one a larger sequence
+// number, and a hand force row the controller takes (a known mode; when on, a unit axis within
+// 0.1 and a finite force in [0, max_hand_force_n]); a rejection other than a decode failure
+// must name its reason.
 //
 // A crash, a sanitizer report or a broken invariant is a finding. Built and run by
 // scripts/fuzz-lcm (clang, -fsanitize=fuzzer,address,undefined). The same file, built with
@@ -21,6 +24,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include <wbcd/command_t.hpp>
@@ -86,6 +90,10 @@ wbcd::reference_t PlannerReference(std::int64_t utime, std::int64_t seq, double 
   r.p_WE[0] = x + 0.5;
   r.p_WE[2] = 0.8;
   r.quat_WE_xyzw[3] = 1.0;
+  // The hand pushes along y (the wall mission's row): the force checks run on the seeds.
+  r.hand_force_mode = wbcd::reference_t::HAND_FORCE_REGULATE;
+  r.hand_force_axis_W[1] = 1.0;
+  r.hand_force_n = 5.0;
   return r;
 }
 
@@ -131,8 +139,18 @@ int ValidateReferences(const std::uint8_t* data, std::size_t size, const wbcd::r
     }
     const wbcd::ReferenceVerdict a = checked.Check(ref, now_us);
     Check(a == b);
+    Check(std::strcmp(checked.reason(), encoded.reason()) == 0);
+    Check((a == wbcd::ReferenceVerdict::kAccepted) == (*checked.reason() == '\0'));
     if (a == wbcd::ReferenceVerdict::kAccepted) {
       Check(ref.p_WG[2] >= limits.com_z_min_m && ref.p_WG[2] <= limits.com_z_max_m);
+      Check(ref.hand_force_mode == wbcd::reference_t::HAND_FORCE_NONE ||
+            ref.hand_force_mode == wbcd::reference_t::HAND_FORCE_REGULATE ||
+            ref.hand_force_mode == wbcd::reference_t::HAND_FORCE_LIMIT);
+      if (ref.hand_force_mode != wbcd::reference_t::HAND_FORCE_NONE) {
+        const double* n = ref.hand_force_axis_W;
+        Check(std::abs(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) - 1.0) <= 0.1);
+        Check(ref.hand_force_n >= 0.0 && ref.hand_force_n <= limits.max_hand_force_n);
+      }
       Check(!have_accepted || now_us - last_accepted_us > kGapTimeoutUs || ref.seq > last_seq);
       have_accepted = true;
       last_seq = ref.seq;

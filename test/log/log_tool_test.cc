@@ -678,6 +678,55 @@ TEST(WbcdLogTool, StatusAtTheDaemonsRateIsHeldBetweenItsTicks) {
   }
 }
 
+TEST(WbcdLogTool, TheHandsForceRowIsCarriedAndItsPushIsUnknown) {
+  // The drive's references with a regulated 10 N row from tick 500 on, and statuses counting the
+  // controller's force ticks as the daemon does (wbc_status_t.hand_force_ticks).
+  std::vector<Event> events;
+  std::int64_t references = 0;
+  for (Event e : Drive().events) {
+    if (e.channel == "WBCD_REFERENCE") {
+      wbcd::reference_t r;
+      ASSERT_GE(r.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+      if (++references > 500) {
+        r.hand_force_mode = wbcd::reference_t::HAND_FORCE_REGULATE;
+        r.hand_force_axis_W[0] = 1.0;
+        r.hand_force_n = 10.0;
+      }
+      e = Encode(e.channel, e.timestamp_us, r);
+    } else if (e.channel == "WBCD_STATUS") {
+      wbcd::wbc_status_t st;
+      ASSERT_GE(st.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+      st.hand_force_ticks = 1000 + st.tick;
+      e = Encode(e.channel, e.timestamp_us, st);
+    }
+    events.push_back(e);
+  }
+  const std::string dir = TempDir("force");
+  WriteLog(dir + "/f.lcmlog", events);
+  const ToolRun tool = RunLog(dir + "/f.lcmlog --out " + dir + "/out --config " + kConfig);
+  ASSERT_EQ(tool.exit_code, 0) << tool.output;
+  const Csv log = ReadCsv(dir + "/out/timeseries.csv");
+  std::size_t col = 0;
+  while (col < log.header.size() && log.header[col] != "hand_force_cmd") ++col;
+  ASSERT_LT(col, log.header.size());
+  ASSERT_EQ(log.rows.size(), static_cast<std::size_t>(kTicks));
+  int rows_with_row = 0;
+  for (const auto& row : log.rows) rows_with_row += std::stod(row[col]) == 10.0 ? 1 : 0;
+  EXPECT_EQ(rows_with_row, kTicks - 500);
+  const nlohmann::json l = ReadJson(dir + "/out/summary.json");
+  EXPECT_EQ(l["hand_force_ticks"], kTicks - 500);  // the log's references regulated
+  // The push the row met is not in a log: unknown, not an error of 10 N.
+  EXPECT_TRUE(l["hand_force_rms_err_n"].is_null()) << l.dump(2);
+  EXPECT_TRUE(l["hand_push_max_n"].is_null());
+  EXPECT_TRUE(l["hand_push_sustained_max_n"].is_null());
+  // The daemon's own count, from its last status.
+  wbcd::wbc_status_t last;
+  for (const Event& e : events) {
+    if (e.channel == "WBCD_STATUS") last.decode(e.data.data(), 0, static_cast<int>(e.data.size()));
+  }
+  EXPECT_EQ(l["log"]["controller_hand_force_ticks"], last.hand_force_ticks);
+}
+
 TEST(WbcdLogTool, LogCutInsideAnEventIsReported) {
   const std::string dir = TempDir("cut");
   WriteLog(dir + "/cut.lcmlog", Drive().events);

@@ -161,6 +161,14 @@ void LogReplay::FillRecord(const Eigen::VectorXd& q, double t, const reference_t
   rec->ee_rot_err_rad = wbc::RotationError(R_WE_ref, X_WE.rotation()).norm();
   rec->p_BE_ref = R.transpose() * (rec->p_WE_ref - p_WB);
   rec->rpy_BE_ref = sim::RollPitchYaw(R.transpose() * R_WE_ref);
+  // The hand's force row as asked (an unknown mode, which the daemon refuses, as none). The push
+  // it met is not in the log (no wrist sensor, no contact data): 0, and the summary's push
+  // metrics are null (AddLogSection).
+  const bool known_mode = ref.hand_force_mode == reference_t::HAND_FORCE_REGULATE ||
+                          ref.hand_force_mode == reference_t::HAND_FORCE_LIMIT;
+  rec->hand_force_mode = known_mode ? ref.hand_force_mode : reference_t::HAND_FORCE_NONE;
+  rec->hand_force_cmd_n = known_mode ? ref.hand_force_n : 0.0;
+  rec->hand_push_n = 0.0;
 }
 
 // One Run over one log: the latest decoded reference and status, the record of the latest state
@@ -251,6 +259,7 @@ class LogReplay::Pass {
     std::swap(status_, status_in_);
     have_status_ = true;
     ++stats_.statuses;
+    stats_.controller_hand_force_ticks = status_.hand_force_ticks;
     if (pending_ && status_.tick == pending_tick_) {
       ApplyStatus(status_, &rec_);
       pending_has_status_ = true;
@@ -438,13 +447,11 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
                           const std::vector<std::string>& log_paths) {
   nlohmann::json j = nlohmann::json::parse(summary);
   // Made from simulator truth that the log does not carry: unknown, not zero.
-  const char* unknown[] = {"door_max_angle_rad",
-                           "ee_contact_fraction",
-                           "wall_contact_fraction",
-                           "wall_force_min_n",
-                           "wall_force_max_n",
-                           "wall_force_mean_n",
-                           "realtime_factor_with_logging"};
+  const char* unknown[] = {"door_max_angle_rad",        "ee_contact_fraction",
+                           "wall_contact_fraction",     "wall_force_min_n",
+                           "wall_force_max_n",          "wall_force_mean_n",
+                           "hand_force_rms_err_n",      "hand_push_max_n",
+                           "hand_push_sustained_max_n", "realtime_factor_with_logging"};
   for (const char* key : unknown) {
     if (j.contains(key)) j[key] = nullptr;
   }
@@ -490,7 +497,9 @@ std::string AddLogSection(const std::string& summary, const LogStats& s,
   l["states_with_own_status"] = s.states_with_own_status;
   l["mission_start_utime_us"] = s.mission_start_utime;
   l["wall_span_s"] = DifferenceUs(s.last_timestamp_us, s.first_timestamp_us) * 1e-6;
-  l["not_in_log"] = {"door_angle", "ee_contact", "ee_object", "ee_fn", "torque_limit_violations"};
+  l["not_in_log"] = {"door_angle", "ee_contact", "ee_object",
+                     "ee_fn",      "hand_push",  "torque_limit_violations"};
+  l["controller_hand_force_ticks"] = s.controller_hand_force_ticks;
   l["wheel_normal_force"] =
       "QP-predicted contact force (robot_state_t.f_contact_W z), not measured";
   // The log has the commanded (clamped) torque only, not what the controller wanted: a clamp

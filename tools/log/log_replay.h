@@ -94,6 +94,9 @@ struct LogStats {
   std::int64_t first_timestamp_us = 0;        ///< logger's receive time, first event [us]
   std::int64_t last_timestamp_us = 0;         ///< and last event [us, wall clock]
   std::int64_t trailing_bytes = 0;  ///< bytes after the last complete event (a cut log) [-]
+  /// wbc_status_t.hand_force_ticks of the last status: the ticks the daemon's controller ran
+  /// with the hand's force row on (-1 without a status) [-].
+  std::int64_t controller_hand_force_ticks = -1;
 };
 
 /// Where the records go: Begin once, when the mission starts (the report's setup is known only

@@ -292,8 +292,16 @@ TEST_F(RtLoopTest, TickAllocatesNothingAfterTheWarmUp) {
   std::int64_t allocations = 0;
   int ticks = 0;
   // 3000 ticks: references every 10 ticks, then a stale phase (hold), a damp and a re-enable.
+  // The hand's force row goes through its governed paths: regulating with the push ramping and
+  // the axis reversed on every reference, bounding, off.
   for (int k = 0; k < 300; ++k) {
     if (k < 200) {
+      const int phase = k / 20 % 3;
+      accepted_.ref.hand_force_mode = phase == 0   ? wbc::HandForceMode::kRegulate
+                                      : phase == 1 ? wbc::HandForceMode::kLimit
+                                                   : wbc::HandForceMode::kNone;
+      accepted_.ref.hand_force_axis_W = (k % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::UnitX();
+      accepted_.ref.hand_force_n = 20.0;
       SendReference(0.0);
     }
     if (k == 250) Command(Request::kDamp);
@@ -312,6 +320,7 @@ TEST_F(RtLoopTest, TickAllocatesNothingAfterTheWarmUp) {
   std::printf("RtLoop::Tick: %lld allocations in %d ticks (after 500 warm-up ticks)\n",
               static_cast<long long>(allocations), ticks);
   EXPECT_EQ(allocations, 0);
+  EXPECT_GT(loop_->last_snapshot().hand_force_ticks, 1000);  // the row's paths ran
   EXPECT_EQ(mode(), Mode::kActive)
       << ToString(loop_->last_snapshot().last_transition().reason) << " "
       << ToString(loop_->last_snapshot().last_transition().cause);

@@ -147,7 +147,7 @@ std::string FormatText(const StatusInputs& in, const RobotInfo& joints, const st
     }
     lines.push_back(Printf(
         "reference age %.1f ms; accepted %lld, rejected decode %lld nan %lld range %lld rate %lld "
-        "seq %lld resume %lld; governor limited %lld ticks",
+        "seq %lld resume %lld; governor limited %lld ticks; hand force row on %lld ticks",
         static_cast<double>(s.reference_age_us) * 1e-3,
         static_cast<long long>(s.references_accepted),
         static_cast<long long>(s.references_rejected_decode),
@@ -156,7 +156,8 @@ std::string FormatText(const StatusInputs& in, const RobotInfo& joints, const st
         static_cast<long long>(s.references_rejected_rate),
         static_cast<long long>(s.references_rejected_seq),
         static_cast<long long>(s.references_rejected_resume),
-        static_cast<long long>(s.governor_limited_ticks)));
+        static_cast<long long>(s.governor_limited_ticks),
+        static_cast<long long>(s.hand_force_ticks)));
     lines.push_back(
         Printf("qp        %s (controller %s), %d iterations, %d active, %.0f us (max %.0f us), %d "
                "failures in a row",
@@ -237,7 +238,8 @@ nlohmann::json ToJson(const StatusInputs& in, const RobotInfo& joints, std::int6
                     {"rejected_rate", s.references_rejected_rate},
                     {"rejected_seq", s.references_rejected_seq},
                     {"rejected_resume", s.references_rejected_resume},
-                    {"governor_limited_ticks", s.governor_limited_ticks}};
+                    {"governor_limited_ticks", s.governor_limited_ticks},
+                    {"hand_force_ticks", s.hand_force_ticks}};
   j["qp"] = {{"status", Name(kQpStatus, s.qp_status)},
              {"controller", Name(kControllerStatus, s.controller_status)},
              {"iterations", s.qp_iterations},

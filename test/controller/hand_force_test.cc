@@ -112,6 +112,16 @@ TEST(HandForce, TheLoopIntegratesTheForceErrorWithinItsBound) {
   state.hand_force_W.setZero();
   for (int k = 0; k < 2000; ++k) hand.Update(fx.model, fx.ws, state, Fixture::Push(1.0));
   EXPECT_NEAR(hand.normal_accel(), kf * 1.0 + 0.5 * fx.params.max_normal_accel_m_s2, 1e-6);
+  // A push far above the command (a base shoved toward the wall) winds the integral back to its
+  // bound; once the contact is lost its pull back is dropped, or it would carry the hand away
+  // from the wall at -(bound - kf f_d) / kv (docs/results.md, "Robustness": a 300 N push on the
+  // base lost the wall for the rest of the wash).
+  state.hand_force_W = Eigen::Vector3d(0.0, -40.0, 0.0);
+  for (int k = 0; k < 2000; ++k) hand.Update(fx.model, fx.ws, state, Fixture::Push(5.0));
+  EXPECT_LT(hand.normal_accel(), 0.0);
+  state.hand_force_W.setZero();  // 100 ticks: the measurement's 5 ms filter below 0.5 N
+  for (int k = 0; k < 100; ++k) hand.Update(fx.model, fx.ws, state, Fixture::Push(5.0));
+  EXPECT_NEAR(hand.normal_accel(), kf * 5.0, 1e-6);
   // The row off resets the integral.
   hand.Update(fx.model, fx.ws, state, wbc::ControllerReference{});
   hand.Reset();

@@ -99,6 +99,11 @@ void HandForce::UpdateRow(const ControllerState& state,
     if (mode_ == HandForceMode::kRegulate && f_m_ >= kContactPushN) {
       const double bound = 0.5 * p_.max_normal_accel_m_s2;
       integral_ = std::clamp(integral_ + p_.force_integral_gain * e * dt_, -bound, bound);
+    } else {
+      // Contact lost: the integral's pull back (wound up by a push above the command, a base
+      // shoved toward the wall) would carry the hand away from the surface it is to find again
+      // (docs/controller.md, "Force-regulated hand contact"); its push share is kept.
+      integral_ = std::max(integral_, 0.0);
     }
     // kLimit: the pull back beyond the bound (ShapeLinearDemand), no damping (the hand moves
     // with what it pushes, a door).

@@ -105,7 +105,11 @@ TEST(HandLoadEstimate, TheDynamicsAreToldTheWrenchAtTheHand) {
   ref.p_WE = X_WE.translation() + Eigen::Vector3d(0.01, -0.02, 0.03);
   ref.R_WE = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d(1, 2, 3).normalized()) *
                                 X_WE.rotation());
-  for (int k = 0; k < 500; ++k) hand.Update(model, ws, state, ref);
+  // Learned with the hand at rest (it learns from a steady error only), told with it moving.
+  wbc::ControllerState resting = state;
+  resting.v.setZero();
+  for (int k = 0; k < 500; ++k) hand.Update(model, ws, resting, ref);
+  hand.Update(model, ws, state, ref);
   const Eigen::Vector3d F = hand.load().force(), M = hand.load().moment();
   ASSERT_GT(F.norm(), 1.0);
   ASSERT_GT(M.norm(), 0.01);
@@ -125,7 +129,8 @@ TEST(HandLoadEstimate, TheDynamicsAreToldTheWrenchAtTheHand) {
 }
 
 // HandForce lets the estimate learn only what a load makes: not while the reference accelerates,
-// not near a joint limit of the hand's chain, not while the force row pushes on a contact.
+// not while the hand moves off its reference's velocity, not near a joint limit of the hand's
+// chain, not while the force row pushes on a contact.
 TEST(HandLoadEstimate, HandForceLearnsOnlyAStaticErrorOfAFreeHand) {
   const wbcd::LoadedRobot loaded =
       wbcd::LoadConfigAndModel(std::string(WBCD_SOURCE_DIR) + "/config/wbcd.yaml");
@@ -156,8 +161,12 @@ TEST(HandLoadEstimate, HandForceLearnsOnlyAStaticErrorOfAFreeHand) {
   wbc::ControllerReference turning = ref;
   turning.dw_WE = Eigen::Vector3d(0.0, 0.0, 2.0 * wbc::kLoadLearnMaxAngularAccel);
   EXPECT_EQ(learned(state, turning), 0.0);
-  // An arm joint 0.05 rad inside its upper limit (arm_1, the chain's root).
+  // The hand moving off its reference's velocity (a transient): 0.5 m/s of the first arm joint.
   const wbc::Body& arm_1 = model.bodies()[static_cast<std::size_t>(model.FindJoint("arm_1"))];
+  wbc::ControllerState swinging = state;
+  swinging.v(arm_1.v_index) = 2.0;
+  EXPECT_EQ(learned(swinging, ref), 0.0);
+  // An arm joint 0.05 rad inside its upper limit (arm_1, the chain's root).
   wbc::ControllerState at_limit = state;
   at_limit.q(arm_1.q_index) = arm_1.limits.upper - 0.05;
   EXPECT_EQ(learned(at_limit, ref), 0.0);

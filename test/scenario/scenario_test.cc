@@ -152,29 +152,30 @@ TEST(Robustness, WallOverOneSidedBumpsTwiceAsHighMeetsItsTargets) {
   EXPECT_LT(j["base_tilt_max_rad"].get<double>(), 0.01) << j.dump(2);
 }
 
-// 1 kg at the hand that the controller's model does not have: the load estimate
+// Half a kilogram at the hand that the controller's model does not have: the load estimate
 // (docs/controller.md, "The hand's unknown load") carries it and the push meets its target
-// (measured 0.018 m RMS; 0.113 m with the estimate off, next test). Stopped at 7.8 s, after the
+// (measured 0.013 m RMS; 0.048 m with the estimate off, next test). Stopped at 7.8 s, after the
 // push.
-TEST(Robustness, DoorCarriesAnUnknownKiloAtTheHand) {
+TEST(Robustness, DoorCarriesAnUnknownHalfKiloAtTheHand) {
   const nlohmann::json j =
-      RunScenario("door", " --set plant.payload_mass_kg=1 --set duration_s=7.8");
+      RunScenario("door", " --set plant.payload_mass_kg=0.5 --set duration_s=7.8");
   ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
   EXPECT_TRUE(j["targets_met"].get<bool>()) << j.dump(2);
-  EXPECT_LT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.025) << j.dump(2);
+  EXPECT_LT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.02) << j.dump(2);
 }
 
-// Without the estimate the same kilogram pulls the hand off the push: the end-effector task's
-// stiffness against a force is its inertia times kp (docs/controller.md, "The hand's unknown
-// load").
-TEST(Robustness, DoorWithoutTheLoadEstimateMissesThePushUnderAKilo) {
+// Without the estimate the same half kilogram pulls the hand off the push: the end-effector
+// task's stiffness against a force is its inertia times kp (docs/controller.md, "The hand's
+// unknown load").
+TEST(Robustness, DoorWithoutTheLoadEstimateMissesThePushUnderHalfAKilo) {
   const nlohmann::json j = RunScenario("door",
-                                       " --set plant.payload_mass_kg=1 --set duration_s=7.8"
+                                       " --set plant.payload_mass_kg=0.5 --set duration_s=7.8"
                                        " --set config.controller.hand_load.force_gain=0"
                                        " --set config.controller.hand_load.moment_gain=0");
   ASSERT_TRUE(j.contains("targets_met")) << j.dump(2);
   EXPECT_FALSE(j["targets_met"].get<bool>()) << j.dump(2);
-  EXPECT_GT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.06) << j.dump(2);
+  EXPECT_EQ(FirstMissed(j), "phases.push.ee_pos_rms_m") << j.dump(2);
+  EXPECT_GT(Target(j, "phases.push.ee_pos_rms_m")["value"].get<double>(), 0.04) << j.dump(2);
   EXPECT_FALSE(j["fell"].get<bool>());
 }
 

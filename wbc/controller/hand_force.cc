@@ -25,6 +25,14 @@ HandForce::HandForce(const Model& model, int frame, const HandForceParams& param
   }
 }
 
+bool HandForce::Settled(const ControllerState& state,
+                        const ControllerReference& reference) const noexcept {
+  // Mixed frame: angular rows first, world axes (J6_ of this tick).
+  const Eigen::Matrix<double, 6, 1> V = J6_ * state.v;
+  return (V.head<3>() - reference.w_WE).norm() <= kLoadLearnMaxRateError &&
+         (V.tail<3>() - reference.v_WE).norm() <= kLoadLearnMaxSpeedError;
+}
+
 bool HandForce::NearJointLimit(const Eigen::VectorXd& q) const noexcept {
   for (int k = 0; k < num_chain_; ++k) {
     const ChainJoint& j = chain_[static_cast<std::size_t>(k)];
@@ -64,15 +72,17 @@ void HandForce::Update(const Model& model, const Workspace& ws, const Controller
   if (mode_ != HandForceMode::kNone) UpdateRow(state, reference);
   if (load_.enabled()) {
     // The task's errors (tasks.cc, EndEffectorTask). In contact the pose error is the contact's
-    // (friction, a surface where the plan did not put it), near a joint's limit the limit's, and
-    // while the reference accelerates the dynamics' (the payload's inertia too), not a load's:
-    // the estimate holds what it learned.
+    // (friction, a surface where the plan did not put it), near a joint's limit the limit's,
+    // while the reference accelerates the dynamics' (the payload's inertia too), and while the
+    // hand moves off its reference's velocity a transient's (an impact, a recovery), not a
+    // load's: the estimate holds what it learned.
     const RigidTransform X_WF = ws.X_WB[static_cast<std::size_t>(body_)] * X_BF_;
     load_.Update(X_WF.rotation(), RotationError(reference.R_WE.toRotationMatrix(), X_WF.rotation()),
                  reference.p_WE - X_WF.translation(), n_,
                  f_m_ < kContactPushN && !NearJointLimit(state.q) &&
                      reference.a_WE.norm() <= kLoadLearnMaxAccel &&
-                     reference.dw_WE.norm() <= kLoadLearnMaxAngularAccel);
+                     reference.dw_WE.norm() <= kLoadLearnMaxAngularAccel &&
+                     Settled(state, reference));
     tau_ext_.noalias() += J6_.bottomRows<3>().transpose() * load_.force();
     tau_ext_.noalias() += J6_.topRows<3>().transpose() * load_.moment();
   }

@@ -74,6 +74,9 @@ class HandForce {
  private:
   /// The force row's part of Update: a_n and the fed-forward contact force (mode not kNone).
   void UpdateRow(const ControllerState& state, const ControllerReference& reference) noexcept;
+  /// The hand's velocity within kLoadLearnMaxSpeedError / kLoadLearnMaxRateError of its
+  /// reference's: its error is steady, as a constant load's is.
+  bool Settled(const ControllerState& state, const ControllerReference& reference) const noexcept;
   /// A joint of the hand's chain within learn_min_limit_distance_rad of a position limit.
   bool NearJointLimit(const Eigen::VectorXd& q) const noexcept;
 

@@ -41,6 +41,12 @@ inline constexpr double kLoadDeadBandRad = 0.01;
 /// rad/s^2]: a constant load shows in the error of a slow reference (hand_force.cc).
 inline constexpr double kLoadLearnMaxAccel = 1.0;
 inline constexpr double kLoadLearnMaxAngularAccel = 2.0;
+/// Nor while the hand's velocity is further than these from its reference's [m/s, rad/s]: a load
+/// makes a steady error, a transient does not (a 5 cm step's impact flung the wall's hand 25 cm,
+/// and learned as a load it turned the hand 0.083 rad RMS over the wash that followed; 0.014
+/// with this gate). Tighter gates (0.05 m/s, 0.3 rad/s) kept the door from ever learning 0.5 kg.
+inline constexpr double kLoadLearnMaxSpeedError = 0.2;
+inline constexpr double kLoadLearnMaxRateError = 1.0;
 
 class HandLoadEstimate {
  public:

@@ -43,6 +43,8 @@ door_mission:
   reach_duration_s: 2.0          # arm out to the pre-contact pose [s]
   settle_duration_s: 0.6         # end effector stops in the world at the door [s]
   push_duration_s: 0.6           # door 0 -> open_angle_rad [s]
-  release_duration_s: 1.4        # door -> retract pose [s]
-  retract_m: 0.2                 # retract pose: pre-contact pose this much nearer the path [m]
-  retract_x_rel_m: 0.6           # ... and this far ahead of the planned base [m]
+  slide_duration_s: 0.2          # along the panel to beyond its free edge [s] ...
+  slide_end_angle_rad: 0.5       # ... while the door closes to this angle [rad]
+  release_duration_s: 0.7        # beyond the free edge -> retract pose [s]
+  retract_m: 0.1                 # retract pose: pre-contact pose this much nearer the path [m]
+  retract_x_rel_m: 0.4           # ... and this far ahead of the planned base [m]

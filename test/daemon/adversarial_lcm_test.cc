@@ -49,6 +49,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <wbcd/command_t.hpp>
@@ -643,6 +644,35 @@ class AdversarialLcmTest : public ::testing::Test {
       }
     }
   }
+  // Publishes references each of which the validator must refuse, non-finite (`nan_refs`) or out
+  // of range (`range_refs`), and checks that every one was counted so and that nothing faulted.
+  // Returns the counters before and after.
+  std::pair<Counters, Counters> ExpectAllRefused(const std::vector<Bytes>& nan_refs,
+                                                 const std::vector<Bytes>& range_refs,
+                                                 const char* what) {
+    const Counters before = Now();
+    Publish(kReferenceChannel, nan_refs);
+    Publish(kReferenceChannel, range_refs);
+    Pump(0.3);
+    const Counters after = Now();
+    std::printf(
+        "%s: %zu non-finite: references_rejected_nan +%lld; %zu out of range: "
+        "references_rejected_range +%lld; accepted +%lld\n",
+        what, nan_refs.size(),
+        static_cast<long long>(after.references_rejected_nan - before.references_rejected_nan),
+        range_refs.size(),
+        static_cast<long long>(after.references_rejected_range - before.references_rejected_range),
+        static_cast<long long>(after.references_accepted - before.references_accepted));
+    EXPECT_EQ(after.references_rejected_nan - before.references_rejected_nan,
+              static_cast<std::int64_t>(nan_refs.size()))
+        << what;
+    EXPECT_EQ(after.references_rejected_range - before.references_rejected_range,
+              static_cast<std::int64_t>(range_refs.size()))
+        << what;
+    EXPECT_EQ(heard_.state.mode, wbc_status_t::MODE_ACTIVE) << what;
+    EXPECT_EQ(after.mode_changes, before.mode_changes) << what << ": no fault, no mode change";
+    return {before, after};
+  }
   // Whether the planner's references flow: accepted and young, within `timeout_s`. The time
   // from `t0_us` (default: now) until they did [s], or -1.
   double WaitPlannerAccepted(double timeout_s, std::int64_t t0_us = -1) {
@@ -873,25 +903,7 @@ TEST_F(AdversarialLcmTest, NanInfAndHugeReferences) {
     r.wheel_mode[1] = mode;
     range_refs.push_back(wbcd::test::Encode(r));
   }
-  const Counters before = Now();
-  Publish(kReferenceChannel, nan_refs);
-  Publish(kReferenceChannel, range_refs);
-  Pump(0.3);
-  const Counters after = Now();
-  std::printf(
-      "2: %zu NaN/inf references: references_rejected_nan +%lld; %zu huge or out of "
-      "range: references_rejected_range +%lld; accepted +%lld\n",
-      nan_refs.size(),
-      static_cast<long long>(after.references_rejected_nan - before.references_rejected_nan),
-      range_refs.size(),
-      static_cast<long long>(after.references_rejected_range - before.references_rejected_range),
-      static_cast<long long>(after.references_accepted - before.references_accepted));
-  EXPECT_EQ(after.references_rejected_nan - before.references_rejected_nan,
-            static_cast<std::int64_t>(nan_refs.size()));
-  EXPECT_EQ(after.references_rejected_range - before.references_rejected_range,
-            static_cast<std::int64_t>(range_refs.size()));
-  EXPECT_EQ(heard_.state.mode, wbc_status_t::MODE_ACTIVE);
-  EXPECT_EQ(after.mode_changes, before.mode_changes) << "no fault, no mode change";
+  ExpectAllRefused(nan_refs, range_refs, "2a NaN, inf and out-of-range references");
   ASSERT_NO_FATAL_FAILURE(AfterAttack("2a NaN, inf and out-of-range references"));
 
   // 2b. Huge values the validator lets through, for 0.3 s interleaved with the planner's
@@ -1000,26 +1012,8 @@ TEST_F(AdversarialLcmTest, HostileHandForceRows) {
     range_refs.push_back(row(mode, 0.0, 0.0, 1.0, 1e300));
     range_refs.push_back(row(mode, 0.0, 0.0, 1.0, DBL_MAX));
   }
-  const Counters before = Now();
-  Publish(kReferenceChannel, nan_refs);
-  Publish(kReferenceChannel, range_refs);
-  Pump(0.3);
-  const Counters after = Now();
-  std::printf(
-      "2c: %zu non-finite force rows: references_rejected_nan +%lld; %zu out of range: "
-      "references_rejected_range +%lld; hand force ticks +%lld\n",
-      nan_refs.size(),
-      static_cast<long long>(after.references_rejected_nan - before.references_rejected_nan),
-      range_refs.size(),
-      static_cast<long long>(after.references_rejected_range - before.references_rejected_range),
-      static_cast<long long>(after.hand_force_ticks - before.hand_force_ticks));
-  EXPECT_EQ(after.references_rejected_nan - before.references_rejected_nan,
-            static_cast<std::int64_t>(nan_refs.size()));
-  EXPECT_EQ(after.references_rejected_range - before.references_rejected_range,
-            static_cast<std::int64_t>(range_refs.size()));
+  const auto [before, after] = ExpectAllRefused(nan_refs, range_refs, "2c refused force rows");
   EXPECT_EQ(after.hand_force_ticks, before.hand_force_ticks) << "no refused row ran";
-  EXPECT_EQ(heard_.state.mode, wbc_status_t::MODE_ACTIVE);
-  EXPECT_EQ(after.mode_changes, before.mode_changes) << "no fault, no mode change";
   ASSERT_NO_FATAL_FAILURE(AfterAttack("2c refused force rows"));
 
   const Counters b = Now();

@@ -176,8 +176,23 @@ TEST(ScenarioLoaderTest, MissionTimingAndReleaseKeys) {
   EXPECT_EQ(d.door_plan.slide_duration_s, 0.2);
   EXPECT_EQ(d.door_plan.slide_end_angle_rad, 0.5);
   EXPECT_EQ(LoadScenario(wall, {}).wall_plan.times_at_speed_m_s, 1.0);
-  // Absent: the times as given (0), the door held through the slide (open_angle_rad).
-  const Scenario given = LoadScenario(dir + "priority_wrench.yaml", {});
+  // Absent (door.yaml without them): the times as given (0), the door held through the slide
+  // (open_angle_rad).
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / "wbcd_scenario_loader_test";
+  std::filesystem::create_directories(tmp);
+  const std::string bare = (tmp / "door_without_slide.yaml").string();
+  {
+    std::ifstream in(door);
+    std::ofstream out(bare);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("slide_") == std::string::npos &&
+          line.find("times_at_speed_m_s") == std::string::npos) {
+        out << line << "\n";
+      }
+    }
+  }
+  const Scenario given = LoadScenario(bare, {});
   EXPECT_EQ(given.door_plan.times_at_speed_m_s, 0.0);
   EXPECT_EQ(given.door_plan.slide_end_angle_rad, given.door_plan.open_angle_rad);
   ExpectError(door, {"door_mission.times_at_speed_m_s=0"},

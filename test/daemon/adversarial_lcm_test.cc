@@ -644,6 +644,27 @@ class AdversarialLcmTest : public ::testing::Test {
       }
     }
   }
+  // For `seconds`, each planner reference as it comes, then a forged copy with seq + 1 and
+  // `change` applied (accepted in the planner's place if valid: the planner's next has that
+  // seq), then a pause for LCM. Returns the number forged.
+  std::int64_t PublishBetweenPlannerReferences(double seconds,
+                                               const std::function<void(reference_t*)>& change) {
+    const std::int64_t end = NowUs() + static_cast<std::int64_t>(seconds * 1e6);
+    std::int64_t sent = 0;
+    while (NowUs() < end) {
+      reference_t r = PlannerReference();  // also handles LCM for 10-20 ms
+      heard_.capture_planner_references = false;
+      r.seq += 1;
+      r.utime = NowUs();
+      change(&r);
+      const Bytes forged = wbcd::test::Encode(r);
+      Forged(forged);
+      EXPECT_EQ(attacker_->Publish(kReferenceChannel, forged), 0);
+      ++sent;
+    }
+    Pump(0.2);
+    return sent;
+  }
   // Publishes references each of which the validator must refuse, non-finite (`nan_refs`) or out
   // of range (`range_refs`), and checks that every one was counted so and that nothing faulted.
   // Returns the counters before and after.
@@ -935,20 +956,7 @@ TEST_F(AdversarialLcmTest, NanInfAndHugeReferences) {
   };
   for (const Variant& v : variants) {
     const Counters b = Now();
-    const std::int64_t end = NowUs() + 300'000;
-    std::int64_t sent = 0;
-    while (NowUs() < end) {
-      reference_t r = PlannerReference();  // also handles LCM for 20 ms
-      heard_.capture_planner_references = false;
-      r.seq += 1;
-      r.utime = NowUs();
-      v.apply(&r);
-      const Bytes forged = wbcd::test::Encode(r);
-      Forged(forged);
-      ASSERT_EQ(attacker_->Publish(kReferenceChannel, forged), 0);
-      ++sent;
-    }
-    Pump(0.2);
+    const std::int64_t sent = PublishBetweenPlannerReferences(0.3, v.apply);
     const Counters a = Now();
     std::printf(
         "2b: %s: %lld sent, accepted +%lld (the planner's among them), rejected_seq "
@@ -1017,25 +1025,14 @@ TEST_F(AdversarialLcmTest, HostileHandForceRows) {
   ASSERT_NO_FATAL_FAILURE(AfterAttack("2c refused force rows"));
 
   const Counters b = Now();
-  const std::int64_t end = NowUs() + 1'000'000;
-  std::int64_t sent = 0;
   double sign = 1.0;
-  while (NowUs() < end) {
-    reference_t r = PlannerReference();  // also handles LCM for 10-20 ms
-    heard_.capture_planner_references = false;
-    r.seq += 1;
-    r.utime = NowUs();
-    r.hand_force_mode = reference_t::HAND_FORCE_REGULATE;
-    r.hand_force_axis_W[0] = sign;  // forwards, backwards: the base's pitch axis' lever
-    r.hand_force_axis_W[1] = r.hand_force_axis_W[2] = 0.0;
-    r.hand_force_n = 50.0;
+  const std::int64_t sent = PublishBetweenPlannerReferences(1.0, [&sign](reference_t* r) {
+    r->hand_force_mode = reference_t::HAND_FORCE_REGULATE;
+    r->hand_force_axis_W[0] = sign;  // forwards, backwards: the base's pitch axis' lever
+    r->hand_force_axis_W[1] = r->hand_force_axis_W[2] = 0.0;
+    r->hand_force_n = 50.0;
     sign = -sign;
-    const Bytes forged = wbcd::test::Encode(r);
-    Forged(forged);
-    ASSERT_EQ(attacker_->Publish(kReferenceChannel, forged), 0);
-    ++sent;
-  }
-  Pump(0.2);
+  });
   const Counters a = Now();
   std::printf(
       "2c: 50 N regulated, axis reversed per message: %lld sent, accepted +%lld, hand force "
